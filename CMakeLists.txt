@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.25)
+project(granseg VERSION 0.1.0 LANGUAGES C CXX)
+
+# The physics model version enters the run cache key (issue 5): bump it whenever a change
+# alters trajectories for the same scene and seed.
+set(GRANSEG_MODEL_VERSION 1)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(GRANSEG_BUILD_TESTS "Build the CTest suite" ON)
+option(GRANSEG_BUILD_BENCH "Build the benchmarks in bench/" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(GSL REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Strict warnings on our own targets only.
+add_library(granseg_warnings INTERFACE)
+target_compile_options(granseg_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+
+add_subdirectory(sim)
+if(GRANSEG_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(GRANSEG_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,450 @@
+#include "engine.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <sstream>
+
+#include "collision.hpp"
+#include "event_queue.hpp"
+#include "langevin.hpp"
+#include "neighbours.hpp"
+#include "rng.hpp"
+
+namespace granseg {
+
+class EngineImpl {
+ public:
+  virtual ~EngineImpl() = default;
+  virtual void run_until(double t_end, Observer& observer) = 0;
+  virtual double time() const = 0;
+  virtual double update_window() const = 0;
+  virtual const ParticleState& state() const = 0;
+  virtual const Observables& observables() const = 0;
+  virtual Checkpoint checkpoint() const = 0;
+  virtual const Scene& scene() const = 0;
+};
+
+namespace {
+
+constexpr std::uint32_t kNoPartner = 0xFFFFFFFFu;
+
+template <class Neighbours, class Queue>
+class EventLoop final : public EngineImpl {
+ public:
+  EventLoop(const Scene& scene, ParticleState state, std::int64_t window, std::int64_t next_frame,
+            const Observables& obs, const EngineOptions& options)
+      : scene_(scene), s_(std::move(state)), rng_(scene.seed), k_(window), next_frame_(next_frame), obs_(obs) {
+    for (int sp = 0; sp < kSpeciesCount; ++sp) {
+      const SpeciesParams& p = scene_.species[sp];
+      radius_[sp] = p.radius;
+      mass_[sp] = p.mass;
+      const double drive = (scene_.tray.driving && p.feels_tray)
+                               ? scene_.tray.angular_frequency() * scene_.tray.amplitude : 0.0;
+      axis_[sp][0] = {p.relaxation_time(), p.noise_x / p.mass, drive, scene_.tray.angular_frequency()};
+      axis_[sp][1] = {p.relaxation_time(), p.noise_y / p.mass, 0.0, scene_.tray.angular_frequency()};
+      active_[sp] = axis_[sp][0].active() || axis_[sp][1].active();
+    }
+    h_ = 0.5 * scene_.timing.t_minupdate;
+    omega_ = scene_.tray.angular_frequency();
+    end_amplitude_ = scene_.tray.end_walls_move ? scene_.tray.end_wall_amplitude : 0.0;
+    const double r_min = std::min(radius_[0], radius_[1]);
+    skin_base_ = options.skin > 0 ? options.skin : 0.3 * r_min;
+    max_window_events_ = static_cast<std::uint64_t>(
+        scene_.timing.max_events_per_particle_per_window * static_cast<double>(s_.size())) + 1000;
+    radius_vec_.assign(radius_.begin(), radius_.end());
+    rebuild(window_start());
+    predict_all();
+  }
+
+  void restore_rng(const std::vector<unsigned char>& bytes) { rng_.restore(bytes); }
+
+  void run_until(double t_end, Observer& observer) override {
+    observer_ = &observer;
+    emit_frames(window_start(), true);
+    while (window_start() < t_end) {
+      process_window();
+      ++k_;
+      sweep();
+      emit_frames(window_start(), true);
+      predict_all();
+    }
+    observer_ = nullptr;
+  }
+
+  double time() const override { return window_start(); }
+  double update_window() const override { return h_; }
+  const ParticleState& state() const override { return s_; }
+  const Observables& observables() const override { return obs_; }
+  const Scene& scene() const override { return scene_; }
+  Checkpoint checkpoint() const override { return {s_, k_, next_frame_, obs_, rng_.save()}; }
+
+ private:
+  double window_start() const { return static_cast<double>(k_) * h_; }
+  double window_end() const { return static_cast<double>(k_ + 1) * h_; }
+
+  // ---- one update window: steps (2)-(7) ----
+  void process_window() {
+    const double t_end = window_end();
+    std::uint64_t window_events = 0;
+    counter_at_window_start_ = s_.counter;
+    while (!queue_.empty()) {
+      const Event e = queue_.top();
+      if (e.time >= t_end) break;
+      queue_.pop();
+      if (s_.counter[e.i] != e.ci || (!e.is_wall() && s_.counter[e.j] != e.cj)) continue;  // stale
+      emit_frames(e.time, true);
+      if (++window_events > max_window_events_) throw collapse_error(e.time, window_events);
+      if (e.is_wall()) process_wall(e); else process_pair(e);
+    }
+    queue_.clear();
+    emit_frames(t_end, false);
+  }
+
+  // ---- step (8): bring every particle to the window start and update the stale ones ----
+  void sweep() {
+    const double t = window_start();
+    const double t_prev = static_cast<double>(k_ - 1) * h_;
+    const double dt = t - t_prev;
+    const bool exact = scene_.timing.velocity_update == VelocityUpdate::kExact;
+    // The drive and the decay depend only on species and window: computed once here.
+    struct AxisWindow { double response_from, response_to, decay, noise_sd, tray_from; bool noisy; };
+    std::array<std::array<AxisWindow, 2>, kSpeciesCount> w{};
+    for (int sp = 0; sp < kSpeciesCount; ++sp)
+      for (int a = 0; a < 2; ++a) {
+        const AxisLangevin& L = axis_[sp][a];
+        w[sp][a] = {periodic_response(L, t_prev), periodic_response(L, t), decay_factor(L, dt),
+                    exact_noise_sd(L, dt), tray_velocity(L, t_prev), L.noise_over_mass > 0};
+      }
+    const std::size_t n = s_.size();
+    double max_end_displacement2 = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      s_.x[i] += s_.vx[i] * (t - s_.t_pos[i]);
+      s_.y[i] += s_.vy[i] * (t - s_.t_pos[i]);
+      s_.t_pos[i] = t;
+      const int sp = s_.species[i];
+      if (active_[sp] && s_.t_vel[i] <= t_prev) {
+        if (s_.t_vel[i] == t_prev) {
+          double* v[2] = {&s_.vx[i], &s_.vy[i]};
+          for (int a = 0; a < 2; ++a) {
+            const AxisWindow& aw = w[sp][a];
+            const double xi = aw.noisy ? rng_.gaussian() : 0.0;
+            *v[a] = exact ? exact_update(*v[a], aw.response_from, aw.response_to, aw.decay, aw.noise_sd, xi)
+                          : first_order_update(axis_[sp][a], *v[a], aw.tray_from, dt, xi);
+          }
+          s_.t_vel[i] = t;
+        } else {
+          update_velocity(i, t);
+        }
+      }
+      if constexpr (!Neighbours::kAlwaysValid) {
+        const double ex = s_.x[i] + s_.vx[i] * h_ - build_x_[i], ey = s_.y[i] + s_.vy[i] * h_ - build_y_[i];
+        max_end_displacement2 = std::max(max_end_displacement2, ex * ex + ey * ey);
+      }
+    }
+    ++obs_.windows;
+    if (!Neighbours::kAlwaysValid && 4.0 * max_end_displacement2 > skin_ * skin_) rebuild(t);
+  }
+
+  // Langevin update of one particle from its last update to time t, both components.
+  void update_velocity(std::size_t i, double t) {
+    const int sp = s_.species[i];
+    const double dt = t - s_.t_vel[i];
+    if (!active_[sp] || dt <= 0.0) return;
+    const double t_from = s_.t_vel[i];
+    double* v[2] = {&s_.vx[i], &s_.vy[i]};
+    for (int a = 0; a < 2; ++a) {
+      const AxisLangevin& L = axis_[sp][a];
+      const double xi = L.noise_over_mass > 0 ? rng_.gaussian() : 0.0;
+      if (scene_.timing.velocity_update == VelocityUpdate::kExact)
+        *v[a] = exact_update(*v[a], periodic_response(L, t_from), periodic_response(L, t), decay_factor(L, dt),
+                             exact_noise_sd(L, dt), xi);
+      else
+        *v[a] = first_order_update(L, *v[a], tray_velocity(L, t_from), dt, xi);
+    }
+    s_.t_vel[i] = t;
+  }
+
+  void drift(std::size_t i, double t) {
+    s_.x[i] += s_.vx[i] * (t - s_.t_pos[i]);
+    s_.y[i] += s_.vy[i] * (t - s_.t_pos[i]);
+    s_.t_pos[i] = t;
+  }
+
+  bool tc_applies(std::size_t i, double t) const {
+    return scene_.timing.tc_model && t - s_.t_coll[i] < scene_.timing.t_icolmin;
+  }
+
+  // ---- steps (3)-(5) for a pair ----
+  void process_pair(const Event& e) {
+    const std::uint32_t i = e.i, j = e.j;
+    const double t = e.time;
+    drift(i, t);
+    drift(j, t);
+    update_velocity(i, t);
+    update_velocity(j, t);
+    const Vec2 dr(s_.x[i] - s_.x[j], s_.y[i] - s_.y[j]);
+    const Vec2 dv(s_.vx[i] - s_.vx[j], s_.vy[i] - s_.vy[j]);
+    bool collided = false;
+    if (dr.dot(dv) < 0.0) {  // note [17]: after the update they may no longer approach
+      const int si = s_.species[i], sj = s_.species[j];
+      const double r = (tc_applies(i, t) || tc_applies(j, t)) ? 1.0 : scene_.restitution.pair(si, sj);
+      const PairImpulse imp = collide_pair(dr, dv, mass_[si], mass_[sj], r);
+      s_.vx[i] += imp.dv_i.x(); s_.vy[i] += imp.dv_i.y();
+      s_.vx[j] += imp.dv_j.x(); s_.vy[j] += imp.dv_j.y();
+      obs_.virial += dr.norm() * imp.normal_impulse;
+      s_.t_coll[i] = s_.t_coll[j] = t;
+      ++obs_.collisions[si != sj ? kCP : (si == kC ? kCC : kPP)];
+      collided = true;
+    }
+    ++s_.counter[i];
+    ++s_.counter[j];
+    ++obs_.events;
+    if (outgrows_list(i) || outgrows_list(j)) { rebuild(t); queue_.clear(); predict_all(); return; }
+    repredict(i, collided ? j : kNoPartner);
+    repredict(j, collided ? i : kNoPartner);
+  }
+
+  // ---- steps (3)-(5) for a wall ----
+  void process_wall(const Event& e) {
+    const std::uint32_t i = e.i;
+    const int wall = e.wall();
+    const double t = e.time;
+    drift(i, t);
+    update_velocity(i, t);
+    double& u = wall <= kRightWall ? s_.vx[i] : s_.vy[i];
+    const bool upper = wall == kRightWall || wall == kTopWall;
+    if (upper ? u > 0.0 : u < 0.0) {
+      const int sp = s_.species[i];
+      const double r = tc_applies(i, t) ? 1.0 : scene_.restitution.wall(sp);
+      const double u_new = bounce_off_wall(u, wall_velocity(wall, omega_, end_amplitude_, t), r);
+      obs_.wall_impulse[wall] += mass_[sp] * std::abs(u_new - u);
+      u = u_new;
+      s_.t_coll[i] = t;
+      ++obs_.collisions[sp == kC ? kCW : kPW];
+    }
+    ++s_.counter[i];
+    ++obs_.events;
+    if (outgrows_list(i)) { rebuild(t); queue_.clear(); predict_all(); return; }
+    repredict(i, kNoPartner);
+  }
+
+  // ---- prediction (steps 1 and 6), limited to the current window ----
+  double predict_pair(std::uint32_t i, std::uint32_t j) const {  // i < j, a pure function of both states
+    const double t_ref = std::max(s_.t_pos[i], s_.t_pos[j]);
+    const double di = t_ref - s_.t_pos[i], dj = t_ref - s_.t_pos[j];
+    const Vec2 dr(s_.x[i] + s_.vx[i] * di - (s_.x[j] + s_.vx[j] * dj),
+                  s_.y[i] + s_.vy[i] * di - (s_.y[j] + s_.vy[j] * dj));
+    const Vec2 dv(s_.vx[i] - s_.vx[j], s_.vy[i] - s_.vy[j]);
+    return t_ref + time_to_contact(dr, dv, radius_[s_.species[i]] + radius_[s_.species[j]]);
+  }
+
+  void push_pair(std::uint32_t a, std::uint32_t b, double t_end) {
+    if (a > b) std::swap(a, b);
+    const double t = predict_pair(a, b);
+    if (t < t_end) queue_.push({t, a, b, s_.counter[a], s_.counter[b]});
+  }
+
+  void push_wall(std::uint32_t i, double t_end) {
+    const double radius = radius_[s_.species[i]];
+    int upper_x = 0, upper_y = 0;
+    const double tx = time_to_wall(s_.x[i], s_.vx[i], radius, scene_.box.length_x, &upper_x);
+    const double ty = time_to_wall(s_.y[i], s_.vy[i], radius, scene_.box.length_y, &upper_y);
+    const bool along_x = tx <= ty;
+    const double t = s_.t_pos[i] + (along_x ? tx : ty);
+    if (!(t < t_end)) return;
+    const int wall = along_x ? (upper_x ? kRightWall : kLeftWall) : (upper_y ? kTopWall : kBottomWall);
+    queue_.push({t, i, kWallPartner + static_cast<std::uint32_t>(wall), s_.counter[i], 0});
+  }
+
+  void predict_all() {
+    const double t_end = window_end();
+    nb_.for_each_pair([&](std::uint32_t i, std::uint32_t j) { push_pair(i, j, t_end); });
+    for (std::uint32_t i = 0; i < s_.size(); ++i) push_wall(i, t_end);
+  }
+
+  void repredict(std::uint32_t i, std::uint32_t skip) {
+    const double t_end = window_end();
+    nb_.for_each_neighbour(i, [&](std::uint32_t j) { if (j != skip) push_pair(i, j, t_end); });
+    push_wall(i, t_end);
+  }
+
+  // ---- neighbour list upkeep ----
+  // Would particle i, flying straight to the window end, leave its skin/2 from the build?
+  bool outgrows_list(std::size_t i) const {
+    if constexpr (Neighbours::kAlwaysValid) return false;
+    const double dt = window_end() - s_.t_pos[i];
+    const double ex = s_.x[i] + s_.vx[i] * dt - build_x_[i], ey = s_.y[i] + s_.vy[i] * dt - build_y_[i];
+    return 4.0 * (ex * ex + ey * ey) > skin_ * skin_;
+  }
+
+  void rebuild(double t) {
+    const std::size_t n = s_.size();
+    build_x_.resize(n);
+    build_y_.resize(n);
+    double v_max2 = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      build_x_[i] = s_.x[i] + s_.vx[i] * (t - s_.t_pos[i]);
+      build_y_[i] = s_.y[i] + s_.vy[i] * (t - s_.t_pos[i]);
+      v_max2 = std::max(v_max2, s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i]);
+    }
+    // The skin must outlast the rest of this window for the fastest particle.
+    skin_ = std::max(skin_base_, 2.5 * std::sqrt(v_max2) * (window_end() - t));
+    nb_.build(build_x_, build_y_, s_.species, {scene_.box.length_x, scene_.box.length_y, &radius_vec_}, skin_);
+    ++obs_.rebuilds;
+  }
+
+  // ---- data taking (steps 9-10) ----
+  void emit_frames(double limit, bool inclusive) {
+    const double dt = scene_.timing.t_takedata;
+    const double last = scene_.timing.duration * (1.0 + 1e-12);
+    for (;;) {
+      const double t_frame = static_cast<double>(next_frame_) * dt;
+      if (t_frame > last || (inclusive ? t_frame > limit : t_frame >= limit)) return;
+      record_frame(t_frame);
+      ++next_frame_;
+    }
+  }
+
+  void record_frame(double t) {
+    const std::size_t n = s_.size();
+    frame_x_.resize(n);
+    frame_y_.resize(n);
+    Frame f;
+    f.time = t;
+    f.index = next_frame_;
+    for (std::size_t i = 0; i < n; ++i) {
+      frame_x_[i] = s_.x[i] + s_.vx[i] * (t - s_.t_pos[i]);
+      frame_y_[i] = s_.y[i] + s_.vy[i] * (t - s_.t_pos[i]);
+      const int sp = s_.species[i];
+      f.kinetic_energy[sp][0] += 0.5 * mass_[sp] * s_.vx[i] * s_.vx[i];
+      f.kinetic_energy[sp][1] += 0.5 * mass_[sp] * s_.vy[i] * s_.vy[i];
+      ++f.count[sp];
+    }
+    f.interval = t - obs_.since;
+    const double lx = scene_.box.length_x, ly = scene_.box.length_y;
+    if (f.interval > 0) {
+      double kinetic = 0;
+      for (const auto& ke : f.kinetic_energy) kinetic += ke[0] + ke[1];
+      // 2D virial theorem: P A = sum(m v^2)/2 + sum(r_ij . J_i)/(2 t) with the kinetic term
+      // taken at the frame and the collision sum over the interval.
+      f.virial_pressure = (kinetic + 0.5 * obs_.virial / f.interval) / (lx * ly);
+      // Wall pressure: momentum flux per unit of the length that disk centres can reach.
+      const double r_mean = 0.5 * (radius_[0] + radius_[1]);
+      const double lengths[4] = {ly - 2 * r_mean, ly - 2 * r_mean, lx - 2 * r_mean, lx - 2 * r_mean};
+      for (int w = 0; w < 4; ++w) f.wall_pressure[w] = obs_.wall_impulse[w] / (f.interval * lengths[w]);
+    }
+    f.x = &frame_x_; f.y = &frame_y_; f.vx = &s_.vx; f.vy = &s_.vy; f.species = &s_.species;
+    f.totals = &obs_;
+    observer_->on_frame(f);
+    obs_.virial = 0;
+    obs_.wall_impulse = {};
+    obs_.since = t;
+  }
+
+  CollapseError collapse_error(double t, std::uint64_t events) const {
+    std::vector<std::uint32_t> order(s_.size());
+    std::iota(order.begin(), order.end(), 0u);
+    auto busy = [&](std::uint32_t i) { return s_.counter[i] - counter_at_window_start_[i]; };
+    const std::size_t shown = std::min<std::size_t>(5, order.size());
+    std::partial_sort(order.begin(), order.begin() + shown, order.end(),
+                      [&](auto a, auto b) { return busy(a) > busy(b); });
+    std::ostringstream msg;
+    msg.precision(10);
+    msg << "inelastic collapse: simulated time stopped advancing at t = " << t << " s (" << events
+        << " events inside one update window of " << h_ << " s; limit "
+        << "timing.max_events_per_particle_per_window = " << scene_.timing.max_events_per_particle_per_window
+        << " per particle). Most active particles:";
+    for (std::size_t k = 0; k < shown; ++k)
+      msg << " #" << order[k] << " (" << species_name(s_.species[order[k]]) << ", " << busy(order[k])
+          << " events, at x = " << s_.x[order[k]] << " m, y = " << s_.y[order[k]] << " m)";
+    msg << ". Enable the TC model (timing.tc_model = true) or raise restitution.";
+    return CollapseError(msg.str());
+  }
+
+  Scene scene_;
+  ParticleState s_;
+  RandomStream rng_;
+  Neighbours nb_;
+  Queue queue_;
+  std::array<double, kSpeciesCount> radius_{}, mass_{};
+  std::vector<double> radius_vec_;
+  std::array<std::array<AxisLangevin, 2>, kSpeciesCount> axis_{};
+  std::array<bool, kSpeciesCount> active_{};
+  double h_ = 0, omega_ = 0, end_amplitude_ = 0;
+  std::int64_t k_ = 0, next_frame_ = 0;
+  Observables obs_;
+  double skin_base_ = 0, skin_ = 0;
+  std::uint64_t max_window_events_ = 0;
+  std::vector<double> build_x_, build_y_, frame_x_, frame_y_;
+  std::vector<std::uint32_t> counter_at_window_start_;
+  Observer* observer_ = nullptr;
+};
+
+std::unique_ptr<EngineImpl> make_loop(const Scene& scene, ParticleState state, std::int64_t window,
+                                      std::int64_t next_frame, const Observables& obs,
+                                      const std::vector<unsigned char>* rng_state, const EngineOptions& options) {
+  validate_scene(scene);
+  if (state.size() != static_cast<std::size_t>(scene.particle_count()))
+    throw std::invalid_argument("engine: the state holds " + std::to_string(state.size()) +
+                                " particles but the scene asks for " + std::to_string(scene.particle_count()));
+  auto make = [&](auto* tag) -> std::unique_ptr<EngineImpl> {
+    using Loop = std::remove_pointer_t<decltype(tag)>;
+    auto loop = std::make_unique<Loop>(scene, std::move(state), window, next_frame, obs, options);
+    if (rng_state) loop->restore_rng(*rng_state);
+    return loop;
+  };
+  if (options.reference_path) return make(static_cast<EventLoop<AllPairs, SortedListQueue>*>(nullptr));
+  return make(static_cast<EventLoop<VerletList, HeapQueue>*>(nullptr));
+}
+
+}  // namespace
+
+Engine::Engine(const Scene& scene, ParticleState initial, EngineOptions options) {
+  initial.t_pos.assign(initial.size(), 0.0);
+  initial.t_vel.assign(initial.size(), 0.0);
+  initial.t_coll.assign(initial.size(), -1e300);
+  initial.counter.assign(initial.size(), 0);
+  impl_ = make_loop(scene, std::move(initial), 0, 0, Observables{}, nullptr, options);
+}
+
+Engine::Engine(const Scene& scene, const Checkpoint& cp, EngineOptions options)
+    : impl_(make_loop(scene, cp.state, cp.window, cp.next_frame, cp.observables, &cp.rng_state, options)) {}
+
+Engine::~Engine() = default;
+Engine::Engine(Engine&&) noexcept = default;
+Engine& Engine::operator=(Engine&&) noexcept = default;
+
+void Engine::run_until(double t_end, Observer& observer) { impl_->run_until(t_end, observer); }
+double Engine::time() const { return impl_->time(); }
+double Engine::update_window() const { return impl_->update_window(); }
+const ParticleState& Engine::state() const { return impl_->state(); }
+const Observables& Engine::observables() const { return impl_->observables(); }
+Checkpoint Engine::checkpoint() const { return impl_->checkpoint(); }
+
+double Engine::max_overlap() const {
+  // Brute force on purpose: the checker must not share the neighbour code it checks.
+  const ParticleState& s = impl_->state();
+  const Scene& sc = impl_->scene();
+  const double t = impl_->time();
+  const std::size_t n = s.size();
+  std::vector<double> x(n), y(n);
+  for (std::size_t i = 0; i < n; ++i) { x[i] = s.x[i] + s.vx[i] * (t - s.t_pos[i]); y[i] = s.y[i] + s.vy[i] * (t - s.t_pos[i]); }
+  double worst = -INFINITY;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ri = sc.species[s.species[i]].radius;
+    worst = std::max({worst, ri - x[i], x[i] + ri - sc.box.length_x, ri - y[i], y[i] + ri - sc.box.length_y});
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double rj = sc.species[s.species[j]].radius;
+      const double dx = x[i] - x[j], dy = y[i] - y[j];
+      const double reach = ri + rj;
+      if (std::abs(dx) > reach || std::abs(dy) > reach) continue;
+      worst = std::max(worst, reach - std::sqrt(dx * dx + dy * dy));
+    }
+  }
+  return worst;
+}
+
+}  // namespace granseg

@@ -1,0 +1,63 @@
+// The event-driven integrator of the paper's Sec. II B (steps 1-11). Knows nothing of files.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "observables.hpp"
+#include "scene.hpp"
+#include "state.hpp"
+
+namespace granseg {
+
+struct EngineOptions {
+  // The slow reference path: all-pairs prediction and a plain sorted event list. Given the
+  // same scene, state and seed it produces bit-identical trajectories to the fast path.
+  bool reference_path = false;
+  // Verlet-list skin, m; 0 picks 0.3 of the smallest radius (see docs/performance.md).
+  double skin = 0;
+};
+
+// Simulated time stopped advancing (inelastic collapse): names the time and the particles.
+struct CollapseError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Everything needed to continue a run bit-identically, taken at an update-window boundary.
+struct Checkpoint {
+  ParticleState state;
+  std::int64_t window = 0;        // index k of the current window start, T_k = k * h
+  std::int64_t next_frame = 0;    // index of the next frame to record
+  Observables observables;
+  std::vector<unsigned char> rng_state;
+};
+
+class EngineImpl;
+
+class Engine {
+ public:
+  // Starts at t = 0 from `initial` (positions, velocities, species; clocks set to 0).
+  Engine(const Scene& scene, ParticleState initial, EngineOptions options = {});
+  Engine(const Scene& scene, const Checkpoint& checkpoint, EngineOptions options = {});
+  ~Engine();
+  Engine(Engine&&) noexcept;
+  Engine& operator=(Engine&&) noexcept;
+
+  // Advances window by window until the current window starts at or after t_end, handing
+  // every frame (each t_takedata, from t = 0) with time <= t_end to `observer`.
+  void run_until(double t_end, Observer& observer);
+  double time() const;              // start of the current window, s
+  double update_window() const;     // t_minupdate / 2, s
+  const ParticleState& state() const;
+  const Observables& observables() const;
+  Checkpoint checkpoint() const;
+  // Largest overlap (m, > 0 means overlap) between any two disks or a disk and a wall, at time().
+  double max_overlap() const;
+
+ private:
+  std::unique_ptr<EngineImpl> impl_;
+};
+
+}  // namespace granseg

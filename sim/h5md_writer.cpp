@@ -1,0 +1,312 @@
+#include "h5md_writer.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <vector>
+
+#include "granseg_version.hpp"
+
+namespace granseg {
+namespace {
+
+void check(herr_t status, const char* what) {
+  if (status < 0) throw std::runtime_error(std::string("HDF5 error while ") + what);
+}
+
+hid_t make_group(hid_t parent, const std::string& name) {
+  if (H5Lexists(parent, name.c_str(), H5P_DEFAULT) > 0) return H5Gopen2(parent, name.c_str(), H5P_DEFAULT);
+  return H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+}
+
+void attr_string(hid_t obj, const char* name, const std::string& value) {
+  hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, value.size() + 1);
+  hid_t space = H5Screate(H5S_SCALAR);
+  if (H5Aexists(obj, name) > 0) H5Adelete(obj, name);
+  hid_t a = H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+  check(H5Awrite(a, type, value.c_str()), "writing a string attribute");
+  H5Aclose(a); H5Sclose(space); H5Tclose(type);
+}
+
+template <class T>
+void attr_array(hid_t obj, const char* name, hid_t type, const std::vector<T>& values) {
+  const hsize_t n = values.size();
+  hid_t space = n == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr);
+  if (H5Aexists(obj, name) > 0) H5Adelete(obj, name);
+  hid_t a = H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+  check(H5Awrite(a, type, values.data()), "writing an attribute");
+  H5Aclose(a); H5Sclose(space);
+}
+
+template <class T>
+void dataset(hid_t parent, const char* name, hid_t type, const std::vector<T>& values, std::vector<hsize_t> dims = {}) {
+  if (dims.empty()) dims = {values.size()};
+  if (H5Lexists(parent, name, H5P_DEFAULT) > 0) H5Ldelete(parent, name, H5P_DEFAULT);
+  hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
+  hid_t d = H5Dcreate2(parent, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  check(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), "writing a dataset");
+  H5Dclose(d); H5Sclose(space);
+}
+
+template <class T>
+std::vector<T> read_dataset(hid_t parent, const char* name, hid_t type) {
+  hid_t d = H5Dopen2(parent, name, H5P_DEFAULT);
+  if (d < 0) throw std::runtime_error(std::string("checkpoint lacks dataset ") + name);
+  hid_t space = H5Dget_space(d);
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  std::vector<T> out(static_cast<std::size_t>(n));
+  check(H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "reading a checkpoint");
+  H5Sclose(space); H5Dclose(d);
+  return out;
+}
+
+// Appends one row to an extendible dataset whose first dimension is time.
+void append_row(hid_t d, const void* row, hid_t type) {
+  hid_t space = H5Dget_space(d);
+  hsize_t dims[3] = {0, 0, 0};
+  const int rank = H5Sget_simple_extent_dims(space, dims, nullptr);
+  H5Sclose(space);
+  hsize_t grown[3] = {dims[0] + 1, dims[1], dims[2]};
+  check(H5Dset_extent(d, grown), "extending a time series");
+  space = H5Dget_space(d);
+  hsize_t start[3] = {dims[0], 0, 0}, count[3] = {1, dims[1], dims[2]};
+  H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr);
+  hid_t mem = H5Screate_simple(rank, count, nullptr);
+  check(H5Dwrite(d, type, mem, space, H5P_DEFAULT, row), "appending a time series row");
+  H5Sclose(mem); H5Sclose(space);
+}
+
+}  // namespace
+
+H5mdWriter::H5mdWriter(const std::string& path, const Scene& scene, const ParticleState& initial)
+    : path_(path), n_(initial.size()) {
+  const std::string part = part_path(path);
+  std::filesystem::remove(part);
+  file_ = H5Fcreate(part.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (file_ < 0) throw std::runtime_error("cannot create " + part);
+  hid_t h5md = make_group(file_, "h5md");
+  attr_array<int>(h5md, "version", H5T_NATIVE_INT, {1, 1});
+  hid_t author = make_group(h5md, "author");
+  attr_string(author, "name", "granseg user");
+  hid_t creator = make_group(h5md, "creator");
+  attr_string(creator, "name", "granseg");
+  attr_string(creator, "version", GRANSEG_VERSION);
+  H5Gclose(creator); H5Gclose(author); H5Gclose(h5md);
+
+  hid_t particles = make_group(file_, "particles");
+  hid_t all = make_group(particles, "all");
+  hid_t box = make_group(all, "box");
+  attr_array<int>(box, "dimension", H5T_NATIVE_INT, {2});
+  {  // boundary = ["none", "none"]: the box has walls
+    hid_t type = H5Tcopy(H5T_C_S1);
+    H5Tset_size(type, 5);
+    const hsize_t two = 2;
+    hid_t space = H5Screate_simple(1, &two, nullptr);
+    hid_t a = H5Acreate2(box, "boundary", type, space, H5P_DEFAULT, H5P_DEFAULT);
+    const char values[2][5] = {{'n', 'o', 'n', 'e', 0}, {'n', 'o', 'n', 'e', 0}};
+    H5Awrite(a, type, values);
+    H5Aclose(a); H5Sclose(space); H5Tclose(type);
+  }
+  dataset<double>(box, "edges", H5T_NATIVE_DOUBLE, {scene.box.length_x, scene.box.length_y});
+  std::vector<int> species(initial.species.begin(), initial.species.end());
+  std::vector<double> radius(n_), mass(n_);
+  for (std::size_t i = 0; i < n_; ++i) {
+    radius[i] = scene.species[initial.species[i]].radius;
+    mass[i] = scene.species[initial.species[i]].mass;
+  }
+  // Time-independent H5MD elements are plain datasets; radius and mass are our additions.
+  dataset<int>(all, "species", H5T_NATIVE_INT, species);
+  dataset<double>(all, "radius", H5T_NATIVE_DOUBLE, radius);
+  dataset<double>(all, "mass", H5T_NATIVE_DOUBLE, mass);
+  H5Gclose(box); H5Gclose(all); H5Gclose(particles);
+
+  hid_t params = make_group(file_, "parameters");
+  attr_string(params, "scene", scene_to_toml(scene));
+  attr_string(params, "scene_file", scene.source);
+  attr_array<unsigned long long>(params, "seed", H5T_NATIVE_ULLONG, {static_cast<unsigned long long>(scene.seed)});
+  attr_string(params, "program_version", GRANSEG_VERSION);
+  attr_array<int>(params, "model_version", H5T_NATIVE_INT, {GRANSEG_MODEL_VERSION});
+  attr_array<double>(params, "compacity", H5T_NATIVE_DOUBLE, {scene.compacity()});
+  attr_array<int>(params, "complete", H5T_NATIVE_INT, {0});
+  H5Gclose(params);
+  H5Fflush(file_, H5F_SCOPE_GLOBAL);
+}
+
+H5mdWriter::H5mdWriter(H5mdWriter&& o) noexcept : path_(std::move(o.path_)), file_(o.file_), n_(o.n_), open_(std::move(o.open_)) {
+  o.file_ = -1;
+  o.open_.clear();
+}
+
+H5mdWriter::~H5mdWriter() {
+  for (auto& [k, d] : open_) H5Dclose(d);
+  if (file_ >= 0) H5Fclose(file_);
+}
+
+// An H5MD time-dependent element: group with step, time and value, grown one row a frame.
+hid_t H5mdWriter::series(const std::string& group, const std::string& name, hid_t type, int columns) {
+  const std::string key = group + "/" + name;
+  if (auto it = open_.find(key); it != open_.end()) return it->second;
+  hid_t g = H5Gopen2(file_, group.c_str(), H5P_DEFAULT);
+  hid_t d;
+  if (H5Lexists(g, name.c_str(), H5P_DEFAULT) > 0) {
+    d = H5Dopen2(g, name.c_str(), H5P_DEFAULT);
+  } else {
+    const int rank = columns == 2 ? 3 : 1;  // per-particle 2D vectors, or one scalar a frame
+    hsize_t dims[3] = {0, n_, 2}, maxd[3] = {H5S_UNLIMITED, n_, 2}, chunk[3] = {1, n_, 2};
+    if (rank == 1) { chunk[0] = 256; }
+    hid_t space = H5Screate_simple(rank, dims, maxd);
+    hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(plist, rank, chunk);
+    d = H5Dcreate2(g, name.c_str(), type, space, H5P_DEFAULT, plist, H5P_DEFAULT);
+    H5Pclose(plist); H5Sclose(space);
+  }
+  H5Gclose(g);
+  if (d < 0) throw std::runtime_error("cannot create dataset " + key);
+  open_[key] = d;
+  return d;
+}
+
+void H5mdWriter::on_frame(const Frame& f) {
+  const long long step = f.index;
+  const double time = f.time;
+  auto element = [&](const std::string& group) {
+    append_row(series(group, "step", H5T_NATIVE_LLONG, 0), &step, H5T_NATIVE_LLONG);
+    append_row(series(group, "time", H5T_NATIVE_DOUBLE, 0), &time, H5T_NATIVE_DOUBLE);
+  };
+  auto vec_element = [&](const std::string& name, const std::vector<double>& a, const std::vector<double>& b) {
+    const std::string group = "/particles/all/" + name;
+    hid_t g = make_group(file_, group);
+    H5Gclose(g);
+    element(group);
+    std::vector<double> row(2 * n_);
+    for (std::size_t i = 0; i < n_; ++i) { row[2 * i] = a[i]; row[2 * i + 1] = b[i]; }
+    append_row(series(group, "value", H5T_NATIVE_DOUBLE, 2), row.data(), H5T_NATIVE_DOUBLE);
+  };
+  vec_element("position", *f.x, *f.y);
+  vec_element("velocity", *f.vx, *f.vy);
+
+  auto scalar = [&](const std::string& name, double value) {
+    const std::string group = "/observables/" + name;
+    hid_t g = make_group(file_, "observables");
+    H5Gclose(g);
+    g = make_group(file_, group);
+    H5Gclose(g);
+    element(group);
+    append_row(series(group, "value", H5T_NATIVE_DOUBLE, 0), &value, H5T_NATIVE_DOUBLE);
+  };
+  for (int sp = 0; sp < kSpeciesCount; ++sp) {
+    scalar(std::string("kinetic_energy_") + species_name(sp) + "_x", f.kinetic_energy[sp][0]);
+    scalar(std::string("kinetic_energy_") + species_name(sp) + "_y", f.kinetic_energy[sp][1]);
+  }
+  scalar("virial_pressure", f.virial_pressure);
+  static const char* walls[4] = {"left", "right", "bottom", "top"};
+  for (int w = 0; w < 4; ++w) scalar(std::string("wall_pressure_") + walls[w], f.wall_pressure[w]);
+  for (int k = 0; k < kCollisionKinds; ++k)
+    scalar(std::string("collisions_") + collision_kind_name(k), static_cast<double>(f.totals->collisions[k]));
+  scalar("events", static_cast<double>(f.totals->events));
+}
+
+void H5mdWriter::write_checkpoint(const Checkpoint& cp) {
+  hid_t g = make_group(file_, "checkpoint");
+  const ParticleState& s = cp.state;
+  dataset<double>(g, "x", H5T_NATIVE_DOUBLE, s.x);
+  dataset<double>(g, "y", H5T_NATIVE_DOUBLE, s.y);
+  dataset<double>(g, "vx", H5T_NATIVE_DOUBLE, s.vx);
+  dataset<double>(g, "vy", H5T_NATIVE_DOUBLE, s.vy);
+  dataset<double>(g, "t_pos", H5T_NATIVE_DOUBLE, s.t_pos);
+  dataset<double>(g, "t_vel", H5T_NATIVE_DOUBLE, s.t_vel);
+  dataset<double>(g, "t_coll", H5T_NATIVE_DOUBLE, s.t_coll);
+  dataset<std::uint32_t>(g, "counter", H5T_NATIVE_UINT32, s.counter);
+  dataset<std::uint8_t>(g, "species", H5T_NATIVE_UINT8, s.species);
+  dataset<unsigned char>(g, "rng_state", H5T_NATIVE_UCHAR, cp.rng_state);
+  const Observables& o = cp.observables;
+  std::vector<std::uint64_t> counts(o.collisions.begin(), o.collisions.end());
+  counts.insert(counts.end(), {o.events, o.windows, o.rebuilds});
+  dataset<std::uint64_t>(g, "counts", H5T_NATIVE_UINT64, counts);
+  std::vector<double> sums = {o.virial, o.wall_impulse[0], o.wall_impulse[1], o.wall_impulse[2], o.wall_impulse[3], o.since};
+  dataset<double>(g, "accumulators", H5T_NATIVE_DOUBLE, sums);
+  attr_array<long long>(g, "window", H5T_NATIVE_LLONG, {static_cast<long long>(cp.window)});
+  attr_array<long long>(g, "next_frame", H5T_NATIVE_LLONG, {static_cast<long long>(cp.next_frame)});
+  H5Gclose(g);
+  H5Fflush(file_, H5F_SCOPE_GLOBAL);
+}
+
+H5mdWriter H5mdWriter::resume(const std::string& path, Checkpoint* cp) {
+  H5mdWriter w;
+  w.path_ = path;
+  const std::string part = part_path(path);
+  w.file_ = H5Fopen(part.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (w.file_ < 0) throw std::runtime_error("cannot resume: no readable " + part);
+  if (H5Lexists(w.file_, "checkpoint", H5P_DEFAULT) <= 0)
+    throw std::runtime_error("cannot resume: " + part + " holds no checkpoint yet (the run died before its first)");
+  hid_t g = H5Gopen2(w.file_, "checkpoint", H5P_DEFAULT);
+  ParticleState& s = cp->state;
+  s.x = read_dataset<double>(g, "x", H5T_NATIVE_DOUBLE);
+  s.y = read_dataset<double>(g, "y", H5T_NATIVE_DOUBLE);
+  s.vx = read_dataset<double>(g, "vx", H5T_NATIVE_DOUBLE);
+  s.vy = read_dataset<double>(g, "vy", H5T_NATIVE_DOUBLE);
+  s.t_pos = read_dataset<double>(g, "t_pos", H5T_NATIVE_DOUBLE);
+  s.t_vel = read_dataset<double>(g, "t_vel", H5T_NATIVE_DOUBLE);
+  s.t_coll = read_dataset<double>(g, "t_coll", H5T_NATIVE_DOUBLE);
+  s.counter = read_dataset<std::uint32_t>(g, "counter", H5T_NATIVE_UINT32);
+  s.species = read_dataset<std::uint8_t>(g, "species", H5T_NATIVE_UINT8);
+  cp->rng_state = read_dataset<unsigned char>(g, "rng_state", H5T_NATIVE_UCHAR);
+  const auto counts = read_dataset<std::uint64_t>(g, "counts", H5T_NATIVE_UINT64);
+  const auto sums = read_dataset<double>(g, "accumulators", H5T_NATIVE_DOUBLE);
+  Observables& o = cp->observables;
+  for (int k = 0; k < kCollisionKinds; ++k) o.collisions[k] = counts[k];
+  o.events = counts[5]; o.windows = counts[6]; o.rebuilds = counts[7];
+  o.virial = sums[0];
+  for (int k = 0; k < 4; ++k) o.wall_impulse[k] = sums[1 + k];
+  o.since = sums[5];
+  long long window = 0, next_frame = 0;
+  hid_t a = H5Aopen(g, "window", H5P_DEFAULT); H5Aread(a, H5T_NATIVE_LLONG, &window); H5Aclose(a);
+  a = H5Aopen(g, "next_frame", H5P_DEFAULT); H5Aread(a, H5T_NATIVE_LLONG, &next_frame); H5Aclose(a);
+  H5Gclose(g);
+  cp->window = window;
+  cp->next_frame = next_frame;
+  w.n_ = s.size();
+  // Drop frames recorded after the checkpoint: the resumed run records them again.
+  std::vector<std::string> groups = {"/particles/all/position", "/particles/all/velocity"};
+  if (H5Lexists(w.file_, "observables", H5P_DEFAULT) > 0) {
+    hid_t obs = H5Gopen2(w.file_, "observables", H5P_DEFAULT);
+    H5Literate(obs, H5_INDEX_NAME, H5_ITER_NATIVE, nullptr,
+               [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
+                 static_cast<std::vector<std::string>*>(data)->push_back(std::string("/observables/") + name);
+                 return 0;
+               }, &groups);
+    H5Gclose(obs);
+  }
+  for (const auto& grp : groups) {
+    if (H5Lexists(w.file_, grp.substr(0, grp.find('/', 1)).c_str(), H5P_DEFAULT) <= 0) continue;
+    if (H5Lexists(w.file_, grp.c_str(), H5P_DEFAULT) <= 0) continue;
+    for (const char* name : {"step", "time", "value"}) {
+      const std::string p = grp + "/" + name;
+      hid_t d = H5Dopen2(w.file_, p.c_str(), H5P_DEFAULT);
+      hid_t space = H5Dget_space(d);
+      hsize_t dims[3] = {0, 0, 0};
+      H5Sget_simple_extent_dims(space, dims, nullptr);
+      H5Sclose(space);
+      dims[0] = static_cast<hsize_t>(next_frame);
+      check(H5Dset_extent(d, dims), "truncating a time series for resume");
+      H5Dclose(d);
+    }
+  }
+  return w;
+}
+
+void H5mdWriter::finish(double wall_seconds) {
+  hid_t params = H5Gopen2(file_, "parameters", H5P_DEFAULT);
+  attr_array<double>(params, "wall_seconds", H5T_NATIVE_DOUBLE, {wall_seconds});
+  attr_array<int>(params, "complete", H5T_NATIVE_INT, {1});
+  H5Gclose(params);
+  if (H5Lexists(file_, "checkpoint", H5P_DEFAULT) > 0) H5Ldelete(file_, "checkpoint", H5P_DEFAULT);
+  for (auto& [k, d] : open_) H5Dclose(d);
+  open_.clear();
+  H5Fclose(file_);
+  file_ = -1;
+  std::filesystem::rename(part_path(path_), path_);
+}
+
+}  // namespace granseg

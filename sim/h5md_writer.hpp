@@ -1,0 +1,41 @@
+// The only code that knows the HDF5 layout of a run file (H5MD 1.1, see docs/output.md).
+// A run writes to "<file>.part" and renames it to "<file>" only when finished, so a killed run
+// never leaves a file that claims to be complete; the .part file carries a checkpoint from
+// which `granseg run --resume` continues bit-identically.
+#pragma once
+#include <hdf5.h>
+
+#include <map>
+#include <string>
+
+#include "engine.hpp"
+#include "observables.hpp"
+#include "scene.hpp"
+
+namespace granseg {
+
+class H5mdWriter final : public Observer {
+ public:
+  // Creates path + ".part" (replacing a stale one).
+  H5mdWriter(const std::string& path, const Scene& scene, const ParticleState& initial);
+  // Reopens path + ".part" and cuts every time series back to the checkpoint's frames.
+  static H5mdWriter resume(const std::string& path, Checkpoint* checkpoint);
+  H5mdWriter(H5mdWriter&& other) noexcept;
+  ~H5mdWriter() override;
+
+  void on_frame(const Frame& frame) override;
+  void write_checkpoint(const Checkpoint& checkpoint);
+  // Marks the file complete and moves it to its final name.
+  void finish(double wall_seconds);
+  static std::string part_path(const std::string& path) { return path + ".part"; }
+
+ private:
+  H5mdWriter() = default;
+  hid_t series(const std::string& group, const std::string& name, hid_t type, int columns);
+  std::string path_;
+  hid_t file_ = -1;
+  std::size_t n_ = 0;
+  std::map<std::string, hid_t> open_;  // dataset path -> id
+};
+
+}  // namespace granseg

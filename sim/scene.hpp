@@ -1,0 +1,99 @@
+// The parameter set of one simulation ("scene"): Table I of the paper plus each figure's
+// variant. Plain data with SI units; scene_io.cpp is the only code that reads TOML.
+#pragma once
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace granseg {
+
+enum Species : std::uint8_t { kC = 0, kP = 1 };
+inline constexpr int kSpeciesCount = 2;
+inline const char* species_name(int s) { return s == kC ? "c" : "p"; }
+
+struct SpeciesParams {
+  double mass = 0;        // kg
+  double radius = 0;      // m
+  double damping = 0;     // gamma, kg/s
+  double noise_x = 0;     // sigma_x, N s^(1/2): <eta_x(t) eta_x(t')> = 2 sigma_x^2 delta(t - t')
+  double noise_y = 0;     // sigma_y, N s^(1/2)
+  bool feels_tray = true; // Figs. 10-12 drive only the p's
+  int count = 0;          // number of particles of this species
+
+  double relaxation_time() const { return damping > 0 ? mass / damping : INFINITY; }  // tau = m / gamma, s
+};
+
+enum class VelocityUpdate { kExact, kFirstOrder };
+
+struct Restitution {
+  // Symmetric pair coefficients and particle-wall coefficients (w = wall).
+  double cc = 1, cp = 1, pp = 1, cw = 1, pw = 1;
+  double pair(int a, int b) const { return a != b ? cp : (a == kC ? cc : pp); }
+  double wall(int a) const { return a == kC ? cw : pw; }
+};
+
+struct Tray {
+  bool driving = true;             // base moves with velocity omega A sin(omega t) along x
+  double frequency = 12.0;         // f, Hz
+  double amplitude = 1.74e-3;      // A, m (displacement amplitude)
+  bool end_walls_move = true;      // end walls carry velocity in collisions
+  double end_wall_amplitude = 1.74e-4;  // A1, m (paper: A / 10)
+  double angular_frequency() const { return 2.0 * M_PI * frequency; }
+};
+
+struct Timing {
+  double duration = 1.0;        // simulated time, s
+  double t_minupdate = 0;       // s; every particle not updated for t_minupdate/2 is updated
+  double t_icolmin = 5e-5;      // TC model window, s
+  bool tc_model = true;
+  double t_takedata = 0.1;      // s between recorded frames
+  VelocityUpdate velocity_update = VelocityUpdate::kExact;
+  // Safety net against inelastic collapse: more events than this times N in one update
+  // window means simulated time has stopped advancing.
+  double max_events_per_particle_per_window = 200;
+};
+
+struct Box {
+  double length_x = 0.18;  // Lx, m
+  double length_y = 0.09;  // Ly, m
+  double area() const { return length_x * length_y; }
+};
+
+enum class InitialGenerator { kRandomRelaxed };
+
+struct Initial {
+  InitialGenerator generator = InitialGenerator::kRandomRelaxed;
+  // Initial velocities: each component Gaussian with the species' free-particle variance
+  // sigma^2/(m gamma), or this rms value (m/s) where the species has no noise.
+  double velocity_rms = 0;
+};
+
+struct Scene {
+  std::string source;  // file the scene came from (for messages and provenance)
+  Box box;
+  std::array<SpeciesParams, kSpeciesCount> species;
+  Restitution restitution;
+  Tray tray;
+  Timing timing;
+  Initial initial;
+  std::uint64_t seed = 1;
+  double compacity() const;  // C = (N_c pi R_c^2 + N_p pi R_p^2) / (Lx Ly)
+  int particle_count() const { return species[kC].count + species[kP].count; }
+  double max_radius() const;
+};
+
+// A scene that violates a rule: the message names the file, the key and the allowed range.
+struct SceneError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+Scene load_scene(const std::string& path);
+Scene parse_scene(const std::string& toml_text, const std::string& source_name);
+// The resolved scene (after 'extends' and defaults) as TOML, stored in every output file.
+std::string scene_to_toml(const Scene& scene);
+// Checks physical consistency of an already filled scene; throws SceneError.
+void validate_scene(const Scene& scene);
+
+}  // namespace granseg

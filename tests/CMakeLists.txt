@@ -1,0 +1,9 @@
+# One helper registers every test with its area label (engine, init, analysis, figures, ...).
+include(GoogleTest)
+function(granseg_test name label)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE granseg_sim GTest::gtest_main granseg_warnings)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+granseg_test(test_primitives engine)
