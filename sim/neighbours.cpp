@@ -12,7 +12,8 @@ void VerletList::build(const std::vector<double>& x, const std::vector<double>& 
   const double r_max = *std::max_element(radius.begin(), radius.end());
   // A cell at least one interaction range wide, so the 3x3 block around a cell holds every
   // partner within the range.
-  const double range = 2.0 * r_max + skin;
+  // Cells are never smaller than needed to keep their number near N (tiny disks in a big box).
+  const double range = std::max(2.0 * r_max + skin, std::sqrt(geometry.length_x * geometry.length_y / (2.0 * n + 1)));
   const int nx = std::max(1, static_cast<int>(geometry.length_x / range));
   const int ny = std::max(1, static_cast<int>(geometry.length_y / range));
   const double cx = geometry.length_x / nx, cy = geometry.length_y / ny;

@@ -7,3 +7,4 @@ function(granseg_test name label)
 endfunction()
 
 granseg_test(test_primitives engine)
+granseg_test(test_physics engine)

@@ -1,0 +1,163 @@
+// Unit tests of the pure physics rules and of the data structures against their references.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "collision.hpp"
+#include "event_queue.hpp"
+#include "langevin.hpp"
+#include "neighbours.hpp"
+
+using namespace granseg;
+
+TEST(TimeToContact, HeadOnIsExactAndSymmetric) {
+  const Vec2 ri(0, 0), rj(3, 0), vi(1, 0), vj(-1, 0);
+  // Gap 3 - 1 = 2 closed at relative speed 2: contact after 1 s.
+  EXPECT_DOUBLE_EQ(time_to_contact(ri - rj, vi - vj, 1.0), 1.0);
+  EXPECT_DOUBLE_EQ(time_to_contact(rj - ri, vj - vi, 1.0), 1.0);
+}
+
+TEST(TimeToContact, GrazingAndMissing) {
+  // Offset by exactly the contact distance: touches tangentially at x-separation 0.
+  EXPECT_NEAR(time_to_contact(Vec2(-2, 1), Vec2(1, 0), 1.0), 2.0, 1e-7);
+  EXPECT_EQ(time_to_contact(Vec2(-2, 1.01), Vec2(1, 0), 1.0), kNever);
+  EXPECT_EQ(time_to_contact(Vec2(2, 0), Vec2(1, 0), 1.0), kNever);  // receding
+  EXPECT_EQ(time_to_contact(Vec2(0.999, 0), Vec2(-1, 0), 1.0), 0.0);  // overlapping and approaching
+}
+
+class PairRule : public ::testing::TestWithParam<double> {};
+
+TEST_P(PairRule, ConservesMomentumAndScalesNormalVelocity) {
+  const double r = GetParam();
+  const double mi = 1.68e-5, mj = 5.2e-7;
+  const Vec2 dr = Vec2(0.6, 0.8) * 1.29e-3, vi(0.01, -0.02), vj(-0.03, 0.004);
+  for (int order = 0; order < 2; ++order) {
+    const bool swap = order == 1;
+    const PairImpulse imp = swap ? collide_pair(-dr, vj - vi, mj, mi, r) : collide_pair(dr, vi - vj, mi, mj, r);
+    const Vec2 vi2 = vi + (swap ? imp.dv_j : imp.dv_i), vj2 = vj + (swap ? imp.dv_i : imp.dv_j);
+    const Vec2 p0 = mi * vi + mj * vj, p1 = mi * vi2 + mj * vj2;
+    EXPECT_NEAR((p1 - p0).norm(), 0.0, 1e-22);
+    const Vec2 n = dr.normalized(), t(-n.y(), n.x());
+    EXPECT_NEAR((vi2 - vj2).dot(n), -r * (vi - vj).dot(n), 1e-15);
+    EXPECT_NEAR((vi2 - vj2).dot(t), (vi - vj).dot(t), 1e-15);
+    const double e0 = 0.5 * (mi * vi.squaredNorm() + mj * vj.squaredNorm());
+    const double e1 = 0.5 * (mi * vi2.squaredNorm() + mj * vj2.squaredNorm());
+    // Energy lost: (1 - r^2) mu v_n^2 / 2.
+    const double mu = mi * mj / (mi + mj), vn = (vi - vj).dot(n);
+    EXPECT_NEAR(e0 - e1, 0.5 * (1 - r * r) * mu * vn * vn, 1e-18);
+  }
+}
+INSTANTIATE_TEST_SUITE_P(Restitutions, PairRule, ::testing::Values(0.0, 0.1, 0.2, 0.9, 1.0));
+
+TEST(Walls, EndWallsPushOnlyInwards) {
+  const double w = 2 * M_PI * 12, a1 = 1.74e-4;
+  const double quarter = 0.25 / 12;  // sin = 1
+  EXPECT_NEAR(wall_velocity(kLeftWall, w, a1, quarter), w * a1, 1e-15);
+  EXPECT_EQ(wall_velocity(kRightWall, w, a1, quarter), 0.0);
+  EXPECT_EQ(wall_velocity(kLeftWall, w, a1, 3 * quarter), 0.0);
+  EXPECT_NEAR(wall_velocity(kRightWall, w, a1, 3 * quarter), -w * a1, 1e-15);
+  EXPECT_EQ(wall_velocity(kTopWall, w, a1, quarter), 0.0);
+  // Relative velocity reverses and shrinks by r in the wall's frame.
+  EXPECT_NEAR(bounce_off_wall(-0.1, 0.02, 0.9), 0.02 + 0.9 * 0.12, 1e-15);
+  int upper = -1;
+  EXPECT_NEAR(time_to_wall(0.5, -0.1, 0.1, 1.0, &upper), 4.0, 1e-12);
+  EXPECT_EQ(upper, 0);
+  EXPECT_NEAR(time_to_wall(0.5, 0.2, 0.1, 1.0, &upper), 2.0, 1e-12);
+  EXPECT_EQ(upper, 1);
+}
+
+namespace {
+AxisLangevin p_axis_x() { return {5.2e-7 / 1.0e-5, 1.0e-7 / 5.2e-7, 2 * M_PI * 12 * 1.74e-3, 2 * M_PI * 12}; }
+}  // namespace
+
+TEST(Langevin, PeriodicResponseSolvesTheDrivenDampedEquation) {
+  // tau du/dt = -(u - v_tray): checked by central differences at several phases.
+  const AxisLangevin a = p_axis_x();
+  for (double t : {0.0, 0.013, 0.04, 0.077}) {
+    const double h = 1e-6;
+    const double du = (periodic_response(a, t + h) - periodic_response(a, t - h)) / (2 * h);
+    EXPECT_NEAR(a.tau * du, -(periodic_response(a, t) - tray_velocity(a, t)), 1e-8);
+  }
+  // Position amplitude A / sqrt(1 + omega^2 tau^2) = 4.3e-4 m for the p's (Sec. IV A).
+  const double wt = a.omega * a.tau;
+  EXPECT_NEAR(1.74e-3 / std::sqrt(1 + wt * wt), 4.3e-4, 0.05e-4);
+}
+
+TEST(Langevin, ExactUpdateComposesOverSplitIntervals) {
+  // Mean: one step of 2 dt equals two steps of dt. Variance: sd(2dt)^2 = sd(dt)^2 e^(-2dt/tau) + sd(dt)^2.
+  const AxisLangevin a = p_axis_x();
+  const double t0 = 0.01, dt = 2.6e-4, v0 = 0.03;
+  const double one = exact_update(v0, periodic_response(a, t0), periodic_response(a, t0 + 2 * dt), decay_factor(a, 2 * dt), 0, 0);
+  const double half = exact_update(v0, periodic_response(a, t0), periodic_response(a, t0 + dt), decay_factor(a, dt), 0, 0);
+  const double two = exact_update(half, periodic_response(a, t0 + dt), periodic_response(a, t0 + 2 * dt), decay_factor(a, dt), 0, 0);
+  EXPECT_NEAR(one, two, 1e-15);
+  const double s1 = exact_noise_sd(a, dt), s2 = exact_noise_sd(a, 2 * dt), d = decay_factor(a, dt);
+  EXPECT_NEAR(s2 * s2, s1 * s1 * d * d + s1 * s1, 1e-15);
+  // Long intervals reach the stationary variance sigma^2 / (m gamma).
+  EXPECT_NEAR(exact_noise_sd(a, 100.0) * exact_noise_sd(a, 100.0), stationary_variance(a), 1e-18);
+  EXPECT_NEAR(std::sqrt(stationary_variance(a)), 4.39e-2, 0.01e-2);  // NOTES.md
+  // Without damping the exact update is free Brownian motion of the velocity.
+  AxisLangevin free = a;
+  free.tau = INFINITY;
+  EXPECT_NEAR(exact_noise_sd(free, dt), a.noise_over_mass * std::sqrt(2 * dt), 1e-18);
+}
+
+TEST(Langevin, FirstOrderAgreesWithExactToFirstOrder) {
+  const AxisLangevin a = p_axis_x();
+  const double t0 = 0.02, v0 = 0.05;
+  for (double dt : {1e-4, 1e-5}) {
+    const double exact = exact_update(v0, periodic_response(a, t0), periodic_response(a, t0 + dt), decay_factor(a, dt), 0, 0);
+    const double euler = first_order_update(a, v0, tray_velocity(a, t0), dt, 0);
+    EXPECT_LT(std::abs(exact - euler), 2 * (dt / a.tau) * (dt / a.tau) * 1.0 + 1e-3 * dt);
+  }
+}
+
+TEST(EventQueues, HeapAndSortedListPopTheSameOrder) {
+  std::mt19937_64 gen(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  HeapQueue heap;
+  SortedListQueue list;
+  for (std::uint32_t k = 0; k < 2000; ++k) {
+    // Coarse times force many ties, which must break identically.
+    const Event e{std::floor(u(gen) * 50) / 50, static_cast<std::uint32_t>(u(gen) * 30), static_cast<std::uint32_t>(u(gen) * 30), k % 3, 0};
+    heap.push(e);
+    list.push(e);
+  }
+  while (!heap.empty()) {
+    ASSERT_FALSE(list.empty());
+    EXPECT_EQ(heap.top().time, list.top().time);
+    EXPECT_EQ(heap.top().i, list.top().i);
+    EXPECT_EQ(heap.top().j, list.top().j);
+    EXPECT_EQ(heap.top().ci, list.top().ci);
+    heap.pop();
+    list.pop();
+  }
+  EXPECT_TRUE(list.empty());
+}
+
+TEST(Neighbours, VerletListHoldsExactlyThePairsWithinTheSkin) {
+  std::mt19937_64 gen(3);
+  const int n = 1500;
+  const double lx = 0.09, ly = 0.045, skin = 1e-4;
+  std::vector<double> radius = {7.5e-4, 5.4e-4};
+  std::vector<double> x(n), y(n);
+  std::vector<std::uint8_t> sp(n);
+  std::uniform_real_distribution<double> ux(0, lx), uy(0, ly);
+  for (int i = 0; i < n; ++i) { x[i] = ux(gen); y[i] = uy(gen); sp[i] = i % 5 == 0 ? 0 : 1; }
+  VerletList list;
+  list.build(x, y, sp, {lx, ly, &radius}, skin);
+  std::size_t expected = 0, found = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const double reach = radius[sp[i]] + radius[sp[j]] + skin;
+      if ((x[i] - x[j]) * (x[i] - x[j]) + (y[i] - y[j]) * (y[i] - y[j]) < reach * reach) ++expected;
+    }
+  list.for_each_pair([&](std::uint32_t i, std::uint32_t j) {
+    EXPECT_LT(i, j);
+    const double reach = radius[sp[i]] + radius[sp[j]] + skin;
+    EXPECT_LT((x[i] - x[j]) * (x[i] - x[j]) + (y[i] - y[j]) * (y[i] - y[j]), reach * reach);
+    ++found;
+  });
+  EXPECT_EQ(found, expected);
+  EXPECT_GT(expected, 100u);
+}

@@ -1,0 +1,43 @@
+// Scenes built in code for the tests: each states the physics it isolates.
+#pragma once
+#include "scene.hpp"
+
+namespace granseg::testing {
+
+// Table I (the paper's standard parameters), without reading any file.
+inline Scene standard_scene(double lx, double ly, int n_c, int n_p, double duration) {
+  Scene s;
+  s.source = "test:standard";
+  s.box = {lx, ly};
+  s.species[kC] = {1.68e-5, 7.5e-4, 4.4e-6, 8.2e-8, 8.2e-8, true, n_c};
+  s.species[kP] = {5.2e-7, 5.4e-4, 1.0e-5, 1.0e-7, 1.0e-7, true, n_p};
+  s.restitution = {0.9, 0.2, 0.1, 0.9, 0.2};
+  s.timing.duration = duration;
+  s.timing.t_minupdate = 0.01 * (5.2e-7 / 1.0e-5);
+  s.timing.t_takedata = 0.0209;
+  return s;
+}
+
+// Elastic hard disks of diameter 1 and mass 1 (all in SI units: m, kg) at area fraction phi
+// in a square box: no damping, noise or driving, elastic walls. `horizon` is the prediction
+// window (the update interval, which has nothing to update here).
+inline Scene elastic_gas(int n, double phi, double duration, double horizon = 0.05) {
+  Scene s;
+  s.source = "test:elastic";
+  const double radius = 0.5;
+  const double side = std::sqrt(n * M_PI * radius * radius / phi);
+  s.box = {side, side};
+  s.species[kC] = {1.0, radius, 0.0, 0.0, 0.0, false, 0};
+  s.species[kP] = {1.0, radius, 0.0, 0.0, 0.0, false, n};
+  s.restitution = {1, 1, 1, 1, 1};
+  s.tray.driving = false;
+  s.tray.end_walls_move = false;
+  s.timing.duration = duration;
+  s.timing.t_minupdate = 2 * horizon;
+  s.timing.t_takedata = 1.0;
+  s.timing.tc_model = false;
+  s.initial.velocity_rms = 1.0;
+  return s;
+}
+
+}  // namespace granseg::testing
