@@ -8,3 +8,6 @@ endfunction()
 
 granseg_test(test_primitives engine)
 granseg_test(test_physics engine)
+granseg_test(test_engine engine)
+granseg_test(test_scene_file engine)
+target_compile_definitions(test_scene_file PRIVATE GRANSEG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,135 @@
+// Engine behaviour: collapse and the TC model, no overlaps, determinism, the reference path and
+// resuming from a checkpoint.
+#include <gtest/gtest.h>
+
+#include "engine.hpp"
+#include "initial.hpp"
+#include "test_scenes.hpp"
+
+using namespace granseg;
+using namespace granseg::testing;
+
+namespace {
+
+// p's only, densely packed, r_pp = 0.1: the classic set-up for inelastic collapse.
+Scene dense_inelastic_p(bool tc_model) {
+  Scene s = standard_scene(0.02, 0.02, 0, 0, 0.3);
+  s.species[kP].count = static_cast<int>(0.78 * 0.02 * 0.02 / (M_PI * 5.4e-4 * 5.4e-4));
+  s.tray.driving = false;
+  s.timing.tc_model = tc_model;
+  s.timing.t_takedata = 0.1;
+  return s;
+}
+
+bool same_state(const ParticleState& a, const ParticleState& b) {
+  return a.x == b.x && a.y == b.y && a.vx == b.vx && a.vy == b.vy && a.t_vel == b.t_vel;
+}
+
+}  // namespace
+
+TEST(Collapse, WithoutTheTcModelTheEngineStopsWithAnErrorNamingTimeAndParticles) {
+  const Scene s = dense_inelastic_p(false);
+  Engine engine(s, make_initial_state(s));
+  NullObserver none;
+  try {
+    engine.run_until(s.timing.duration, none);
+    FAIL() << "expected inelastic collapse";
+  } catch (const CollapseError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("t = "), std::string::npos) << msg;
+    EXPECT_NE(msg.find("Most active particles: #"), std::string::npos) << msg;
+  }
+}
+
+TEST(Collapse, TheTcModelRunsTheSameSceneThrough) {
+  const Scene s = dense_inelastic_p(true);
+  Engine engine(s, make_initial_state(s));
+  NullObserver none;
+  EXPECT_NO_THROW(engine.run_until(s.timing.duration, none));
+  EXPECT_GE(engine.time(), s.timing.duration);
+  EXPECT_LE(engine.max_overlap(), 1e-12);
+}
+
+TEST(StandardScene, NoOverlapAtCompacity074AndReplayIsBitIdentical) {
+  // Quarter tray, N_c = 400, N_p = 2500 (C = 0.740, NOTES.md).
+  const Scene s = standard_scene(0.09, 0.045, 400, 2500, 0.5);
+  ASSERT_NEAR(s.compacity(), 0.740, 0.001);
+  const ParticleState initial = make_initial_state(s);
+  Engine a(s, initial), b(s, initial);
+  NullObserver none;
+  for (double t = 0.1; t <= 0.5 + 1e-9; t += 0.1) {
+    a.run_until(t, none);
+    // Contact is computed to round-off: 1e-12 m is a millionth of a radius.
+    ASSERT_LE(a.max_overlap(), 1e-12) << "t = " << a.time();
+  }
+  b.run_until(0.5, none);
+  EXPECT_TRUE(same_state(a.state(), b.state()));
+  EXPECT_GT(a.observables().collisions[kCP], 1000u);
+}
+
+TEST(ReferencePath, FastAndReferencePathsGiveBitIdenticalTrajectories) {
+  const Scene s = standard_scene(0.03, 0.015, 40, 250, 0.2);
+  const ParticleState initial = make_initial_state(s);
+  EngineOptions reference;
+  reference.reference_path = true;
+  Engine fast(s, initial), slow(s, initial, reference);
+  NullObserver none;
+  fast.run_until(s.timing.duration, none);
+  slow.run_until(s.timing.duration, none);
+  EXPECT_TRUE(same_state(fast.state(), slow.state()));
+  EXPECT_EQ(fast.observables().collisions, slow.observables().collisions);
+  EXPECT_GT(fast.observables().collisions[kPP], 100u);
+}
+
+TEST(ReferencePath, ElasticGasAgreesBitForBit) {
+  const Scene s = elastic_gas(300, 0.5, 5.0);
+  const ParticleState initial = make_initial_state(s);
+  EngineOptions reference;
+  reference.reference_path = true;
+  Engine fast(s, initial), slow(s, initial, reference);
+  NullObserver none;
+  fast.run_until(s.timing.duration, none);
+  slow.run_until(s.timing.duration, none);
+  EXPECT_TRUE(same_state(fast.state(), slow.state()));
+}
+
+TEST(Checkpoint, ResumingContinuesBitIdentically) {
+  const Scene s = standard_scene(0.03, 0.015, 40, 250, 0.2);
+  const ParticleState initial = make_initial_state(s);
+  NullObserver none;
+  Engine whole(s, initial);
+  whole.run_until(0.2, none);
+  Engine first(s, initial);
+  first.run_until(0.1, none);
+  Engine second(s, first.checkpoint());
+  second.run_until(0.2, none);
+  EXPECT_TRUE(same_state(whole.state(), second.state()));
+}
+
+TEST(Seeds, DifferentSeedsGiveDifferentTrajectories) {
+  Scene s = standard_scene(0.03, 0.015, 40, 250, 0.05);
+  const ParticleState initial = make_initial_state(s);
+  Engine a(s, initial);
+  s.seed = 2;
+  Engine b(s, initial);
+  NullObserver none;
+  a.run_until(0.05, none);
+  b.run_until(0.05, none);
+  EXPECT_FALSE(same_state(a.state(), b.state()));
+}
+
+TEST(VelocityUpdate, FirstOrderSchemeRunsAndStaysCloseToExactInTemperature) {
+  // Free p's: the first-order update's stationary variance is sigma^2/(m gamma) / (1 - dt/(2 tau))
+  // for dt = t_minupdate/2 = 0.005 tau: 0.25% above the exact value, below the 4% sampling error here.
+  Scene s = standard_scene(4.0, 4.0, 0, 500, 0.5);
+  s.species[kP].radius = 1e-10;
+  s.timing.velocity_update = VelocityUpdate::kFirstOrder;
+  Engine e(s, make_initial_state(s));
+  NullObserver none;
+  e.run_until(0.5, none);
+  double v2 = 0;
+  for (double v : e.state().vy) v2 += v * v;
+  v2 /= 500;
+  const double expected = 1e-14 / (5.2e-7 * 1e-5);
+  EXPECT_NEAR(v2 / expected, 1.0, 4 * std::sqrt(2.0 / 500));
+}

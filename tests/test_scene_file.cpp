@@ -1,0 +1,79 @@
+// The scene file: Table I loads as printed in the paper, bad input is refused with the file,
+// the key and the allowed range.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "scene.hpp"
+
+using namespace granseg;
+
+namespace {
+std::string source_dir() { return GRANSEG_SOURCE_DIR; }
+
+std::string table1_with(const std::string& from, const std::string& to) {
+  std::ifstream in(source_dir() + "/paper_params/table1.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  if (pos != std::string::npos) text.replace(pos, from.size(), to);
+  return text;
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_scene(text, "bad.toml");
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(SceneFile, Table1HoldsThePapersParameters) {
+  const Scene s = load_scene(source_dir() + "/paper_params/table1.toml");
+  EXPECT_EQ(s.species[kC].mass, 1.68e-5);
+  EXPECT_EQ(s.species[kP].radius, 5.4e-4);
+  EXPECT_EQ(s.species[kC].damping, 4.4e-6);
+  EXPECT_EQ(s.species[kP].noise_x, 1.0e-7);
+  EXPECT_EQ(s.restitution.cp, 0.2);
+  EXPECT_EQ(s.restitution.pp, 0.1);
+  EXPECT_EQ(s.species[kC].count, 1600);
+  EXPECT_EQ(s.species[kP].count, 7600);  // C = 0.604 on the full tray (NOTES.md)
+  EXPECT_NEAR(s.timing.t_minupdate, 5.2e-4, 1e-10);
+  EXPECT_NEAR(s.tray.end_wall_amplitude, 1.74e-4, 1e-12);
+}
+
+TEST(SceneFile, ExtendsOverridesOnlyWhatItStates) {
+  const Scene s = load_scene(source_dir() + "/paper_params/quarter_c060.toml");
+  EXPECT_EQ(s.box.length_x, 0.09);
+  EXPECT_EQ(s.species[kC].count, 400);
+  EXPECT_EQ(s.species[kP].count, 1900);
+  EXPECT_EQ(s.species[kC].mass, 1.68e-5);
+}
+
+TEST(SceneFile, RefusesBadInputNamingFileKeyAndRange) {
+  struct Case { std::string from, to, must_contain; };
+  const std::vector<Case> cases = {
+      {"mass = 1.68e-5", "mass = -1.68e-5", "'species.c.mass' = -1.68e-05 is out of range: allowed (0, inf) kg"},
+      {"radius = 5.4e-4", "radius = 0", "'species.p.radius' = 0 is out of range"},
+      {"cp = 0.2", "cp = 1.5", "'restitution.cp' = 1.5 is out of range: allowed [0, 1"},
+      {"pp = 0.1", "pp = 0.1\nqq = 3", "unknown key 'restitution.qq'"},
+      {"t_minupdate_tau_fraction = 0.01", "t_minupdate = 0.06", "'timing.t_minupdate' = 0.06 is out of range"},
+      {"compacity = 0.6043", "compacity = 0.95", "'composition.compacity' = 0.95 is out of range"},
+      {"duration = 200.0", "", "missing key 'timing.duration'"},
+      {"velocity_update = \"exact\"", "velocity_update = \"rk4\"", "must be one of \"exact\", \"first_order\""},
+      {"count = 1600", "count = 1600.5", "'species.c.count' must be an integer"},
+  };
+  for (const auto& c : cases) {
+    const std::string msg = error_of(table1_with(c.from, c.to));
+    EXPECT_NE(msg.find("bad.toml"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(c.must_contain), std::string::npos) << "got: " << msg;
+  }
+}
+
+TEST(SceneFile, ResolvedSceneRoundTrips) {
+  const Scene s = load_scene(source_dir() + "/paper_params/table1.toml");
+  const Scene t = parse_scene(scene_to_toml(s), "resolved.toml");
+  EXPECT_EQ(scene_to_toml(t).substr(scene_to_toml(t).find('\n')), scene_to_toml(s).substr(scene_to_toml(s).find('\n')));
+}
