@@ -51,7 +51,7 @@ class EventLoop final : public EngineImpl {
     omega_ = scene_.tray.angular_frequency();
     end_amplitude_ = scene_.tray.end_walls_move ? scene_.tray.end_wall_amplitude : 0.0;
     const double r_min = std::min(radius_[0], radius_[1]);
-    skin_base_ = options.skin > 0 ? options.skin : 0.3 * r_min;
+    skin_base_ = options.skin > 0 ? options.skin : 0.55 * r_min;
     max_window_events_ = static_cast<std::uint64_t>(
         scene_.timing.max_events_per_particle_per_window * static_cast<double>(s_.size())) + 1000;
     radius_vec_.assign(radius_.begin(), radius_.end());

@@ -23,6 +23,7 @@ struct RunArgs {
   std::int64_t seed = -1;
   double duration = -1;
   double checkpoint_every = 0;  // simulated s; 0 = duration / 50
+  double skin = 0;              // m; 0 = engine default
   bool reference = false, resume = false, quiet = false;
 };
 
@@ -33,6 +34,7 @@ int run(const RunArgs& a) {
   const std::string out = a.output.empty() ? std::filesystem::path(a.scene_path).stem().string() + ".h5" : a.output;
   EngineOptions options;
   options.reference_path = a.reference;
+  options.skin = a.skin;
 
   Checkpoint cp;
   std::optional<H5mdWriter> writer;
@@ -71,8 +73,10 @@ int run(const RunArgs& a) {
   }
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
   writer->finish(wall);
-  std::fprintf(stderr, "granseg: wrote %s (%.6g s simulated in %.1f s wall, %llu events)\n", out.c_str(),
-               engine->time(), wall, static_cast<unsigned long long>(engine->observables().events));
+  std::fprintf(stderr, "granseg: wrote %s (%.6g s simulated in %.2f s wall, %llu events, %llu windows, %llu list rebuilds)\n",
+               out.c_str(), engine->time(), wall, static_cast<unsigned long long>(engine->observables().events),
+               static_cast<unsigned long long>(engine->observables().windows),
+               static_cast<unsigned long long>(engine->observables().rebuilds));
   return 0;
 }
 
@@ -98,6 +102,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--seed", ra.seed, "override the scene's seed")->check(CLI::NonNegativeNumber);
   run_cmd->add_option("--duration", ra.duration, "override timing.duration, s")->check(CLI::PositiveNumber);
   run_cmd->add_option("--checkpoint-every", ra.checkpoint_every, "simulated s between checkpoints/progress lines")->check(CLI::PositiveNumber);
+  run_cmd->add_option("--skin", ra.skin, "neighbour-list skin, m (tuning; results do not depend on it)")->check(CLI::PositiveNumber);
   run_cmd->add_flag("--reference", ra.reference, "use the slow reference path (all pairs, sorted list)");
   run_cmd->add_flag("--resume", ra.resume, "continue from <output>.part");
   run_cmd->add_flag("-q,--quiet", ra.quiet, "no progress lines");

@@ -57,9 +57,10 @@ void VerletList::build(const std::vector<double>& x, const std::vector<double>& 
         }
       }
     }
-    std::sort(list_.begin() + start_[i], list_.end());
+    // Partners below i first, then above: for_each_pair takes the upper part. Order inside a
+    // part does not matter, since the event queue orders events totally.
     first_upper_[i] = static_cast<std::uint32_t>(
-        std::upper_bound(list_.begin() + start_[i], list_.end(), i) - list_.begin());
+        std::partition(list_.begin() + start_[i], list_.end(), [i](std::uint32_t j) { return j < i; }) - list_.begin());
   }
   start_[n] = static_cast<std::uint32_t>(list_.size());
 }

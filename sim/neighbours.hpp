@@ -31,7 +31,7 @@ class VerletList {
   std::size_t pair_count() const { return list_.size() / 2; }
 
  private:
-  std::vector<std::uint32_t> start_, first_upper_, list_;  // CSR, each row sorted by index
+  std::vector<std::uint32_t> start_, first_upper_, list_;  // CSR rows: partners < i, then > i
   std::vector<std::uint32_t> cell_start_, cell_members_, cell_of_;
 };
 

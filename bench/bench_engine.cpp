@@ -1,0 +1,92 @@
+// Engine benchmarks of issue 2 (not a test). Each line says what it ran; timings are medians of
+// `repeats` runs, and every fast-path figure is paired with the reference path measured in the
+// same process, so the ratio is meaningful on a noisy machine. Usage: bench_engine [repeats]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+#include "engine.hpp"
+#include "initial.hpp"
+#include "../tests/test_scenes.hpp"
+
+using namespace granseg;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+struct Measure { double wall, simulated, collisions; };
+
+Measure run_once(const Scene& s, const ParticleState& initial, bool reference, double duration) {
+  EngineOptions o;
+  o.reference_path = reference;
+  Engine e(s, initial, o);
+  NullObserver none;
+  const auto t0 = Clock::now();
+  e.run_until(duration, none);
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  double c = 0;
+  for (auto k : e.observables().collisions) c += static_cast<double>(k);
+  return {wall, e.time(), c};
+}
+
+Measure median(const Scene& s, const ParticleState& initial, bool reference, double duration, int repeats) {
+  std::vector<Measure> m;
+  for (int r = 0; r < repeats; ++r) m.push_back(run_once(s, initial, reference, duration));
+  std::sort(m.begin(), m.end(), [](auto& a, auto& b) { return a.wall < b.wall; });
+  return m[m.size() / 2];
+}
+
+Scene standard_at(double lx, double ly, int n_c, double compacity) {
+  Scene s = testing::standard_scene(lx, ly, n_c, 0, 1.0);
+  const double area_c = n_c * M_PI * 7.5e-4 * 7.5e-4;
+  s.species[kP].count = static_cast<int>(std::lround((compacity * lx * ly - area_c) / (M_PI * 5.4e-4 * 5.4e-4)));
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int repeats = argc > 1 ? std::atoi(argv[1]) : 3;
+  std::printf("# granseg engine benchmark, medians of %d runs, one core\n", repeats);
+
+  {  // Elastic hard disks, area fraction 0.6.
+    const Scene big = testing::elastic_gas(10000, 0.6, 2.0, 0.05);
+    const ParticleState ib = make_initial_state(big);
+    const Measure f = median(big, ib, false, 2.0, repeats);
+    std::printf("elastic disks N=10000 phi=0.6, fast path: %.3g collisions per wall s\n", f.collisions / f.wall);
+    const Scene small = testing::elastic_gas(1000, 0.6, 1.0, 0.05);
+    const ParticleState is = make_initial_state(small);
+    const Measure fs = median(small, is, false, 1.0, repeats), rs = median(small, is, true, 1.0, repeats);
+    std::printf("elastic disks N=1000 phi=0.6: fast %.3g, reference %.3g collisions per wall s, ratio %.1f\n",
+                fs.collisions / fs.wall, rs.collisions / rs.wall, (fs.collisions / fs.wall) / (rs.collisions / rs.wall));
+  }
+  {  // The standard scene at C = 0.60.
+    const Scene quarter = standard_at(0.09, 0.045, 400, 0.6043);
+    const ParticleState iq = make_initial_state(quarter);
+    const Measure q = median(quarter, iq, false, 1.0, repeats);
+    std::printf("standard scene, quarter tray, C=0.60 (N_c=400, N_p=%d): %.3g simulated s per wall s\n",
+                quarter.species[kP].count, q.simulated / q.wall);
+    const Scene full = standard_at(0.18, 0.09, 1600, 0.6043);
+    const ParticleState iff = make_initial_state(full);
+    const Measure fu = median(full, iff, false, 0.5, repeats);
+    std::printf("standard scene, full tray, C=0.60 (N_c=1600, N_p=%d): %.3g simulated s per wall s\n",
+                full.species[kP].count, fu.simulated / fu.wall);
+    const Scene tiny = standard_at(0.03, 0.015, 44, 0.6043);
+    const ParticleState it = make_initial_state(tiny);
+    const Measure tf = median(tiny, it, false, 0.2, repeats), tr = median(tiny, it, true, 0.2, repeats);
+    std::printf("standard scene, 1/36 tray (N=%d): fast/reference speed ratio %.1f\n", tiny.particle_count(), tr.wall / tf.wall);
+  }
+  std::printf("# cost per particle: standard scene at C=0.60, tray scaled to hold N particles\n");
+  for (int n : {1000, 3000, 10000, 30000, 100000}) {
+    const double scale = std::sqrt(n / 9200.0);  // the full tray at C = 0.60 holds 9200
+    const Scene s = standard_at(0.18 * scale, 0.09 * scale, static_cast<int>(std::lround(1600 * scale * scale)), 0.6043);
+    const ParticleState init = make_initial_state(s);
+    const double duration = std::max(0.02, 0.3 * 1000.0 / n);
+    const Measure m = median(s, init, false, duration, n >= 30000 ? 1 : repeats);
+    std::printf("N=%6d: %.3g microseconds of wall time per particle per simulated ms\n", s.particle_count(),
+                1e6 * m.wall / (s.particle_count() * m.simulated * 1e3));
+  }
+  return 0;
+}

@@ -1,0 +1,5 @@
+#!/usr/bin/env bash
+# Runs every benchmark; record its output with the command in docs/performance.md.
+set -euo pipefail
+build=${1:-build}
+"$build/bin/bench_engine" "${REPEATS:-3}"
