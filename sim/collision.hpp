@@ -24,6 +24,18 @@ inline double time_to_contact(const Vec2& dr, const Vec2& dv, double contact) {
   return c / (-b + std::sqrt(disc));
 }
 
+// As time_to_contact, but kNever for contacts later than `horizon`; most pairs are rejected by
+// a necessary condition (|dr + dv t|^2 >= c + 2 b t must reach 0 by the horizon) before any
+// square root or division.
+inline double time_to_contact_within(const Vec2& dr, const Vec2& dv, double contact, double horizon) {
+  const double b = dr.dot(dv);
+  if (b >= 0.0) return kNever;
+  const double c = dr.squaredNorm() - contact * contact;
+  if (c > -2.0 * b * horizon) return kNever;
+  const double t = time_to_contact(dr, dv, contact);
+  return t <= horizon ? t : kNever;
+}
+
 struct PairImpulse {
   Vec2 dv_i, dv_j;  // velocity changes
   double normal_impulse;  // |J| along the line of centres, kg m/s (>= 0)

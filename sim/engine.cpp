@@ -202,7 +202,9 @@ class EventLoop final : public EngineImpl {
     ++s_.counter[i];
     ++s_.counter[j];
     ++obs_.events;
-    if (outgrows_list(i) || outgrows_list(j)) { rebuild(t); queue_.clear(); predict_all(); return; }
+    // Every other particle still flies within its skin to the window end, so the events already
+    // queued stay complete; only i and j, re-predicted next, need the fresh list.
+    if (outgrows_list(i) || outgrows_list(j)) rebuild(t);
     repredict(i, collided ? j : kNoPartner);
     repredict(j, collided ? i : kNoPartner);
   }
@@ -227,23 +229,24 @@ class EventLoop final : public EngineImpl {
     }
     ++s_.counter[i];
     ++obs_.events;
-    if (outgrows_list(i)) { rebuild(t); queue_.clear(); predict_all(); return; }
+    if (outgrows_list(i)) rebuild(t);
     repredict(i, kNoPartner);
   }
 
   // ---- prediction (steps 1 and 6), limited to the current window ----
-  double predict_pair(std::uint32_t i, std::uint32_t j) const {  // i < j, a pure function of both states
+  // Contact time of i < j if before t_end, else kNever: a pure function of both states.
+  double predict_pair(std::uint32_t i, std::uint32_t j, double t_end) const {
     const double t_ref = std::max(s_.t_pos[i], s_.t_pos[j]);
     const double di = t_ref - s_.t_pos[i], dj = t_ref - s_.t_pos[j];
     const Vec2 dr(s_.x[i] + s_.vx[i] * di - (s_.x[j] + s_.vx[j] * dj),
                   s_.y[i] + s_.vy[i] * di - (s_.y[j] + s_.vy[j] * dj));
     const Vec2 dv(s_.vx[i] - s_.vx[j], s_.vy[i] - s_.vy[j]);
-    return t_ref + time_to_contact(dr, dv, radius_[s_.species[i]] + radius_[s_.species[j]]);
+    return t_ref + time_to_contact_within(dr, dv, radius_[s_.species[i]] + radius_[s_.species[j]], t_end - t_ref);
   }
 
   void push_pair(std::uint32_t a, std::uint32_t b, double t_end) {
     if (a > b) std::swap(a, b);
-    const double t = predict_pair(a, b);
+    const double t = predict_pair(a, b, t_end);
     if (t < t_end) queue_.push({t, a, b, s_.counter[a], s_.counter[b]});
   }
 

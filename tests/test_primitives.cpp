@@ -3,6 +3,7 @@
 
 #include <random>
 
+
 #include "collision.hpp"
 #include "event_queue.hpp"
 #include "langevin.hpp"
@@ -15,6 +16,19 @@ TEST(TimeToContact, HeadOnIsExactAndSymmetric) {
   // Gap 3 - 1 = 2 closed at relative speed 2: contact after 1 s.
   EXPECT_DOUBLE_EQ(time_to_contact(ri - rj, vi - vj, 1.0), 1.0);
   EXPECT_DOUBLE_EQ(time_to_contact(rj - ri, vj - vi, 1.0), 1.0);
+}
+
+TEST(TimeToContact, WithinAHorizonAgreesWithTheUnboundedTime) {
+  std::mt19937_64 gen(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int hits = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const Vec2 dr(3 * u(gen), 3 * u(gen)), dv(u(gen), u(gen));
+    const double t = time_to_contact(dr, dv, 1.0), h = 2.0;
+    const double tw = time_to_contact_within(dr, dv, 1.0, h);
+    if (t <= h) { EXPECT_EQ(tw, t); ++hits; } else { EXPECT_EQ(tw, kNever); }
+  }
+  EXPECT_GT(hits, 1000);
 }
 
 TEST(TimeToContact, GrazingAndMissing) {
