@@ -28,7 +28,6 @@ class VerletList {
     for (std::uint32_t i = 0; i < n; ++i)
       for (std::uint32_t k = first_upper_[i]; k < start_[i + 1]; ++k) f(i, list_[k]);
   }
-  std::size_t pair_count() const { return list_.size() / 2; }
 
  private:
   std::vector<std::uint32_t> start_, first_upper_, list_;  // CSR rows: partners < i, then > i
@@ -46,7 +45,6 @@ class AllPairs {
   template <class F> void for_each_pair(F&& f) const {
     for (std::uint32_t i = 0; i < n_; ++i) for (std::uint32_t j = i + 1; j < n_; ++j) f(i, j);
   }
-  std::size_t pair_count() const { return std::size_t(n_) * (n_ - 1) / 2; }
 
  private:
   std::uint32_t n_ = 0;

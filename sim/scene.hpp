@@ -81,7 +81,6 @@ struct Scene {
   std::uint64_t seed = 1;
   double compacity() const;  // C = (N_c pi R_c^2 + N_p pi R_p^2) / (Lx Ly)
   int particle_count() const { return species[kC].count + species[kP].count; }
-  double max_radius() const;
 };
 
 // A scene that violates a rule: the message names the file, the key and the allowed range.

@@ -235,7 +235,6 @@ double Scene::compacity() const {
   return covered / box.area();
 }
 
-double Scene::max_radius() const { return std::max(species[kC].radius, species[kP].radius); }
 
 void validate_scene(const Scene& s) {
   auto fail = [&](const std::string& key, const std::string& what) {

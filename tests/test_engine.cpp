@@ -25,6 +25,21 @@ bool same_state(const ParticleState& a, const ParticleState& b) {
   return a.x == b.x && a.y == b.y && a.vx == b.vx && a.vy == b.vy && a.t_vel == b.t_vel;
 }
 
+// Runs the scene to its end on the fast and on the reference path from the same start.
+struct BothPaths {
+  Engine fast, slow;
+};
+BothPaths run_both_paths(const Scene& s) {
+  const ParticleState initial = make_initial_state(s);
+  EngineOptions reference;
+  reference.reference_path = true;
+  BothPaths both{Engine(s, initial), Engine(s, initial, reference)};
+  NullObserver none;
+  both.fast.run_until(s.timing.duration, none);
+  both.slow.run_until(s.timing.duration, none);
+  return both;
+}
+
 }  // namespace
 
 TEST(Collapse, WithoutTheTcModelTheEngineStopsWithAnErrorNamingTimeAndParticles) {
@@ -68,28 +83,14 @@ TEST(StandardScene, NoOverlapAtCompacity074AndReplayIsBitIdentical) {
 }
 
 TEST(ReferencePath, FastAndReferencePathsGiveBitIdenticalTrajectories) {
-  const Scene s = standard_scene(0.03, 0.015, 40, 250, 0.2);
-  const ParticleState initial = make_initial_state(s);
-  EngineOptions reference;
-  reference.reference_path = true;
-  Engine fast(s, initial), slow(s, initial, reference);
-  NullObserver none;
-  fast.run_until(s.timing.duration, none);
-  slow.run_until(s.timing.duration, none);
+  const auto [fast, slow] = run_both_paths(standard_scene(0.03, 0.015, 40, 250, 0.2));
   EXPECT_TRUE(same_state(fast.state(), slow.state()));
   EXPECT_EQ(fast.observables().collisions, slow.observables().collisions);
   EXPECT_GT(fast.observables().collisions[kPP], 100u);
 }
 
 TEST(ReferencePath, ElasticGasAgreesBitForBit) {
-  const Scene s = elastic_gas(300, 0.5, 5.0);
-  const ParticleState initial = make_initial_state(s);
-  EngineOptions reference;
-  reference.reference_path = true;
-  Engine fast(s, initial), slow(s, initial, reference);
-  NullObserver none;
-  fast.run_until(s.timing.duration, none);
-  slow.run_until(s.timing.duration, none);
+  const auto [fast, slow] = run_both_paths(elastic_gas(300, 0.5, 5.0));
   EXPECT_TRUE(same_state(fast.state(), slow.state()));
 }
 
