@@ -32,7 +32,6 @@ struct Recorder final : Observer {
   }
 };
 
-double mean(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / v.size(); }
 
 // Free particles: tiny disks far apart in a large box, so that nothing collides.
 Scene free_particles(int n_c, int n_p, double duration) {
