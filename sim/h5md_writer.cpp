@@ -1,5 +1,6 @@
 #include "h5md_writer.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -80,7 +81,7 @@ void append_row(hid_t d, const void* row, hid_t type) {
 }  // namespace
 
 H5mdWriter::H5mdWriter(const std::string& path, const Scene& scene, const ParticleState& initial)
-    : path_(path), n_(initial.size()) {
+    : path_(path), n_(initial.size()), position_every_(scene.timing.position_every) {
   const std::string part = part_path(path);
   std::filesystem::remove(part);
   file_ = H5Fcreate(part.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
@@ -133,7 +134,8 @@ H5mdWriter::H5mdWriter(const std::string& path, const Scene& scene, const Partic
   H5Fflush(file_, H5F_SCOPE_GLOBAL);
 }
 
-H5mdWriter::H5mdWriter(H5mdWriter&& o) noexcept : path_(std::move(o.path_)), file_(o.file_), n_(o.n_), open_(std::move(o.open_)) {
+H5mdWriter::H5mdWriter(H5mdWriter&& o) noexcept
+    : path_(std::move(o.path_)), file_(o.file_), n_(o.n_), position_every_(o.position_every_), open_(std::move(o.open_)) {
   o.file_ = -1;
   o.open_.clear();
 }
@@ -167,34 +169,34 @@ hid_t H5mdWriter::series(const std::string& group, const std::string& name, hid_
   return d;
 }
 
+void H5mdWriter::append_element(const std::string& group, std::int64_t step, double time) {
+  const long long st = step;
+  append_row(series(group, "step", H5T_NATIVE_LLONG, 0), &st, H5T_NATIVE_LLONG);
+  append_row(series(group, "time", H5T_NATIVE_DOUBLE, 0), &time, H5T_NATIVE_DOUBLE);
+}
+
+void H5mdWriter::write_observable(const std::string& name, std::int64_t step, double time, double value) {
+  const std::string group = "/observables/" + name;
+  H5Gclose(make_group(file_, "observables"));
+  H5Gclose(make_group(file_, group));
+  append_element(group, step, time);
+  append_row(series(group, "value", H5T_NATIVE_DOUBLE, 0), &value, H5T_NATIVE_DOUBLE);
+}
+
 void H5mdWriter::on_frame(const Frame& f) {
-  const long long step = f.index;
-  const double time = f.time;
-  auto element = [&](const std::string& group) {
-    append_row(series(group, "step", H5T_NATIVE_LLONG, 0), &step, H5T_NATIVE_LLONG);
-    append_row(series(group, "time", H5T_NATIVE_DOUBLE, 0), &time, H5T_NATIVE_DOUBLE);
-  };
   auto vec_element = [&](const std::string& name, const std::vector<double>& a, const std::vector<double>& b) {
     const std::string group = "/particles/all/" + name;
-    hid_t g = make_group(file_, group);
-    H5Gclose(g);
-    element(group);
+    H5Gclose(make_group(file_, group));
+    append_element(group, f.index, f.time);
     std::vector<double> row(2 * n_);
     for (std::size_t i = 0; i < n_; ++i) { row[2 * i] = a[i]; row[2 * i + 1] = b[i]; }
     append_row(series(group, "value", H5T_NATIVE_DOUBLE, 2), row.data(), H5T_NATIVE_DOUBLE);
   };
-  vec_element("position", *f.x, *f.y);
-  vec_element("velocity", *f.vx, *f.vy);
-
-  auto scalar = [&](const std::string& name, double value) {
-    const std::string group = "/observables/" + name;
-    hid_t g = make_group(file_, "observables");
-    H5Gclose(g);
-    g = make_group(file_, group);
-    H5Gclose(g);
-    element(group);
-    append_row(series(group, "value", H5T_NATIVE_DOUBLE, 0), &value, H5T_NATIVE_DOUBLE);
-  };
+  if (f.index % position_every_ == 0) {
+    vec_element("position", *f.x, *f.y);
+    vec_element("velocity", *f.vx, *f.vy);
+  }
+  auto scalar = [&](const std::string& name, double value) { write_observable(name, f.index, f.time, value); };
   for (int sp = 0; sp < kSpeciesCount; ++sp) {
     scalar(std::string("kinetic_energy_") + species_name(sp) + "_x", f.kinetic_energy[sp][0]);
     scalar(std::string("kinetic_energy_") + species_name(sp) + "_y", f.kinetic_energy[sp][1]);
@@ -232,9 +234,10 @@ void H5mdWriter::write_checkpoint(const Checkpoint& cp) {
   H5Fflush(file_, H5F_SCOPE_GLOBAL);
 }
 
-H5mdWriter H5mdWriter::resume(const std::string& path, Checkpoint* cp) {
+H5mdWriter H5mdWriter::resume(const std::string& path, const Scene& scene, Checkpoint* cp) {
   H5mdWriter w;
   w.path_ = path;
+  w.position_every_ = scene.timing.position_every;
   const std::string part = part_path(path);
   w.file_ = H5Fopen(part.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   if (w.file_ < 0) throw std::runtime_error("cannot resume: no readable " + part);
@@ -281,6 +284,11 @@ H5mdWriter H5mdWriter::resume(const std::string& path, Checkpoint* cp) {
   for (const auto& grp : groups) {
     if (H5Lexists(w.file_, grp.substr(0, grp.find('/', 1)).c_str(), H5P_DEFAULT) <= 0) continue;
     if (H5Lexists(w.file_, grp.c_str(), H5P_DEFAULT) <= 0) continue;
+    // Series may be sparser than the frames (positions every position_every frames), so
+    // keep the rows whose step precedes the checkpoint's next frame.
+    const auto steps = read_dataset<long long>(w.file_, (grp + "/step").c_str(), H5T_NATIVE_LLONG);
+    const auto keep = static_cast<hsize_t>(
+        std::count_if(steps.begin(), steps.end(), [&](long long st) { return st < next_frame; }));
     for (const char* name : {"step", "time", "value"}) {
       const std::string p = grp + "/" + name;
       hid_t d = H5Dopen2(w.file_, p.c_str(), H5P_DEFAULT);
@@ -288,7 +296,7 @@ H5mdWriter H5mdWriter::resume(const std::string& path, Checkpoint* cp) {
       hsize_t dims[3] = {0, 0, 0};
       H5Sget_simple_extent_dims(space, dims, nullptr);
       H5Sclose(space);
-      dims[0] = static_cast<hsize_t>(next_frame);
+      dims[0] = keep;
       check(H5Dset_extent(d, dims), "truncating a time series for resume");
       H5Dclose(d);
     }

@@ -5,6 +5,7 @@
 #pragma once
 #include <hdf5.h>
 
+#include <cstdint>
 #include <map>
 #include <string>
 
@@ -19,11 +20,15 @@ class H5mdWriter final : public Observer {
   // Creates path + ".part" (replacing a stale one).
   H5mdWriter(const std::string& path, const Scene& scene, const ParticleState& initial);
   // Reopens path + ".part" and cuts every time series back to the checkpoint's frames.
-  static H5mdWriter resume(const std::string& path, Checkpoint* checkpoint);
+  static H5mdWriter resume(const std::string& path, const Scene& scene, Checkpoint* checkpoint);
   H5mdWriter(H5mdWriter&& other) noexcept;
   ~H5mdWriter() override;
 
+  // Positions and velocities every timing.position_every frames, the engine's observables
+  // every frame.
   void on_frame(const Frame& frame) override;
+  // Appends one value to the H5MD observable /observables/<name> (in-situ measurements).
+  void write_observable(const std::string& name, std::int64_t step, double time, double value);
   void write_checkpoint(const Checkpoint& checkpoint);
   // Marks the file complete and moves it to its final name.
   void finish(double wall_seconds);
@@ -31,10 +36,12 @@ class H5mdWriter final : public Observer {
 
  private:
   H5mdWriter() = default;
+  void append_element(const std::string& group, std::int64_t step, double time);
   hid_t series(const std::string& group, const std::string& name, hid_t type, int columns);
   std::string path_;
   hid_t file_ = -1;
   std::size_t n_ = 0;
+  std::int64_t position_every_ = 1;
   std::map<std::string, hid_t> open_;  // dataset path -> id
 };
 

@@ -40,7 +40,7 @@ int run(const RunArgs& a) {
   std::optional<H5mdWriter> writer;
   std::optional<Engine> engine;
   if (a.resume) {
-    writer.emplace(H5mdWriter::resume(out, &cp));
+    writer.emplace(H5mdWriter::resume(out, scene, &cp));
     engine.emplace(scene, cp, options);
     std::fprintf(stderr, "granseg: resuming %s at t = %.6g s\n", out.c_str(), engine->time());
   } else {

@@ -48,7 +48,8 @@ struct Timing {
   double t_minupdate = 0;       // s; every particle not updated for t_minupdate/2 is updated
   double t_icolmin = 5e-5;      // TC model window, s
   bool tc_model = true;
-  double t_takedata = 0.1;      // s between recorded frames
+  double t_takedata = 0.1;      // s between frames (observables, in-situ measurements)
+  int position_every = 1;       // positions and velocities stored every this many frames
   VelocityUpdate velocity_update = VelocityUpdate::kExact;
   // Safety net against inelastic collapse: more events than this times N in one update
   // window means simulated time has stopped advancing.

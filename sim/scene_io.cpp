@@ -192,6 +192,7 @@ Scene scene_from_table(const toml::table& root, const std::string& source) {
   Timing& tm = s.timing;
   tm.duration = r.number("timing.duration", 0, 0, inf, true, "s", true);
   tm.t_takedata = r.number("timing.t_takedata", 0, 0, inf, true, "s", true);
+  tm.position_every = static_cast<int>(r.integer("timing.position_every", 1, 1, 1000000, false));
   tm.t_icolmin = r.number("timing.t_icolmin", 5e-5, 0, inf, false, "s");
   tm.tc_model = r.boolean("timing.tc_model", true);
   tm.velocity_update = r.choice("timing.velocity_update", "exact", {"exact", "first_order"}) == "exact"
@@ -303,7 +304,7 @@ std::string scene_to_toml(const Scene& s) {
   const auto& tm = s.timing;
   root.insert("timing", toml::table{{"duration", tm.duration}, {"t_minupdate", tm.t_minupdate},
                                     {"t_icolmin", tm.t_icolmin}, {"tc_model", tm.tc_model},
-                                    {"t_takedata", tm.t_takedata},
+                                    {"t_takedata", tm.t_takedata}, {"position_every", tm.position_every},
                                     {"velocity_update", tm.velocity_update == VelocityUpdate::kExact ? "exact" : "first_order"},
                                     {"max_events_per_particle_per_window", tm.max_events_per_particle_per_window}});
   root.insert("initial", toml::table{{"generator", "random_relaxed"}, {"velocity_rms", s.initial.velocity_rms}});
