@@ -62,10 +62,12 @@ struct Box {
   double area() const { return length_x * length_y; }
 };
 
-enum class InitialGenerator { kRandomRelaxed };
+enum class InitialGenerator { kPaperReplicas, kRandomRelaxed };
 
 struct Initial {
-  InitialGenerator generator = InitialGenerator::kRandomRelaxed;
+  InitialGenerator generator = InitialGenerator::kPaperReplicas;
+  int replicas_per_side = 5;        // the paper tiles 5 x 5 copies of a reduced system
+  double equilibration_time = 1.0;  // s of elastic motion of the reduced system (about 20 tau_p)
   // Initial velocities: each component Gaussian with the species' free-particle variance
   // sigma^2/(m gamma), or this rms value (m/s) where the species has no noise.
   double velocity_rms = 0;

@@ -219,8 +219,10 @@ Scene scene_from_table(const toml::table& root, const std::string& source) {
                      "derived from tau; allowed (0, inf) s)");
   }
 
-  s.initial.generator = InitialGenerator::kRandomRelaxed;
-  r.choice("initial.generator", "random_relaxed", {"random_relaxed"});
+  s.initial.generator = r.choice("initial.generator", "paper_replicas", {"paper_replicas", "random_relaxed"}) ==
+                                "paper_replicas" ? InitialGenerator::kPaperReplicas : InitialGenerator::kRandomRelaxed;
+  s.initial.replicas_per_side = static_cast<int>(r.integer("initial.replicas_per_side", 5, 1, 20, false));
+  s.initial.equilibration_time = r.number("initial.equilibration_time", 1.0, 0, inf, false, "s");
   s.initial.velocity_rms = r.number("initial.velocity_rms", 0, 0, inf, false, "m/s");
 
   r.reject_unknown();
@@ -264,6 +266,13 @@ void validate_scene(const Scene& s) {
     if (q.count > 0 && s.timing.t_minupdate >= q.relaxation_time())
       fail("timing.t_minupdate", "must be below min tau = m/gamma of the species present");
   if (!(s.timing.t_takedata > 0)) fail("timing.t_takedata", "must be > 0 s");
+  if (s.initial.generator == InitialGenerator::kPaperReplicas) {
+    const int n = s.initial.replicas_per_side;
+    for (const auto& q : s.species)
+      if (q.count > 0 && (2.2 * q.radius >= s.box.length_x / n || 2.2 * q.radius >= s.box.length_y / n))
+        fail("initial.replicas_per_side", "= " + std::to_string(n) + " makes the reduced box (box / replicas_per_side) "
+             "too small for a disk: allowed replicas_per_side < min(Lx, Ly) / (2.2 R_max), or generator 'random_relaxed'");
+  }
   if (!(s.timing.duration > 0)) fail("timing.duration", "must be > 0 s");
 }
 
@@ -307,7 +316,11 @@ std::string scene_to_toml(const Scene& s) {
                                     {"t_takedata", tm.t_takedata}, {"position_every", tm.position_every},
                                     {"velocity_update", tm.velocity_update == VelocityUpdate::kExact ? "exact" : "first_order"},
                                     {"max_events_per_particle_per_window", tm.max_events_per_particle_per_window}});
-  root.insert("initial", toml::table{{"generator", "random_relaxed"}, {"velocity_rms", s.initial.velocity_rms}});
+  const bool paper = s.initial.generator == InitialGenerator::kPaperReplicas;
+  root.insert("initial", toml::table{{"generator", paper ? "paper_replicas" : "random_relaxed"},
+                                     {"replicas_per_side", s.initial.replicas_per_side},
+                                     {"equilibration_time", s.initial.equilibration_time},
+                                     {"velocity_rms", s.initial.velocity_rms}});
   std::ostringstream out;
   out << "# resolved scene from " << s.source << "; compacity C = " << s.compacity() << "\n";
   out << toml::toml_formatter(root) << "\n";

@@ -67,7 +67,8 @@ TEST(Collapse, TheTcModelRunsTheSameSceneThrough) {
 
 TEST(StandardScene, NoOverlapAtCompacity074AndReplayIsBitIdentical) {
   // Quarter tray, N_c = 400, N_p = 2500 (C = 0.740, NOTES.md).
-  const Scene s = standard_scene(0.09, 0.045, 400, 2500, 0.5);
+  Scene s = standard_scene(0.09, 0.045, 400, 2500, 0.5);
+  s.initial.generator = InitialGenerator::kPaperReplicas;  // as the paper starts its runs
   ASSERT_NEAR(s.compacity(), 0.740, 0.001);
   const ParticleState initial = make_initial_state(s);
   Engine a(s, initial), b(s, initial);

@@ -15,6 +15,8 @@ inline Scene standard_scene(double lx, double ly, int n_c, int n_p, double durat
   s.timing.duration = duration;
   s.timing.t_minupdate = 0.01 * (5.2e-7 / 1.0e-5);
   s.timing.t_takedata = 0.0209;
+  // The engine tests want a cheap, protocol-free start; test_initial covers the paper's.
+  s.initial.generator = InitialGenerator::kRandomRelaxed;
   return s;
 }
 
@@ -37,6 +39,7 @@ inline Scene elastic_gas(int n, double phi, double duration, double horizon = 0.
   s.timing.t_takedata = 1.0;
   s.timing.tc_model = false;
   s.initial.velocity_rms = 1.0;
+  s.initial.generator = InitialGenerator::kRandomRelaxed;
   return s;
 }
 
