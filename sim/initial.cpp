@@ -190,6 +190,7 @@ void equilibrate_reduced(const Scene& scene, ParticleState& reduced, std::uint64
   Scene box = scene;
   box.source = scene.source + " (reduced system of the paper_replicas generator)";
   box.box = {scene.box.length_x / n_side, scene.box.length_y / n_side};
+  box.initial.generator = InitialGenerator::kRandomRelaxed;  // the reduced system is not tiled again
   // Identical species apart from their radii: both take the p's mass, damping and noise.
   const SpeciesParams p = scene.species[kP];
   for (int sp = 0; sp < kSpeciesCount; ++sp) {
