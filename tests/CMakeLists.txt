@@ -11,6 +11,8 @@ granseg_test(test_physics engine)
 granseg_test(test_engine engine)
 granseg_test(test_scene_file engine)
 granseg_test(test_initial init)
+granseg_test(test_paper_params init)
+target_compile_definitions(test_paper_params PRIVATE GRANSEG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(test_scene_file PRIVATE GRANSEG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME cli_run_resume_and_errors
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:granseg> ${CMAKE_CURRENT_SOURCE_DIR}/data)
