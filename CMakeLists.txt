@@ -3,7 +3,7 @@ project(granseg VERSION 0.1.0 LANGUAGES C CXX)
 
 # The physics model version enters the run cache key (issue 5): bump it whenever a change
 # alters trajectories for the same scene and seed.
-set(GRANSEG_MODEL_VERSION 1)
+set(GRANSEG_MODEL_VERSION 2)  # 2: the paper's replica initial conditions
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -20,12 +20,15 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(GSL REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(CGAL REQUIRED)
 
 # Strict warnings on our own targets only.
 add_library(granseg_warnings INTERFACE)
 target_compile_options(granseg_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
 
 add_subdirectory(sim)
+add_subdirectory(analysis)
+add_subdirectory(figures)
 if(GRANSEG_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -1,2 +1,4 @@
 add_executable(bench_engine bench_engine.cpp)
 target_link_libraries(bench_engine PRIVATE granseg_sim granseg_warnings)
+add_executable(bench_analysis bench_analysis.cpp)
+target_link_libraries(bench_analysis PRIVATE granseg_analysis granseg_warnings)

@@ -8,4 +8,5 @@ target_link_libraries(granseg_sim
   PRIVATE granseg_warnings)
 
 add_executable(granseg main.cpp)
-target_link_libraries(granseg PRIVATE granseg_sim CLI11::CLI11 granseg_warnings)
+# The command also carries `analyze`, `fit` and `run --measure`; the engine library does not.
+target_link_libraries(granseg PRIVATE granseg_sim granseg_analysis CLI11::CLI11 granseg_warnings)

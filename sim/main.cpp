@@ -7,10 +7,12 @@
 #include <iostream>
 #include <optional>
 
+#include "commands.hpp"
 #include "engine.hpp"
 #include "granseg_version.hpp"
 #include "h5md_writer.hpp"
 #include "initial.hpp"
+#include "insitu.hpp"
 #include "scene.hpp"
 
 namespace {
@@ -25,6 +27,7 @@ struct RunArgs {
   double checkpoint_every = 0;  // simulated s; 0 = duration / 50
   double skin = 0;              // m; 0 = engine default
   bool reference = false, resume = false, quiet = false;
+  std::string measure;          // in-situ measures, comma list (analysis/insitu.hpp)
 };
 
 int run(const RunArgs& a) {
@@ -48,6 +51,7 @@ int run(const RunArgs& a) {
     writer.emplace(out, scene, initial);
     engine.emplace(scene, std::move(initial), options);
   }
+  analysis::RunObserver observer(scene, a.measure, *writer);
   const double duration = scene.timing.duration;
   const double chunk = a.checkpoint_every > 0 ? a.checkpoint_every : duration / 50;
   const auto start = Clock::now();
@@ -55,7 +59,7 @@ int run(const RunArgs& a) {
   const std::uint64_t events0 = engine->observables().events;
   try {
     while (engine->time() < duration) {
-      engine->run_until(std::min(duration, engine->time() + chunk), *writer);
+      engine->run_until(std::min(duration, engine->time() + chunk), observer);
       writer->write_checkpoint(engine->checkpoint());
       if (!a.quiet) {
         const double wall = std::chrono::duration<double>(Clock::now() - start).count();
@@ -103,16 +107,20 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--duration", ra.duration, "override timing.duration, s")->check(CLI::PositiveNumber);
   run_cmd->add_option("--checkpoint-every", ra.checkpoint_every, "simulated s between checkpoints/progress lines")->check(CLI::PositiveNumber);
   run_cmd->add_option("--skin", ra.skin, "neighbour-list skin, m (tuning; results do not depend on it)")->check(CLI::PositiveNumber);
+  run_cmd->add_option("--measure", ra.measure, "measure on every frame into /observables: comma list of W, area, temperature")
+      ->check(analysis::insitu_measure_validator());
   run_cmd->add_flag("--reference", ra.reference, "use the slow reference path (all pairs, sorted list)");
   run_cmd->add_flag("--resume", ra.resume, "continue from <output>.part");
   run_cmd->add_flag("-q,--quiet", ra.quiet, "no progress lines");
   std::string info_path;
   auto* info_cmd = app.add_subcommand("info", "print the resolved scene and derived quantities");
   info_cmd->add_option("scene", info_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
+  analysis::AnalysisCommands analysis_cmds(app);
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run_cmd) return run(ra);
     if (*info_cmd) return info(info_path);
+    if (analysis_cmds.parsed()) return analysis_cmds.run();
   } catch (const SceneError& e) {
     std::fprintf(stderr, "granseg: error: %s\n", e.what());
     return 2;

@@ -17,3 +17,11 @@ target_compile_definitions(test_scene_file PRIVATE GRANSEG_SOURCE_DIR="${PROJECT
 add_test(NAME cli_run_resume_and_errors
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:granseg> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set_tests_properties(cli_run_resume_and_errors PROPERTIES LABELS "engine;reliability")
+
+# Analysis (issue 4): measures on exactly known configurations, fits, and the run-file paths.
+foreach(t test_analysis_measures test_analysis_fits test_analysis_io)
+  granseg_test(${t} analysis)
+  target_link_libraries(${t} PRIVATE granseg_analysis)
+endforeach()
+target_compile_definitions(test_analysis_io PRIVATE GRANSEG_EXE="$<TARGET_FILE:granseg>")
+add_dependencies(test_analysis_io granseg)

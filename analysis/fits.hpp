@@ -1,0 +1,49 @@
+// Least-squares fits of Sec. III with GSL's gsl_multifit_nlinear (trust region,
+// Levenberg-Marquardt): late-time values of W(t) and of the available area, and the two
+// forms of W_sat(C). A fit that does not converge says why instead of giving numbers.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace granseg::analysis {
+
+struct FitParameter {
+  std::string name;
+  double value = 0, error = 0;  // error: one standard deviation
+};
+
+struct FitResult {
+  bool converged = false;
+  std::string reason;  // why it failed (empty when converged)
+  std::vector<FitParameter> parameters;
+  double chi2 = 0;     // sum of squared (weighted) residuals
+  int dof = 0;         // points - parameters
+  int iterations = 0;
+  bool weighted = false;
+  // Unweighted fits scale the covariance by chi2/dof (the scatter measures the noise);
+  // weighted fits trust the given error bars and do not scale (DEBIAN12-NOTES.md: GSL's
+  // example scales by max(1, chi2/dof), which overstates errors of unweighted fits).
+  const FitParameter& parameter(const std::string& name) const;
+};
+
+// y(t) = y_sat - (y_sat - y_0) exp(-t / tau), tau > 0 (fitted as log tau). Unweighted.
+// Parameters "y_sat", "y_0", "tau" (units of t).
+FitResult fit_saturation(const std::vector<double>& t, const std::vector<double>& y);
+
+// W(C) = B for C < C_t, B + D sqrt(C - C_t) above (the experimental form, Ref. [7]).
+// Weighted by 1/error^2 when `error` is not empty. Parameters "B", "D", "C_t".
+FitResult fit_sqrt_transition(const std::vector<double>& c, const std::vector<double>& w,
+                              const std::vector<double>& error);
+
+// W(C) = B + D / (1 + exp(-(C - C_t) / width)), width > 0 (fitted as its log).
+// Parameters "B", "D", "C_t", "width".
+FitResult fit_sigmoid_transition(const std::vector<double>& c, const std::vector<double>& w,
+                                 const std::vector<double>& error);
+
+// Two runs per point (Figs. 5 and 6): the mean, and half their difference as the error bar.
+struct RunPair {
+  double mean = 0, error = 0;
+};
+RunPair combine_two_runs(double a, double b);
+
+}  // namespace granseg::analysis

@@ -1,0 +1,225 @@
+#include "run_file.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+namespace granseg::analysis {
+namespace {
+
+// Our messages name the file and the path; HDF5's own error stack printout adds noise.
+void silence_hdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+template <class T>
+std::vector<T> read_all(hid_t file, const std::string& file_path, const std::string& name, hid_t type) {
+  hid_t d = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
+  if (d < 0) throw RunFileError(file_path + ": no dataset " + name + " (not a granseg run file?)");
+  hid_t space = H5Dget_space(d);
+  std::vector<T> out(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
+  const herr_t st = out.empty() ? 0 : H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data());
+  H5Sclose(space);
+  H5Dclose(d);
+  if (st < 0) throw RunFileError(file_path + ": cannot read " + name);
+  return out;
+}
+
+bool link_exists(hid_t file, const std::string& path) {
+  // H5Lexists needs every intermediate group to exist; check them one by one.
+  std::size_t pos = 0;
+  while ((pos = path.find('/', pos + 1)) != std::string::npos)
+    if (H5Lexists(file, path.substr(0, pos).c_str(), H5P_DEFAULT) <= 0) return false;
+  return H5Lexists(file, path.c_str(), H5P_DEFAULT) > 0;
+}
+
+}  // namespace
+
+RunFile::RunFile(const std::string& path) : path_(path) {
+  silence_hdf5();
+  if (!std::filesystem::exists(path)) throw RunFileError(path + ": no such file");
+  if (H5Fis_hdf5(path.c_str()) <= 0) throw RunFileError(path + ": not an HDF5 file");
+  file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file_ < 0) throw RunFileError(path + ": cannot open");
+  try {
+    for (const char* p : {"/particles/all/box/edges", "/particles/all/species", "/particles/all/radius",
+                          "/particles/all/mass", "/particles/all/position/value", "/particles/all/velocity/value"})
+      if (!link_exists(file_, p)) throw RunFileError(path + ": no " + std::string(p) + " (not a granseg run file?)");
+    const auto edges = read_all<double>(file_, path, "/particles/all/box/edges", H5T_NATIVE_DOUBLE);
+    if (edges.size() != 2) throw RunFileError(path + ": /particles/all/box/edges must hold [Lx, Ly]");
+    box_ = {edges[0], edges[1]};
+    const auto sp = read_all<int>(file_, path, "/particles/all/species", H5T_NATIVE_INT);
+    const auto r = read_all<double>(file_, path, "/particles/all/radius", H5T_NATIVE_DOUBLE);
+    const auto m = read_all<double>(file_, path, "/particles/all/mass", H5T_NATIVE_DOUBLE);
+    if (r.size() != sp.size() || m.size() != sp.size())
+      throw RunFileError(path + ": species, radius and mass have different lengths");
+    radius_ = mass_ = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+    species_.resize(sp.size());
+    for (std::size_t i = 0; i < sp.size(); ++i) {
+      if (sp[i] != kC && sp[i] != kP)
+        throw RunFileError(path + ": /particles/all/species[" + std::to_string(i) + "] = " + std::to_string(sp[i]) + " (allowed 0 = c, 1 = p)");
+      species_[i] = static_cast<std::uint8_t>(sp[i]);
+      if (std::isnan(radius_[sp[i]])) { radius_[sp[i]] = r[i]; mass_[sp[i]] = m[i]; }
+      if (r[i] != radius_[sp[i]] || m[i] != mass_[sp[i]])
+        throw RunFileError(path + ": particles of species " + species_name(sp[i]) + " differ in radius or mass");
+    }
+    const auto steps = read_all<long long>(file_, path, "/particles/all/position/step", H5T_NATIVE_LLONG);
+    steps_.assign(steps.begin(), steps.end());
+    times_ = read_all<double>(file_, path, "/particles/all/position/time", H5T_NATIVE_DOUBLE);
+    if (times_.size() != steps_.size()) throw RunFileError(path + ": position step and time differ in length");
+    compacity_ = std::numeric_limits<double>::quiet_NaN();
+    complete_ = false;
+    if (link_exists(file_, "/parameters")) {
+      hid_t g = H5Gopen2(file_, "/parameters", H5P_DEFAULT);
+      if (H5Aexists(g, "compacity") > 0) {
+        hid_t a = H5Aopen(g, "compacity", H5P_DEFAULT);
+        H5Aread(a, H5T_NATIVE_DOUBLE, &compacity_);
+        H5Aclose(a);
+      }
+      if (H5Aexists(g, "complete") > 0) {
+        int c = 0;
+        hid_t a = H5Aopen(g, "complete", H5P_DEFAULT);
+        H5Aread(a, H5T_NATIVE_INT, &c);
+        H5Aclose(a);
+        complete_ = c == 1;
+      }
+      H5Gclose(g);
+    }
+  } catch (...) {
+    H5Fclose(file_);
+    throw;
+  }
+}
+
+RunFile::~RunFile() {
+  if (file_ >= 0) H5Fclose(file_);
+}
+
+void RunFile::read_vectors(const std::string& name, std::size_t k, std::vector<double>* a, std::vector<double>* b) const {
+  hid_t d = H5Dopen2(file_, name.c_str(), H5P_DEFAULT);
+  if (d < 0) throw RunFileError(path_ + ": cannot open " + name);
+  hid_t space = H5Dget_space(d);
+  hsize_t dims[3] = {0, 0, 0};
+  const int rank = H5Sget_simple_extent_dims(space, dims, nullptr);
+  const std::size_t n = species_.size();
+  if (rank != 3 || dims[1] != n || dims[2] != 2 || k >= dims[0]) {
+    H5Sclose(space);
+    H5Dclose(d);
+    throw RunFileError(path_ + ": " + name + " is not [frames][" + std::to_string(n) + "][2] with frame " + std::to_string(k));
+  }
+  hsize_t start[3] = {k, 0, 0}, count[3] = {1, n, 2};
+  H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr);
+  hid_t mem = H5Screate_simple(3, count, nullptr);
+  std::vector<double> row(2 * n);
+  const herr_t st = H5Dread(d, H5T_NATIVE_DOUBLE, mem, space, H5P_DEFAULT, row.data());
+  H5Sclose(mem);
+  H5Sclose(space);
+  H5Dclose(d);
+  if (st < 0) throw RunFileError(path_ + ": cannot read frame " + std::to_string(k) + " of " + name);
+  a->resize(n);
+  b->resize(n);
+  for (std::size_t i = 0; i < n; ++i) { (*a)[i] = row[2 * i]; (*b)[i] = row[2 * i + 1]; }
+}
+
+void RunFile::read_frame(std::size_t k, std::vector<double>* x, std::vector<double>* y, std::vector<double>* vx,
+                         std::vector<double>* vy) const {
+  read_vectors("/particles/all/position/value", k, x, y);
+  read_vectors("/particles/all/velocity/value", k, vx, vy);
+}
+
+RunFile::Series RunFile::read_series(const std::string& group) const {
+  if (!link_exists(file_, group + "/value")) throw RunFileError(path_ + ": no time series " + group);
+  Series s;
+  const auto steps = read_all<long long>(file_, path_, group + "/step", H5T_NATIVE_LLONG);
+  s.step.assign(steps.begin(), steps.end());
+  s.time = read_all<double>(file_, path_, group + "/time", H5T_NATIVE_DOUBLE);
+  s.value = read_all<double>(file_, path_, group + "/value", H5T_NATIVE_DOUBLE);
+  return s;
+}
+
+namespace {
+
+template <class T>
+void write_dataset(hid_t group, const char* name, hid_t type, const std::vector<T>& values, const std::string& where) {
+  const hsize_t n = values.size();
+  hid_t space = H5Screate_simple(1, &n, nullptr);
+  hid_t d = H5Dcreate2(group, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const herr_t st = d < 0 ? -1 : (n == 0 ? 0 : H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()));
+  if (d >= 0) H5Dclose(d);
+  H5Sclose(space);
+  if (st < 0) throw RunFileError(where + ": cannot write " + name);
+}
+
+hid_t open_or_create_group(hid_t parent, const char* name) {
+  if (H5Lexists(parent, name, H5P_DEFAULT) > 0) return H5Gopen2(parent, name, H5P_DEFAULT);
+  return H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+}
+
+}  // namespace
+
+AnalysisGroup time_series(const std::string& name, const std::vector<std::int64_t>& step, const std::vector<double>& time,
+                          const std::vector<double>& value) {
+  AnalysisGroup g;
+  g.name = name;
+  g.integers.emplace_back("step", step);
+  g.reals.emplace_back("time", time);
+  g.reals.emplace_back("value", value);
+  return g;
+}
+
+namespace {
+
+void write_string_attribute(hid_t obj, const std::string& name, const std::string& value, const std::string& where) {
+  hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, value.size() + 1);
+  hid_t space = H5Screate(H5S_SCALAR);
+  hid_t a = H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
+  const herr_t st = a < 0 ? -1 : H5Awrite(a, type, value.c_str());
+  if (a >= 0) H5Aclose(a);
+  H5Sclose(space);
+  H5Tclose(type);
+  if (st < 0) throw RunFileError(where + ": cannot write attribute " + name);
+}
+
+void fill_group(hid_t g, const AnalysisGroup& group, const std::string& where) {
+  for (const auto& [name, values] : group.integers) {
+    const std::vector<long long> v(values.begin(), values.end());
+    write_dataset(g, name.c_str(), H5T_NATIVE_LLONG, v, where);
+  }
+  for (const auto& [name, values] : group.reals) write_dataset(g, name.c_str(), H5T_NATIVE_DOUBLE, values, where);
+  for (const auto& [name, value] : group.attributes) write_string_attribute(g, name, value, where);
+}
+
+}  // namespace
+
+void write_analysis(const std::string& path, const std::vector<AnalysisGroup>& groups) {
+  silence_hdf5();
+  hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (file < 0) throw RunFileError(path + ": cannot open for writing the /analysis group");
+  hid_t analysis = open_or_create_group(file, "analysis");
+  try {
+    if (analysis < 0) throw RunFileError(path + ": cannot create /analysis");
+    for (const auto& group : groups) {
+      const std::string tmp = "." + group.name + ".tmp";
+      if (H5Lexists(analysis, tmp.c_str(), H5P_DEFAULT) > 0) H5Ldelete(analysis, tmp.c_str(), H5P_DEFAULT);
+      hid_t g = H5Gcreate2(analysis, tmp.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+      if (g < 0) throw RunFileError(path + ": cannot create /analysis/" + tmp);
+      try {
+        fill_group(g, group, path);
+      } catch (...) {
+        H5Gclose(g);
+        throw;
+      }
+      H5Gclose(g);
+      if (H5Lexists(analysis, group.name.c_str(), H5P_DEFAULT) > 0) H5Ldelete(analysis, group.name.c_str(), H5P_DEFAULT);
+      if (H5Lmove(analysis, tmp.c_str(), analysis, group.name.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0)
+        throw RunFileError(path + ": cannot move /analysis/" + tmp + " to /analysis/" + group.name);
+    }
+  } catch (...) {
+    if (analysis >= 0) H5Gclose(analysis);
+    H5Fclose(file);
+    throw;
+  }
+  H5Gclose(analysis);
+  if (H5Fclose(file) < 0) throw RunFileError(path + ": error while closing after writing /analysis");
+}
+
+}  // namespace granseg::analysis

@@ -1,0 +1,8 @@
+# Fig. 13 snapshot (p's black); see paper_params/figures.toml.
+load dir.'style.gp'
+title_text = 'Fig. 13: no driving, {/Symbol s}_c -> 0.05 {/Symbol s}_c'
+times = system("grep '^# block' '".data."' | sed -E 's/.*t = ([0-9.e+-]+) s.*/\\1/'")
+panel_title(k) = sprintf('t = %.1f s', word(times, k+1) + 0)
+rows = 1
+cols = 1
+load dir.'snapshots.gp'

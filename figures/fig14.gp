@@ -1,0 +1,8 @@
+# Fig. 14 snapshot (p's black); see paper_params/figures.toml.
+load dir.'style.gp'
+title_text = 'Fig. 14: {/Symbol s}_{cx} -> 0.05 {/Symbol s}_{cx}, {/Symbol s}_{px} -> 2 {/Symbol s}_{px}, end walls driving'
+times = system("grep '^# block' '".data."' | sed -E 's/.*t = ([0-9.e+-]+) s.*/\\1/'")
+panel_title(k) = sprintf('t = %.1f s', word(times, k+1) + 0)
+rows = 1
+cols = 1
+load dir.'snapshots.gp'

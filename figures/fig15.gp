@@ -1,0 +1,8 @@
+# Fig. 15 snapshot (p's black); see paper_params/figures.toml.
+load dir.'style.gp'
+title_text = 'Fig. 15: T_p = 1600 T_c'
+times = system("grep '^# block' '".data."' | sed -E 's/.*t = ([0-9.e+-]+) s.*/\\1/'")
+panel_title(k) = sprintf('t = %.1f s', word(times, k+1) + 0)
+rows = 1
+cols = 1
+load dir.'snapshots.gp'

@@ -1,0 +1,170 @@
+// granseg-figure: the figure pipeline. `make` plans a figure's runs (paper_params/figures.toml and
+// a profile), simulates the ones the cache lacks, writes the data table and plots it with the
+// figure's gnuplot script; `check` tests the paper's claim on a data table; `report` writes
+// figures/out/REPORT.md.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "claims.hpp"
+#include "figure_data.hpp"
+#include "plan.hpp"
+#include "runner.hpp"
+
+namespace {
+
+using namespace granseg::figures;
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+struct Options {
+  std::vector<std::string> figures;
+  std::string profile = "quick";
+  std::string source = GRANSEG_SOURCE_DIR;
+  std::string cache, out;
+  int jobs = 1;
+  bool no_plot = false;
+};
+
+PlanPaths paths_of(const Options& o) {
+  return {o.source + "/paper_params", o.cache.empty() ? o.source + "/runs/cache" : o.cache};
+}
+std::string out_dir(const Options& o) { return o.out.empty() ? o.source + "/figures/out" : o.out; }
+std::string data_dir(const Options& o) { return out_dir(o) + "/" + o.profile; }
+
+std::vector<std::string> expand(const Options& o) {
+  if (o.figures.size() == 1 && o.figures[0] == "all") return figure_ids(paths_of(o));
+  return o.figures;
+}
+
+std::string git_commit(const std::string& source) {
+  const std::string cmd = "git -C '" + source + "' rev-parse --short HEAD 2>/dev/null";
+  std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd.c_str(), "r"), pclose);
+  char buf[64] = {0};
+  if (!p || !fgets(buf, sizeof buf, p.get())) return "unknown";
+  std::string s(buf);
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
+  const std::string dirty = "git -C '" + source + "' status --porcelain --untracked-files=no 2>/dev/null";
+  std::unique_ptr<FILE, int (*)(FILE*)> d(popen(dirty.c_str(), "r"), pclose);
+  if (d && fgets(buf, sizeof buf, d.get())) s += "+dirty";
+  return s;
+}
+
+void plot(const FigurePlan& plan, const Options& o, const std::string& commit) {
+  const std::string script = o.source + "/figures/" + plan.id + ".gp";
+  if (!fs::exists(script)) throw PlanError(script + ": no gnuplot script for " + plan.id);
+  const std::string dat = data_dir(o) + "/" + plan.id;
+  const std::string stamp = plan.id + " | profile " + plan.profile + " | commit " + commit + " | " +
+                            std::to_string(plan.all_runs().size()) + " runs";
+  for (const char* term : {"png", "pdf"}) {
+    const std::string target = out_dir(o) + "/" + plan.id + "." + term;
+    const std::string cmd = "gnuplot -e \"dir='" + o.source + "/figures/'; data='" + dat + ".dat'; extra='" + dat +
+                            (plan.kind == Kind::kSnapshots ? ".summary.dat" : ".fits") + "'; out='" + target +
+                            ".tmp'; term='" + term + "'; stamp='" + stamp + "'\" '" + script + "'";
+    if (std::system(cmd.c_str()) != 0) throw PlanError("gnuplot failed on " + script + " (command: " + cmd + ")");
+    fs::rename(target + ".tmp", target);
+  }
+}
+
+int make(const Options& o, const std::string& granseg) {
+  const auto ids = expand(o);
+  const std::string commit = git_commit(o.source);
+  for (const auto& id : ids) {
+    const auto start = Clock::now();
+    const FigurePlan plan = plan_figure(id, o.profile, paths_of(o));
+    std::fprintf(stderr, "granseg-figure: %s (%s), profile %s: %zu runs\n", id.c_str(), plan.title.c_str(),
+                 o.profile.c_str(), plan.all_runs().size());
+    run_missing(plan.all_runs(), paths_of(o), {granseg, o.jobs, "W"});
+    write_figure_data(plan, paths_of(o), {commit}, data_dir(o));
+    if (!o.no_plot) plot(plan, o, commit);
+    std::fprintf(stderr, "granseg-figure: %s done in %.1f s: %s/%s.{png,pdf}, data %s/%s.dat\n", id.c_str(),
+                 std::chrono::duration<double>(Clock::now() - start).count(), out_dir(o).c_str(), id.c_str(),
+                 data_dir(o).c_str(), id.c_str());
+  }
+  return 0;
+}
+
+int show_plan(const Options& o) {
+  for (const auto& id : expand(o)) {
+    const FigurePlan plan = plan_figure(id, o.profile, paths_of(o));
+    std::printf("%s: %s (%s)\n", id.c_str(), plan.title.c_str(), kind_name(plan.kind));
+    for (const RunSpec* r : plan.all_runs())
+      std::printf("  %s  %-8s  C = %.4f  %s\n", r->hash.c_str(), is_cached(paths_of(o), *r) ? "cached" : "missing",
+                  r->compacity, r->label.c_str());
+  }
+  return 0;
+}
+
+int check(const Options& o) {
+  int failed = 0;
+  for (const auto& id : expand(o)) {
+    const ClaimResult r = check_claim(id, data_dir(o));
+    std::printf("%s: %s: %s\n  %s\n", id.c_str(), r.passed ? "PASS" : "FAIL", r.claim.c_str(), r.measured.c_str());
+    failed += r.passed ? 0 : 1;
+  }
+  return failed == 0 ? 0 : 1;
+}
+
+int report(const Options& o) {
+  const std::string path = out_dir(o) + "/REPORT.md";
+  std::ofstream f(path + ".tmp");
+  f << "# Figure report (profile " << o.profile << ", commit " << git_commit(o.source) << ")\n\n"
+    << "Each figure's data table (figures/out/" << o.profile << "/figN.dat) against the paper's claim; "
+    << "tolerances are stated and justified in figures/pipeline/claims.cpp.\n\n"
+    << "| figure | claim | result | measured |\n|---|---|---|---|\n";
+  int failed = 0;
+  for (const auto& id : figure_ids(paths_of(o))) {
+    const ClaimResult r = check_claim(id, data_dir(o));
+    f << "| [" << id << "](" << id << ".png) | " << r.claim << " | " << (r.passed ? "pass" : "**FAIL**") << " | "
+      << r.measured << " |\n";
+    failed += r.passed ? 0 : 1;
+  }
+  f.close();
+  fs::rename(path + ".tmp", path);
+  std::fprintf(stderr, "granseg-figure: wrote %s (%d failing)\n", path.c_str(), failed);
+  return failed == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"granseg-figure: regenerate the figures of Ehrhardt, Stephenson & Reis, PRE 71, 041301 (2005)"};
+  app.require_subcommand(1);
+  Options o;
+  std::string granseg = (fs::path(argv[0]).parent_path() / "granseg").string();
+  auto common = [&](CLI::App* c) {
+    c->add_option("figures", o.figures, "fig1 ... fig15, or all")->required();
+    c->add_option("--profile", o.profile, "quick or paper (paper_params/profiles/)");
+    c->add_option("--source", o.source, "source tree (paper_params/, figures/)");
+    c->add_option("--cache", o.cache, "run cache (default <source>/runs/cache)");
+    c->add_option("--out", o.out, "output folder (default <source>/figures/out)");
+  };
+  auto* make_cmd = app.add_subcommand("make", "simulate what the cache lacks, write the data, plot");
+  common(make_cmd);
+  make_cmd->add_option("-j,--jobs", o.jobs, "engine runs at a time")->check(CLI::Range(1, 256));
+  make_cmd->add_flag("--no-plot", o.no_plot, "data tables only");
+  make_cmd->add_option("--granseg", granseg, "the granseg executable");
+  auto* plan_cmd = app.add_subcommand("plan", "list a figure's runs and whether they are cached");
+  common(plan_cmd);
+  auto* check_cmd = app.add_subcommand("check", "check the paper's claim on a figure's data table");
+  common(check_cmd);
+  auto* report_cmd = app.add_subcommand("report", "check every figure and write figures/out/REPORT.md");
+  report_cmd->add_option("--profile", o.profile, "quick or paper");
+  report_cmd->add_option("--source", o.source, "source tree");
+  report_cmd->add_option("--out", o.out, "output folder");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*make_cmd) return make(o, granseg);
+    if (*plan_cmd) return show_plan(o);
+    if (*check_cmd) return check(o);
+    if (*report_cmd) return report(o);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "granseg-figure: error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,256 @@
+#include "plan.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <unistd.h>
+
+#include "granseg_version.hpp"
+#include "scene.hpp"
+
+namespace granseg::figures {
+namespace fs = std::filesystem;
+namespace {
+
+toml::table parse_file(const std::string& path) {
+  try {
+    return toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw PlanError(path + ":" + std::to_string(e.source().begin.line) + ": TOML syntax error: " +
+                    std::string(e.description()));
+  }
+}
+
+void require_known(const toml::table& t, const std::set<std::string>& allowed, const std::string& file,
+                   const std::string& where) {
+  for (const auto& [k, v] : t) {
+    if (allowed.count(std::string(k.str()))) continue;
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    throw PlanError(file + ":" + std::to_string(v.source().begin.line) + ": unknown key '" + where +
+                    std::string(k.str()) + "' (allowed: " + list + ")");
+  }
+}
+
+// Deep merge: tables merge key by key, anything else in `over` replaces `base`.
+void merge_into(toml::table& base, const toml::table& over) {
+  for (const auto& [k, v] : over) {
+    if (const auto* sub = v.as_table()) {
+      if (auto* mine = base.get_as<toml::table>(k)) { merge_into(*mine, *sub); continue; }
+    }
+    base.insert_or_assign(k, v);
+  }
+}
+
+void set_path(toml::table& t, const std::vector<std::string>& path, double value) {
+  toml::table* at = &t;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    if (!at->get_as<toml::table>(path[i])) at->insert_or_assign(path[i], toml::table{});
+    at = at->get_as<toml::table>(path[i]);
+  }
+  at->insert_or_assign(path.back(), value);
+}
+
+std::vector<double> numbers(const toml::node* n, const std::string& file, const std::string& key) {
+  std::vector<double> out;
+  if (!n) return out;
+  const auto* a = n->as_array();
+  if (!a) throw PlanError(file + ": key '" + key + "' must be an array of numbers");
+  for (const auto& e : *a) {
+    if (!e.is_number()) throw PlanError(file + ": key '" + key + "' must be an array of numbers");
+    out.push_back(e.value<double>().value());
+  }
+  return out;
+}
+
+// FNV-1a, 64 bit: stable across compilers and machines, unlike std::hash.
+std::string fnv1a(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char ch : text) { h ^= ch; h *= 1099511628211ull; }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+// The key is the resolved scene (every parameter, the seed; comments and the file's name
+// dropped) and the model version, so equal physics shares one run across figures and profiles.
+std::string cache_key(const Scene& scene) {
+  std::istringstream in(scene_to_toml(scene));
+  std::string line, text;
+  while (std::getline(in, line))
+    if (line.empty() || line[0] != '#') text += line + "\n";
+  return fnv1a(text + "model_version = " + std::to_string(GRANSEG_MODEL_VERSION) + "\n");
+}
+
+std::string format_value(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+}  // namespace
+
+const char* kind_name(Kind k) {
+  switch (k) {
+    case Kind::kSnapshots: return "snapshots";
+    case Kind::kTimeSeries: return "time_series";
+    case Kind::kSaturation: return "saturation";
+    case Kind::kVoronoi: return "voronoi";
+    case Kind::kVoronoiPeaks: return "voronoi_peaks";
+  }
+  return "?";
+}
+
+std::vector<const RunSpec*> FigurePlan::all_runs() const {
+  std::vector<const RunSpec*> out;
+  for (const auto& s : series)
+    for (const auto& p : s.points)
+      for (const auto& r : p.runs) out.push_back(&r);
+  return out;
+}
+
+std::vector<std::string> figure_ids(const PlanPaths& paths) {
+  const toml::table manifest = parse_file(paths.params_dir + "/figures.toml");
+  std::vector<std::string> ids;
+  for (const auto& [k, v] : manifest) ids.emplace_back(k.str());
+  std::sort(ids.begin(), ids.end(), [](const std::string& a, const std::string& b) {
+    return std::stoi(a.substr(3)) < std::stoi(b.substr(3));
+  });
+  return ids;
+}
+
+std::string run_scene_path(const PlanPaths& p, const RunSpec& r) { return p.cache_dir + "/" + r.hash + ".toml"; }
+std::string run_file_path(const PlanPaths& p, const RunSpec& r) { return p.cache_dir + "/" + r.hash + ".h5"; }
+std::string run_log_path(const PlanPaths& p, const RunSpec& r) { return p.cache_dir + "/" + r.hash + ".log"; }
+
+FigurePlan plan_figure(const std::string& id, const std::string& profile, const PlanPaths& paths) {
+  const std::string manifest_file = paths.params_dir + "/figures.toml";
+  const std::string profile_file = paths.params_dir + "/profiles/" + profile + ".toml";
+  if (!fs::exists(profile_file))
+    throw PlanError(profile_file + ": no such profile (allowed PROFILE: quick, paper)");
+  const toml::table manifest = parse_file(manifest_file);
+  const toml::table prof = parse_file(profile_file);
+  const auto* fig = manifest[id].as_table();
+  if (!fig) throw PlanError(manifest_file + ": no figure '" + id + "' (allowed: fig1 ... fig15)");
+  require_known(*fig, {"title", "kind", "measure", "runs_per_point", "times", "frames", "transition_fits",
+                       "experimental_transition", "series"}, manifest_file, id + ".");
+
+  std::set<std::string> profile_keys = {"description", "runs_per_point", "scene"};
+  for (const auto& f : figure_ids(paths)) profile_keys.insert(f);
+  require_known(prof, profile_keys, profile_file, "");
+  const toml::table* prof_fig = prof[id].as_table();
+  if (prof_fig) require_known(*prof_fig, {"times", "runs_per_point", "scene", "frames"}, profile_file, id + ".");
+
+  FigurePlan plan;
+  plan.id = id;
+  plan.profile = profile;
+  plan.title = (*fig)["title"].value_or(std::string(id));
+  const std::string kind = (*fig)["kind"].value_or(std::string());
+  static const std::vector<std::pair<std::string, Kind>> kinds = {
+      {"snapshots", Kind::kSnapshots}, {"time_series", Kind::kTimeSeries}, {"saturation", Kind::kSaturation},
+      {"voronoi", Kind::kVoronoi}, {"voronoi_peaks", Kind::kVoronoiPeaks}};
+  auto kind_it = std::find_if(kinds.begin(), kinds.end(), [&](const auto& k) { return k.first == kind; });
+  if (kind_it == kinds.end())
+    throw PlanError(manifest_file + ": key '" + id + ".kind' = \"" + kind +
+                    "\" (allowed: snapshots, time_series, saturation, voronoi, voronoi_peaks)");
+  plan.kind = kind_it->second;
+  plan.measure = (*fig)["measure"].value_or(std::string());
+  if ((plan.kind == Kind::kTimeSeries || plan.kind == Kind::kSaturation) && plan.measure != "W" &&
+      plan.measure != "area")
+    throw PlanError(manifest_file + ": key '" + id + ".measure' must be \"W\" or \"area\"");
+  plan.runs_per_point = static_cast<int>(
+      (*fig)["runs_per_point"].value_or(prof["runs_per_point"].value_or(std::int64_t{1})));
+  plan.times = numbers((*fig)["times"].node(), manifest_file, id + ".times");
+  plan.frames = static_cast<int>((*fig)["frames"].value_or(std::int64_t{45}));
+  plan.transition_fits = (*fig)["transition_fits"].value_or(false);
+  plan.experimental_transition = numbers((*fig)["experimental_transition"].node(), manifest_file, id + ".experimental_transition");
+  if (prof_fig) {
+    if (auto t = numbers((*prof_fig)["times"].node(), profile_file, id + ".times"); !t.empty()) plan.times = t;
+    if (auto r = (*prof_fig)["runs_per_point"].value<std::int64_t>()) plan.runs_per_point = static_cast<int>(*r);
+    if (auto f = (*prof_fig)["frames"].value<std::int64_t>()) plan.frames = static_cast<int>(*f);
+  }
+  if (plan.runs_per_point < 1 || plan.runs_per_point > 100)
+    throw PlanError(manifest_file + ": key '" + id + ".runs_per_point' out of range (allowed 1 ... 100)");
+
+  toml::table overrides;
+  if (const auto* s = prof["scene"].as_table()) merge_into(overrides, *s);
+  if (prof_fig)
+    if (const auto* s = (*prof_fig)["scene"].as_table()) merge_into(overrides, *s);
+
+  const auto* series = (*fig)["series"].as_array();
+  if (!series || series->empty()) throw PlanError(manifest_file + ": figure '" + id + "' has no [[" + id + ".series]]");
+  fs::create_directories(paths.cache_dir);
+  for (const auto& node : *series) {
+    const auto* st = node.as_table();
+    if (!st) throw PlanError(manifest_file + ": '" + id + ".series' entries must be tables");
+    require_known(*st, {"name", "scene", "compacity", "noise_scale"}, manifest_file, id + ".series.");
+    Series out;
+    out.name = (*st)["name"].value_or(std::string());
+    out.scene_file = (*st)["scene"].value_or(std::string());
+    const std::string family = fs::absolute(paths.params_dir + "/" + out.scene_file).lexically_normal().string();
+    if (out.scene_file.empty() || !fs::exists(family))
+      throw PlanError(manifest_file + ": key '" + id + ".series.scene' = \"" + out.scene_file +
+                      "\" names no file in " + paths.params_dir);
+    std::vector<double> values = {0.0};
+    if (st->contains("compacity")) {
+      out.scan = "compacity";
+      values = numbers((*st)["compacity"].node(), manifest_file, id + ".series.compacity");
+    } else if (st->contains("noise_scale")) {
+      out.scan = "noise_scale";
+      values = numbers((*st)["noise_scale"].node(), manifest_file, id + ".series.noise_scale");
+    }
+    const Scene base = load_scene(family);
+    for (double v : values) {
+      Point point;
+      point.value = v;
+      for (int replica = 1; replica <= plan.runs_per_point; ++replica) {
+        toml::table t = overrides;
+        if (out.scan == "compacity") set_path(t, {"composition", "compacity"}, v);
+        if (out.scan == "noise_scale") {
+          for (const char* sp : {"c", "p"}) {
+            const auto& q = base.species[std::string(sp) == "c" ? kC : kP];
+            set_path(t, {"species", sp, "noise_x"}, v * q.noise_x);
+            set_path(t, {"species", sp, "noise_y"}, v * q.noise_y);
+          }
+        }
+        t.insert_or_assign("seed", static_cast<std::int64_t>(replica));
+        RunSpec run;
+        run.value = v;
+        run.replica = replica;
+        run.label = id + (out.name.empty() ? "" : " " + out.name) +
+                    (out.scan.empty() ? "" : " " + std::string(out.scan == "compacity" ? "C" : "sigma") + "=" + format_value(v)) +
+                    " #" + std::to_string(replica);
+        std::ostringstream text;
+        text << "# " << run.label << " (profile " << profile << "), written by granseg-figure from "
+             << "paper_params/figures.toml and profiles/" << profile << ".toml\n";
+        text << "extends = \"" << family << "\"\n" << toml::toml_formatter(t) << "\n";
+        run.scene_text = text.str();
+        // Resolve through the engine's own loader, so the key sees exactly what a run sees.
+        const std::string scratch = paths.cache_dir + "/.plan-" + std::to_string(::getpid()) + ".toml";
+        { std::ofstream f(scratch); f << run.scene_text; }
+        Scene resolved;
+        try {
+          resolved = load_scene(scratch);
+        } catch (const SceneError& e) {
+          fs::remove(scratch);
+          throw PlanError(std::string("run '") + run.label + "' (profile " + profile + "): " + e.what());
+        }
+        fs::remove(scratch);
+        run.hash = cache_key(resolved);
+        run.compacity = resolved.compacity();
+        point.runs.push_back(run);
+      }
+      out.points.push_back(std::move(point));
+    }
+    plan.series.push_back(std::move(out));
+  }
+  return plan;
+}
+
+}  // namespace granseg::figures

@@ -1,0 +1,69 @@
+// What a figure needs: its runs, each a resolved scene with a cache key. Reads
+// paper_params/figures.toml (the figures' scenes and scans) and a profile
+// (paper_params/profiles/<name>.toml); knows nothing of running or plotting.
+#pragma once
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace granseg::figures {
+
+// A manifest or profile that cannot be used: names the file and the key.
+struct PlanError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+enum class Kind { kSnapshots, kTimeSeries, kSaturation, kVoronoi, kVoronoiPeaks };
+const char* kind_name(Kind k);
+
+struct RunSpec {
+  std::string label;        // e.g. "fig5 C=0.401 #1", for progress lines
+  std::string scene_text;   // TOML that extends the family scene with the overrides
+  std::string hash;         // cache key: resolved scene + model version (16 hex digits)
+  double value = 0;         // the scanned value (compacity or noise scale; 0 if no scan)
+  int replica = 1;          // run number within the point (the seed)
+  double compacity = 0;     // of the resolved scene
+};
+
+struct Point {
+  double value = 0;              // scanned value
+  std::vector<RunSpec> runs;     // runs_per_point runs with seeds 1, 2, ...
+};
+
+struct Series {
+  std::string name;              // legend ("" for the figure's main series)
+  std::string scene_file;        // family scene, relative to paper_params/
+  std::string scan;              // "compacity", "noise_scale" or "" (a single point)
+  std::vector<Point> points;
+};
+
+struct FigurePlan {
+  std::string id;                // "fig5"
+  std::string title;
+  Kind kind = Kind::kSnapshots;
+  std::string measure;           // "W" or "area" (time_series, saturation)
+  std::string profile;           // "quick" or "paper"
+  int runs_per_point = 1;
+  std::vector<double> times;     // snapshots: s
+  int frames = 45;               // voronoi: stored frames at the end of each run
+  bool transition_fits = false;
+  std::vector<double> experimental_transition;  // {C_t, error}
+  std::vector<Series> series;
+  std::vector<const RunSpec*> all_runs() const;
+};
+
+struct PlanPaths {
+  std::string params_dir;        // paper_params/
+  std::string cache_dir;         // runs/cache/
+};
+
+std::vector<std::string> figure_ids(const PlanPaths& paths);  // fig1 ... fig15, in order
+FigurePlan plan_figure(const std::string& id, const std::string& profile, const PlanPaths& paths);
+
+// Cache layout: <cache_dir>/<hash>.toml (the scene), .h5 (the run), .log (its progress).
+std::string run_scene_path(const PlanPaths& paths, const RunSpec& run);
+std::string run_file_path(const PlanPaths& paths, const RunSpec& run);
+std::string run_log_path(const PlanPaths& paths, const RunSpec& run);
+
+}  // namespace granseg::figures

@@ -1,0 +1,25 @@
+// Runs the engine for every run of a plan that the cache lacks: `granseg run` child processes,
+// up to `jobs` at a time, each logging to its cache entry; a line per run started and finished
+// with its wall time, and the engines' own progress every few seconds while they run.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "plan.hpp"
+
+namespace granseg::figures {
+
+struct RunnerOptions {
+  std::string granseg;          // path of the granseg executable
+  int jobs = 1;
+  std::string insitu_measures;  // passed to `granseg run --measure`
+};
+
+// Returns the number of runs simulated (0 when everything was cached). Throws PlanError naming
+// the run and its log when a run fails.
+int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths, const RunnerOptions& options);
+
+// True when the cache holds a complete run file for `run`.
+bool is_cached(const PlanPaths& paths, const RunSpec& run);
+
+}  // namespace granseg::figures
