@@ -1,8 +1,11 @@
 # Thin wrapper over CMake/CTest; every target does its own set-up on a fresh Debian 12 machine.
-BUILD ?= build
-JOBS  ?= 2
+BUILD   ?= build
+JOBS    ?= 2
+PROFILE ?= quick
+LAUNCHER ?= local
+FIGURES := fig1 fig2 fig3 fig4 fig5 fig6 fig7 fig8 fig9 fig10 fig11 fig12 fig13 fig14 fig15
 
-.PHONY: all deps build test bench clean
+.PHONY: all deps build test bench clean figures nightly $(FIGURES)
 
 all: build
 
@@ -17,6 +20,16 @@ build: deps $(BUILD)/CMakeCache.txt
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+# make fig5 [PROFILE=quick|paper] [JOBS=2]: simulate what the run cache lacks, then data and plot.
+$(FIGURES) figures: build
+	PROFILE=$(PROFILE) JOBS=$(JOBS) LAUNCHER=$(LAUNCHER) cmake --build $(BUILD) --target $@
+
+# All figures at the quick profile, their claim tests, and figures/out/REPORT.md.
+nightly: build
+	PROFILE=quick JOBS=$(JOBS) cmake --build $(BUILD) --target figures
+	ctest --test-dir $(BUILD) -L figures --output-on-failure -j $(JOBS) || true
+	$(BUILD)/bin/granseg-figure report --profile quick
 
 bench: build
 	bash bench/run_all.sh $(BUILD)

@@ -10,14 +10,14 @@ target_include_directories(granseg-figure PRIVATE ${PROJECT_BINARY_DIR}/sim)
 set(figure_ids fig1 fig2 fig3 fig4 fig5 fig6 fig7 fig8 fig9 fig10 fig11 fig12 fig13 fig14 fig15)
 foreach(fig IN LISTS figure_ids)
   add_custom_target(${fig}
-    COMMAND sh -c "exec \"$0\" make ${fig} --profile \"\${PROFILE:-quick}\" --jobs \"\${JOBS:-2}\"" $<TARGET_FILE:granseg-figure>
+    COMMAND sh -c "exec \"$0\" make ${fig} --profile \"\${PROFILE:-quick}\" --jobs \"\${JOBS:-2}\" --launcher \"\${LAUNCHER:-local}\"" $<TARGET_FILE:granseg-figure>
     DEPENDS granseg granseg-figure
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
     USES_TERMINAL
     COMMENT "Figure ${fig} (PROFILE=\${PROFILE:-quick})")
 endforeach()
 add_custom_target(figures
-  COMMAND sh -c "exec \"$0\" make all --profile \"\${PROFILE:-quick}\" --jobs \"\${JOBS:-2}\"" $<TARGET_FILE:granseg-figure>
+  COMMAND sh -c "exec \"$0\" make all --profile \"\${PROFILE:-quick}\" --jobs \"\${JOBS:-2}\" --launcher \"\${LAUNCHER:-local}\"" $<TARGET_FILE:granseg-figure>
   DEPENDS granseg granseg-figure
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   USES_TERMINAL)

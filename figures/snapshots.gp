@@ -5,7 +5,8 @@ set size ratio -1
 unset key
 set xlabel 'x (mm)' offset 0, 0.5
 set ylabel 'y (mm)' offset 1, 0
-do for [k=0:rows*cols-1] {
+panel_count = exists("panels") ? panels : rows*cols
+do for [k=0:panel_count-1] {
   set title panel_title(k) font ',10'
   plot data index k using ($1*1e3):($2*1e3):($3*1e3):($4 == 1 ? p_colour : c_colour) \
        with circles fill solid noborder lc rgb variable

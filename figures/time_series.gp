@@ -5,4 +5,4 @@ set xlabel 'time t (s)'
 compacities = system("grep '^# block' '".data."' | sed -E 's/.*C = ([0-9.]+).*/\\1/'")
 blocks = words(compacities)
 set key outside right top noopaque title 'C'
-plot for [k=0:blocks-1] data index k using 1:2 with lines lt k+1 title word(compacities, k+1)
+plot for [k=0:blocks-1] data index k using 1:2 with lines lt k+1 title sprintf('%.3f', word(compacities, k+1) + 0)

@@ -25,3 +25,17 @@ foreach(t test_analysis_measures test_analysis_fits test_analysis_io)
 endforeach()
 target_compile_definitions(test_analysis_io PRIVATE GRANSEG_EXE="$<TARGET_FILE:granseg>")
 add_dependencies(test_analysis_io granseg)
+
+# Figure claims (label `figures`): one setup test regenerates every figure's data at the quick
+# profile (cached runs are reused, so only the first run of a fresh clone simulates), then one
+# test per figure checks the paper's claim on its table. The same checks run on paper-profile
+# data where it exists, and are skipped where it does not.
+add_test(NAME figures_quick_data
+         COMMAND granseg-figure make all --profile quick --jobs 2 --granseg $<TARGET_FILE:granseg>)
+set_tests_properties(figures_quick_data PROPERTIES FIXTURES_SETUP quick_figures LABELS figures TIMEOUT 1800)
+foreach(n RANGE 1 15)
+  add_test(NAME figure_claim_fig${n} COMMAND granseg-figure check fig${n} --profile quick)
+  set_tests_properties(figure_claim_fig${n} PROPERTIES FIXTURES_REQUIRED quick_figures LABELS figures)
+  add_test(NAME figure_claim_fig${n}_paper COMMAND granseg-figure check fig${n} --profile paper --skip-missing)
+  set_tests_properties(figure_claim_fig${n}_paper PROPERTIES LABELS figures SKIP_RETURN_CODE 77)
+endforeach()

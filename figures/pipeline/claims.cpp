@@ -89,15 +89,17 @@ struct Late {
   double early, late, late_error;
 };
 
-// Early: the first 5 % of the run; late: the last 25 %. The error of the late mean treats 1 s
-// of series as one independent sample (W and the area relax over seconds).
+// Early: 5-15 % of the run, after the first relaxation from the replica initial condition
+// (the tiles' wall layering dissolves within about a second); late: the last 25 %. The error
+// of the late mean treats 1 s of series as one independent sample (W and the area relax over
+// seconds).
 Late early_and_late(const Block& b) {
   const auto t = b.column(0), y = b.column(1);
   const std::size_t n = y.size();
-  const std::size_t e = std::max<std::size_t>(1, n / 20), l = n - std::max<std::size_t>(2, n / 4);
+  const std::size_t e0 = n / 20, e1 = std::max(e0 + 1, 3 * n / 20), l = n - std::max<std::size_t>(2, n / 4);
   const double dt = n > 1 ? (t.back() - t.front()) / static_cast<double>(n - 1) : 1.0;
   const auto corr = static_cast<std::size_t>(std::max(1.0, 1.0 / dt));
-  return {mean(y, 0, e), mean(y, l, n), standard_error(y, l, n, corr)};
+  return {mean(y, e0, e1), mean(y, l, n), standard_error(y, l, n, corr)};
 }
 
 using Check = std::function<ClaimResult(const std::string& dir)>;
@@ -301,7 +303,7 @@ ClaimResult claim_snapshot_segregates(const std::string& dir, const std::string&
   const Block& series = blocks.at(1);
   const Late l = early_and_late(series);
   ClaimResult r;
-  r.claim = what + ": the available area rises from the homogeneous start (late mean above the first 5 % by 3 errors)";
+  r.claim = what + ": the available area rises (late mean above its value at 5-15 % of the run by 3 errors)";
   r.passed = l.late > l.early + 3 * l.late_error;
   r.measured = "available area " + fmt(l.early) + " -> " + fmt(l.late) + " +- " + fmt(l.late_error);
   return r;

@@ -174,6 +174,10 @@ void saturation(const FigurePlan& plan, const PlanPaths& paths, Table& table, st
         }
         sats.push_back(fit.parameter("y_sat").value);
         sat_errs.push_back(fit.parameter("y_sat").error);
+        // Each run's relaxation time shows whether the profile's duration covers saturation.
+        fits << "# " << r.label << ": y_sat = " << fmt(sats.back()) << " +- " << fmt(sat_errs.back())
+             << ", y_0 = " << fmt(fit.parameter("y_0").value) << ", tau = " << fmt(fit.parameter("tau").value)
+             << " +- " << fmt(fit.parameter("tau").error) << " s, run length " << fmt(ts.t.empty() ? 0 : ts.t.back()) << " s\n";
       }
       double mean = kNaN, error = kNaN;
       if (sats.size() == 2) {

@@ -28,6 +28,8 @@ struct Options {
   std::string cache, out;
   int jobs = 1;
   bool no_plot = false;
+  bool skip_missing = false;
+  std::string launcher = "local";
 };
 
 PlanPaths paths_of(const Options& o) {
@@ -71,20 +73,27 @@ void plot(const FigurePlan& plan, const Options& o, const std::string& commit) {
 }
 
 int make(const Options& o, const std::string& granseg) {
-  const auto ids = expand(o);
+  const auto start = Clock::now();
   const std::string commit = git_commit(o.source);
-  for (const auto& id : ids) {
-    const auto start = Clock::now();
-    const FigurePlan plan = plan_figure(id, o.profile, paths_of(o));
-    std::fprintf(stderr, "granseg-figure: %s (%s), profile %s: %zu runs\n", id.c_str(), plan.title.c_str(),
-                 o.profile.c_str(), plan.all_runs().size());
-    run_missing(plan.all_runs(), paths_of(o), {granseg, o.jobs, "W"});
+  // Plan every figure first, so that the runs of all of them share the job slots.
+  std::vector<FigurePlan> plans;
+  std::vector<const RunSpec*> runs;
+  for (const auto& id : expand(o)) {
+    plans.push_back(plan_figure(id, o.profile, paths_of(o)));
+    std::fprintf(stderr, "granseg-figure: %s (%s), profile %s: %zu runs\n", id.c_str(), plans.back().title.c_str(),
+                 o.profile.c_str(), plans.back().all_runs().size());
+  }
+  for (const auto& plan : plans)
+    for (const RunSpec* r : plan.all_runs()) runs.push_back(r);
+  run_missing(runs, paths_of(o), {granseg, o.jobs, "W", o.launcher});
+  for (const auto& plan : plans) {
     write_figure_data(plan, paths_of(o), {commit}, data_dir(o));
     if (!o.no_plot) plot(plan, o, commit);
-    std::fprintf(stderr, "granseg-figure: %s done in %.1f s: %s/%s.{png,pdf}, data %s/%s.dat\n", id.c_str(),
-                 std::chrono::duration<double>(Clock::now() - start).count(), out_dir(o).c_str(), id.c_str(),
-                 data_dir(o).c_str(), id.c_str());
+    std::fprintf(stderr, "granseg-figure: %s written: %s/%s.{png,pdf}, data %s/%s.dat\n", plan.id.c_str(),
+                 out_dir(o).c_str(), plan.id.c_str(), data_dir(o).c_str(), plan.id.c_str());
   }
+  std::fprintf(stderr, "granseg-figure: %zu figure(s) in %.1f s wall\n", plans.size(),
+               std::chrono::duration<double>(Clock::now() - start).count());
   return 0;
 }
 
@@ -99,9 +108,17 @@ int show_plan(const Options& o) {
   return 0;
 }
 
+// CTest's SKIP_RETURN_CODE: the paper-profile checks skip where no paper data exists yet.
+constexpr int kSkipped = 77;
+
 int check(const Options& o) {
   int failed = 0;
   for (const auto& id : expand(o)) {
+    if (o.skip_missing && !fs::exists(data_dir(o) + "/" + id + ".dat")) {
+      std::printf("%s: SKIP: no %s data in %s (run `make %s PROFILE=%s`)\n", id.c_str(), o.profile.c_str(),
+                  data_dir(o).c_str(), id.c_str(), o.profile.c_str());
+      return kSkipped;
+    }
     const ClaimResult r = check_claim(id, data_dir(o));
     std::printf("%s: %s: %s\n  %s\n", id.c_str(), r.passed ? "PASS" : "FAIL", r.claim.c_str(), r.measured.c_str());
     failed += r.passed ? 0 : 1;
@@ -147,11 +164,14 @@ int main(int argc, char** argv) {
   common(make_cmd);
   make_cmd->add_option("-j,--jobs", o.jobs, "engine runs at a time")->check(CLI::Range(1, 256));
   make_cmd->add_flag("--no-plot", o.no_plot, "data tables only");
+  make_cmd->add_option("--launcher", o.launcher, "local (child processes) or slurm (a job array via sbatch --wait)")
+      ->check(CLI::IsMember({"local", "slurm"}));
   make_cmd->add_option("--granseg", granseg, "the granseg executable");
   auto* plan_cmd = app.add_subcommand("plan", "list a figure's runs and whether they are cached");
   common(plan_cmd);
   auto* check_cmd = app.add_subcommand("check", "check the paper's claim on a figure's data table");
   common(check_cmd);
+  check_cmd->add_flag("--skip-missing", o.skip_missing, "exit 77 (skipped) when the profile has no data table");
   auto* report_cmd = app.add_subcommand("report", "check every figure and write figures/out/REPORT.md");
   report_cmd->add_option("--profile", o.profile, "quick or paper");
   report_cmd->add_option("--source", o.source, "source tree");

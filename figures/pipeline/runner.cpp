@@ -45,6 +45,55 @@ pid_t spawn(const std::vector<std::string>& argv, const std::string& log) {
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+std::string quoted(const std::string& s) {
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+std::vector<std::string> run_command(const RunSpec& r, const PlanPaths& paths, const RunnerOptions& options) {
+  const std::string out = run_file_path(paths, r);
+  std::vector<std::string> argv = {options.granseg, "run", run_scene_path(paths, r), "-o", out};
+  if (!options.insitu_measures.empty()) { argv.push_back("--measure"); argv.push_back(options.insitu_measures); }
+  // A .part left by a killed run is continued where its last checkpoint stopped.
+  if (fs::exists(out + ".part")) argv.push_back("--resume");
+  return argv;
+}
+
+// One Slurm job array, a task per run; `sbatch --wait` returns when all tasks have ended and
+// passes a failure through. Progress goes to each run's log as for local runs.
+void run_on_slurm(const std::vector<const RunSpec*>& todo, const PlanPaths& paths, const RunnerOptions& options) {
+  const std::string list = paths.cache_dir + "/.slurm-" + std::to_string(::getpid()) + ".tasks";
+  const std::string script = list + ".sh";
+  {
+    std::ofstream f(list);
+    for (const RunSpec* r : todo) {
+      std::string line;
+      for (const auto& a : run_command(*r, paths, options)) line += quoted(a) + " ";
+      f << line << ">> " << quoted(run_log_path(paths, *r)) << " 2>&1\n";
+    }
+    std::ofstream s(script);
+    s << "#!/bin/bash\n# granseg-figure: one engine run per array task\n"
+      << "exec bash -c \"$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " << quoted(list) << ")\"\n";
+  }
+  const std::string cmd = "sbatch --wait --job-name=granseg --output=/dev/null --array=0-" +
+                          std::to_string(todo.size() - 1) + "%" + std::to_string(options.jobs) + " " + quoted(script);
+  std::fprintf(stderr, "granseg-figure: submitting %zu runs to Slurm: %s\n", todo.size(), cmd.c_str());
+  const auto start = Clock::now();
+  const int status = std::system(cmd.c_str());
+  fs::remove(list);
+  fs::remove(script);
+  std::vector<std::string> failures;
+  for (const RunSpec* r : todo)
+    if (!is_cached(paths, *r)) failures.push_back(r->label + ": " + last_line(run_log_path(paths, *r)));
+  std::fprintf(stderr, "granseg-figure: Slurm array ended after %.1f s wall (sbatch status %d)\n", seconds_since(start), status);
+  if (!failures.empty() || status != 0) {
+    std::string m = "Slurm runs failed (sbatch status " + std::to_string(status) + "):";
+    for (const auto& f : failures) m += "\n  " + f;
+    throw PlanError(m);
+  }
+}
+
 }  // namespace
 
 bool is_cached(const PlanPaths& paths, const RunSpec& run) { return fs::exists(run_file_path(paths, run)); }
@@ -63,6 +112,11 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
     return 0;
   }
   std::fprintf(stderr, "granseg-figure: %zu runs to simulate (%zu cached), %d at a time\n", total, cached, options.jobs);
+  for (const RunSpec* r : todo) { std::ofstream f(run_scene_path(paths, *r)); f << r->scene_text; }
+  if (options.launcher == "slurm") {
+    run_on_slurm(todo, paths, options);
+    return static_cast<int>(total);
+  }
   std::map<pid_t, Running> running;
   std::size_t next = 0, done = 0;
   std::vector<std::string> failures;
@@ -70,12 +124,8 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
   while (next < todo.size() || !running.empty()) {
     while (next < todo.size() && static_cast<int>(running.size()) < options.jobs) {
       const RunSpec* r = todo[next++];
-      const std::string scene = run_scene_path(paths, *r), out = run_file_path(paths, *r), log = run_log_path(paths, *r);
-      { std::ofstream f(scene); f << r->scene_text; }
-      std::vector<std::string> argv = {options.granseg, "run", scene, "-o", out};
-      if (!options.insitu_measures.empty()) { argv.push_back("--measure"); argv.push_back(options.insitu_measures); }
-      // A .part left by a killed run is continued where its last checkpoint stopped.
-      if (fs::exists(out + ".part")) argv.push_back("--resume");
+      const std::string out = run_file_path(paths, *r), log = run_log_path(paths, *r);
+      const std::vector<std::string> argv = run_command(*r, paths, options);
       std::fprintf(stderr, "granseg-figure: [%zu/%zu] started  %s (%s%s)\n", next, total, r->label.c_str(),
                    r->hash.c_str(), fs::exists(out + ".part") ? ", resuming" : "");
       running[spawn(argv, log)] = {r, Clock::now()};

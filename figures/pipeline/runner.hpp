@@ -13,6 +13,9 @@ struct RunnerOptions {
   std::string granseg;          // path of the granseg executable
   int jobs = 1;
   std::string insitu_measures;  // passed to `granseg run --measure`
+  // "local": child processes here; "slurm": one job array through `sbatch --wait`, `jobs` tasks
+  // at a time, for sweeps that outgrow one machine (the cache folder must be shared).
+  std::string launcher = "local";
 };
 
 // Returns the number of runs simulated (0 when everything was cached). Throws PlanError naming
