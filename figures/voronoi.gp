@@ -10,7 +10,7 @@ set ylabel 'probability density'
 set style fill solid 0.5 border
 letters = 'a b c d e f g h'
 do for [k=0:panels-1] {
-  set title sprintf('(%s) C = %s', word(letters, k+1), word(compacities, k+1))
+  set title sprintf('(%s) C = %.3f', word(letters, k+1), word(compacities, k+1) + 0)
   plot data index k using 1:2 with boxes lt 1
 }
 unset multiplot

@@ -39,3 +39,7 @@ foreach(n RANGE 1 15)
   add_test(NAME figure_claim_fig${n}_paper COMMAND granseg-figure check fig${n} --profile paper --skip-missing)
   set_tests_properties(figure_claim_fig${n}_paper PROPERTIES LABELS figures SKIP_RETURN_CODE 77)
 endforeach()
+
+# The same figure target through a Slurm job array (skipped without a Slurm controller).
+add_test(NAME figure_pipeline_on_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_slurm.sh $<TARGET_FILE:granseg-figure>)
+set_tests_properties(figure_pipeline_on_slurm PROPERTIES LABELS "slurm;figures" SKIP_RETURN_CODE 77 TIMEOUT 600)

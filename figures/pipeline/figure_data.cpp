@@ -149,6 +149,51 @@ std::string fit_line(const std::string& prefix, const FitResult& fit) {
   return o.str();
 }
 
+// Mean of y over samples [from, to) and its standard error, counting 1 s of series as one
+// independent sample (W and the available area decorrelate over about a second).
+std::pair<double, double> window_mean(const TimeSeries& ts, std::size_t from, std::size_t to) {
+  double m = 0, var = 0;
+  for (std::size_t i = from; i < to; ++i) m += ts.y[i] / static_cast<double>(to - from);
+  for (std::size_t i = from; i < to; ++i) var += (ts.y[i] - m) * (ts.y[i] - m) / static_cast<double>(to - from - 1);
+  const double span = ts.t[to - 1] - ts.t[from];
+  const double independent = std::clamp(span, 1.0, static_cast<double>(to - from));
+  return {m, std::sqrt(var / independent)};
+}
+
+struct LateValue {
+  double value = kNaN, error = kNaN;
+  double early = kNaN;      // mean over 5-15 % of the run: the mixed state after the start
+  std::string how;          // which estimate, and why
+};
+
+// The paper's late-time value: y_sat of the exponential fit. It is used where the fit
+// converged and saturated within the run (tau < a third of its length); otherwise (a flat
+// series leaves tau undetermined; a slow one extrapolates beyond the data) the mean of the last
+// quarter stands in, and the table says so. The error is the larger of the fit's and the
+// late quarter's standard error, since the fit's residuals are correlated in time.
+LateValue late_value(const TimeSeries& ts) {
+  LateValue out;
+  const std::size_t n = ts.y.size();
+  if (n < 8) { out.how = "too few frames (" + std::to_string(n) + ")"; return out; }
+  const auto [late, late_error] = window_mean(ts, n - n / 4, n);
+  out.early = window_mean(ts, n / 20, std::max(n / 20 + 2, 3 * n / 20)).first;
+  const FitResult fit = fit_saturation(ts.t, ts.y);
+  const double length = ts.t.back() - ts.t.front();
+  if (fit.converged && fit.parameter("tau").value < length / 3) {
+    out.value = fit.parameter("y_sat").value;
+    out.error = std::max(fit.parameter("y_sat").error, late_error);
+    out.how = "exponential fit: tau = " + fmt(fit.parameter("tau").value) + " +- " + fmt(fit.parameter("tau").error) +
+              " s, y_0 = " + fmt(fit.parameter("y_0").value);
+    return out;
+  }
+  out.value = late;
+  out.error = late_error;
+  out.how = "mean of the last quarter (" +
+            (fit.converged ? "fit tau = " + fmt(fit.parameter("tau").value) + " s exceeds a third of the run"
+                           : "fit failed: " + fit.reason) + ")";
+  return out;
+}
+
 void saturation(const FigurePlan& plan, const PlanPaths& paths, Table& table, std::ostringstream& fits) {
   const std::string unit = plan.measure == "W" ? "W_sat_m" : "area_sat";
   for (std::size_t si = 0; si < plan.series.size(); ++si) {
@@ -156,42 +201,33 @@ void saturation(const FigurePlan& plan, const PlanPaths& paths, Table& table, st
     std::vector<double> xs, ys, errs;
     table.block(s.name.empty() ? s.scene_file : s.name);
     table.text << "# columns: " << (s.scan == "noise_scale" ? "sigma_over_sigma_standard" : "C") << " " << unit
-               << "_mean error initial_mean " << unit << "_per_run... (error: half the difference of two runs, else "
-               << "the fit's standard error; initial: the first frame, the homogeneous start; nan: the fit failed)\n";
+               << "_mean error early_mean " << unit << "_per_run... (error: two runs: half their difference "
+               << "combined with their own errors; one run: its error; early: 5-15 % of the run)\n";
     for (const Point& p : s.points) {
-      std::vector<double> sats, sat_errs;
-      double initial = 0;
+      std::vector<LateValue> runs;
       for (const RunSpec& r : p.runs) {
         const RunFile f(run_file_path(paths, r));
-        const TimeSeries ts = measure_series(f, plan.measure);
-        initial += (ts.y.empty() ? kNaN : ts.y.front()) / p.runs.size();
-        const FitResult fit = fit_saturation(ts.t, ts.y);
-        if (!fit.converged) {
-          fits << "# " << r.label << ": saturation fit failed: " << fit.reason << "\n";
-          sats.push_back(kNaN);
-          sat_errs.push_back(kNaN);
-          continue;
-        }
-        sats.push_back(fit.parameter("y_sat").value);
-        sat_errs.push_back(fit.parameter("y_sat").error);
-        // Each run's relaxation time shows whether the profile's duration covers saturation.
-        fits << "# " << r.label << ": y_sat = " << fmt(sats.back()) << " +- " << fmt(sat_errs.back())
-             << ", y_0 = " << fmt(fit.parameter("y_0").value) << ", tau = " << fmt(fit.parameter("tau").value)
-             << " +- " << fmt(fit.parameter("tau").error) << " s, run length " << fmt(ts.t.empty() ? 0 : ts.t.back()) << " s\n";
+        runs.push_back(late_value(measure_series(f, plan.measure)));
+        fits << "# " << r.label << ": late value " << fmt(runs.back().value) << " +- " << fmt(runs.back().error)
+             << " from " << runs.back().how << "; early " << fmt(runs.back().early) << "\n";
       }
-      double mean = kNaN, error = kNaN;
-      if (sats.size() == 2) {
-        const RunPair pair = combine_two_runs(sats[0], sats[1]);
+      double mean = 0, early = 0, own = 0;
+      for (const auto& v : runs) {
+        mean += v.value / runs.size();
+        early += v.early / runs.size();
+        own += v.error * v.error / (runs.size() * runs.size());
+      }
+      double error = std::sqrt(own);
+      if (runs.size() == 2) {
+        // The paper's bar is half the difference of the two runs; their own errors are added in
+        // quadrature so that two runs agreeing by chance do not give a zero bar.
+        const RunPair pair = combine_two_runs(runs[0].value, runs[1].value);
         mean = pair.mean;
-        error = pair.error;
-      } else {
-        mean = 0;
-        for (double v : sats) mean += v / sats.size();
-        error = sats.size() == 1 ? sat_errs[0] : kNaN;
+        error = std::hypot(pair.error, error);
       }
       const double x = s.scan == "noise_scale" ? p.value : p.runs[0].compacity;
-      table.text << fmt(x) << " " << fmt(mean) << " " << fmt(error) << " " << fmt(initial);
-      for (double v : sats) table.text << " " << fmt(v);
+      table.text << fmt(x) << " " << fmt(mean) << " " << fmt(error) << " " << fmt(early);
+      for (const auto& v : runs) table.text << " " << fmt(v.value);
       table.text << "\n";
       if (std::isfinite(mean)) { xs.push_back(x); ys.push_back(mean); errs.push_back(error); }
     }
