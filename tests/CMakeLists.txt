@@ -36,6 +36,14 @@ set_tests_properties(figures_quick_data PROPERTIES FIXTURES_SETUP quick_figures 
 foreach(n RANGE 1 15)
   add_test(NAME figure_claim_fig${n} COMMAND granseg-figure check fig${n} --profile quick)
   set_tests_properties(figure_claim_fig${n} PROPERTIES FIXTURES_REQUIRED quick_figures LABELS figures)
+  if(n EQUAL 10 OR n EQUAL 12)
+    # Known discrepancy (docs/profiles.md, figures/out/REPORT.md): at the quick scale the
+    # identical species with only the p's driven stay mixed: no rise of the available area up
+    # to C = 0.76 in 40 s, nor at C = 0.72 over 200 s (0.677 -> 0.679), where the paper's
+    # Fig. 10 segregates. The check stays strict; this marks it expected to fail at quick scale, and
+    # turns red the day it passes so the mark is removed.
+    set_tests_properties(figure_claim_fig${n} PROPERTIES WILL_FAIL TRUE)
+  endif()
   add_test(NAME figure_claim_fig${n}_paper COMMAND granseg-figure check fig${n} --profile paper --skip-missing)
   set_tests_properties(figure_claim_fig${n}_paper PROPERTIES LABELS figures SKIP_RETURN_CODE 77)
 endforeach()
