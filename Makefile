@@ -1,6 +1,8 @@
 # Thin wrapper over CMake/CTest; every target does its own set-up on a fresh Debian 12 machine.
 BUILD   ?= build
-JOBS    ?= 2
+# Engine runs (and build jobs) at a time: JOBS=N, or `make -jN`, else 2.
+JOBS    ?=
+jobs     = $(or $(JOBS),$(patsubst -j%,%,$(filter -j%,$(MAKEFLAGS))),2)
 PROFILE ?= quick
 LAUNCHER ?= local
 FIGURES := fig1 fig2 fig3 fig4 fig5 fig6 fig7 fig8 fig9 fig10 fig11 fig12 fig13 fig14 fig15
@@ -16,19 +18,19 @@ $(BUILD)/CMakeCache.txt: | deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
 
 build: deps $(BUILD)/CMakeCache.txt
-	cmake --build $(BUILD) -j $(JOBS)
+	cmake --build $(BUILD) -j $(jobs)
 
 test: build
-	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+	ctest --test-dir $(BUILD) --output-on-failure -j $(jobs)
 
 # make fig5 [PROFILE=quick|paper] [JOBS=2]: simulate what the run cache lacks, then data and plot.
 $(FIGURES) figures: build
-	PROFILE=$(PROFILE) JOBS=$(JOBS) LAUNCHER=$(LAUNCHER) cmake --build $(BUILD) --target $@
+	PROFILE=$(PROFILE) JOBS=$(jobs) LAUNCHER=$(LAUNCHER) cmake --build $(BUILD) --target $@
 
 # All figures at the quick profile, their claim tests, and figures/out/REPORT.md.
 nightly: build
-	PROFILE=quick JOBS=$(JOBS) cmake --build $(BUILD) --target figures
-	ctest --test-dir $(BUILD) -L figures --output-on-failure -j $(JOBS) || true
+	PROFILE=quick JOBS=$(jobs) cmake --build $(BUILD) --target figures
+	ctest --test-dir $(BUILD) -L figures --output-on-failure -j $(jobs) || true
 	$(BUILD)/bin/granseg-figure report --profile quick
 
 bench: build

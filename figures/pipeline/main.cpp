@@ -136,8 +136,9 @@ int report(const Options& o) {
   int failed = 0;
   for (const auto& id : figure_ids(paths_of(o))) {
     const ClaimResult r = check_claim(id, data_dir(o));
-    f << "| [" << id << "](" << id << ".png) | " << r.claim << " | " << (r.passed ? "pass" : "**FAIL**") << " | "
-      << r.measured << " |\n";
+    const std::string known = plan_figure(id, o.profile, paths_of(o)).known_discrepancy;
+    const std::string verdict = r.passed ? "pass" : known.empty() ? "**FAIL**" : "fail (known: " + known + ")";
+    f << "| [" << id << "](" << id << ".png) | " << r.claim << " | " << verdict << " | " << r.measured << " |\n";
     failed += r.passed ? 0 : 1;
   }
   f.close();

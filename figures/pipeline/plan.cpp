@@ -145,7 +145,7 @@ FigurePlan plan_figure(const std::string& id, const std::string& profile, const 
   for (const auto& f : figure_ids(paths)) profile_keys.insert(f);
   require_known(prof, profile_keys, profile_file, "");
   const toml::table* prof_fig = prof[id].as_table();
-  if (prof_fig) require_known(*prof_fig, {"times", "runs_per_point", "scene", "frames"}, profile_file, id + ".");
+  if (prof_fig) require_known(*prof_fig, {"times", "runs_per_point", "scene", "frames", "known_discrepancy"}, profile_file, id + ".");
 
   FigurePlan plan;
   plan.id = id;
@@ -174,6 +174,7 @@ FigurePlan plan_figure(const std::string& id, const std::string& profile, const 
     if (auto t = numbers((*prof_fig)["times"].node(), profile_file, id + ".times"); !t.empty()) plan.times = t;
     if (auto r = (*prof_fig)["runs_per_point"].value<std::int64_t>()) plan.runs_per_point = static_cast<int>(*r);
     if (auto f = (*prof_fig)["frames"].value<std::int64_t>()) plan.frames = static_cast<int>(*f);
+    plan.known_discrepancy = (*prof_fig)["known_discrepancy"].value_or(std::string());
   }
   if (plan.runs_per_point < 1 || plan.runs_per_point > 100)
     throw PlanError(manifest_file + ": key '" + id + ".runs_per_point' out of range (allowed 1 ... 100)");

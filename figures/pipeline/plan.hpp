@@ -50,6 +50,8 @@ struct FigurePlan {
   bool transition_fits = false;
   std::vector<double> experimental_transition;  // {C_t, error}
   std::vector<Series> series;
+  // The profile's note where this profile is known not to reproduce the paper's claim.
+  std::string known_discrepancy;
   std::vector<const RunSpec*> all_runs() const;
 };
 
