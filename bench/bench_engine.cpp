@@ -5,7 +5,10 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <random>
 #include <vector>
+
+#include "collision.hpp"
 
 #include "engine.hpp"
 #include "initial.hpp"
@@ -45,11 +48,83 @@ Scene standard_at(double lx, double ly, int n_c, double compacity) {
   return s;
 }
 
+// Plain-double twins of collision.hpp's time_to_contact_within and collide_pair, written as the
+// hot loop would be without Eigen, to check that Vec2 costs nothing there (issue 2).
+double plain_time_to_contact_within(double dx, double dy, double dvx, double dvy, double contact, double horizon) {
+  const double b = dx * dvx + dy * dvy;
+  if (b >= 0.0) return kNever;
+  const double c = dx * dx + dy * dy - contact * contact;
+  if (c > -2.0 * b * horizon) return kNever;
+  if (c <= 0.0) return 0.0;
+  const double disc = b * b - (dvx * dvx + dvy * dvy) * c;
+  if (disc < 0.0) return kNever;
+  const double t = c / (-b + std::sqrt(disc));
+  return t <= horizon ? t : kNever;
+}
+
+double plain_normal_impulse(double dx, double dy, double dvx, double dvy, double m_i, double m_j, double r) {
+  const double norm = std::sqrt(dx * dx + dy * dy);
+  const double vn = dvx * (dx / norm) + dvy * (dy / norm);
+  return -(1.0 + r) * (m_i * m_j / (m_i + m_j)) * vn;
+}
+
+// Pairs as the window-start prediction sees them: gaps of up to a skin, random relative
+// velocities, so that some approach within the horizon and most do not.
+struct PairSample { double dx, dy, dvx, dvy; };
+std::vector<PairSample> pair_samples(std::size_t n) {
+  std::mt19937_64 gen(7);
+  std::uniform_real_distribution<double> gap(0.0, 0.5), angle(0.0, 2 * M_PI), speed(-1.0, 1.0);
+  std::vector<PairSample> p(n);
+  for (auto& q : p) {
+    const double d = 1.0 + gap(gen), a = angle(gen);
+    q = {d * std::cos(a), d * std::sin(a), speed(gen), speed(gen)};
+  }
+  return p;
+}
+
+// Wall time of `kernel` over all samples, best of `repeats`; `sum` keeps the work observable.
+template <class Kernel> double time_kernel(const std::vector<PairSample>& p, int repeats, double* sum, Kernel kernel) {
+  double best = INFINITY;
+  for (int r = 0; r < repeats; ++r) {
+    double acc = 0;
+    const auto t0 = Clock::now();
+    for (const auto& q : p) acc += kernel(q);
+    best = std::min(best, std::chrono::duration<double>(Clock::now() - t0).count());
+    *sum = acc;
+  }
+  return best;
+}
+
+void eigen_cost(int repeats) {
+  const std::vector<PairSample> p = pair_samples(2000000);
+  const double horizon = 0.1, contact = 1.0;
+  double sum_eigen = 0, sum_plain = 0, imp_eigen = 0, imp_plain = 0;
+  const double predict_eigen = time_kernel(p, repeats, &sum_eigen, [&](const PairSample& q) {
+    const double t = time_to_contact_within(Vec2(q.dx, q.dy), Vec2(q.dvx, q.dvy), contact, horizon);
+    return t < kNever ? t : 0.0;
+  });
+  const double predict_plain = time_kernel(p, repeats, &sum_plain, [&](const PairSample& q) {
+    const double t = plain_time_to_contact_within(q.dx, q.dy, q.dvx, q.dvy, contact, horizon);
+    return t < kNever ? t : 0.0;
+  });
+  const double collide_eigen = time_kernel(p, repeats, &imp_eigen, [&](const PairSample& q) {
+    return collide_pair(Vec2(q.dx, q.dy), Vec2(q.dvx, q.dvy), 1.0, 2.0, 0.5).normal_impulse;
+  });
+  const double collide_plain = time_kernel(p, repeats, &imp_plain, [&](const PairSample& q) {
+    return plain_normal_impulse(q.dx, q.dy, q.dvx, q.dvy, 1.0, 2.0, 0.5);
+  });
+  std::printf("Eigen::Vector2d vs plain doubles, wall time ratio (1 = free): contact prediction %.3f, "
+              "pair collision %.3f; results %s\n",
+              predict_eigen / predict_plain, collide_eigen / collide_plain,
+              sum_eigen == sum_plain && imp_eigen == imp_plain ? "bit-identical" : "DIFFER");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const int repeats = argc > 1 ? std::atoi(argv[1]) : 3;
   std::printf("# granseg engine benchmark, medians of %d runs, one core\n", repeats);
+  eigen_cost(std::max(5, repeats));
 
   {  // Elastic hard disks, area fraction 0.6.
     const Scene big = testing::elastic_gas(10000, 0.6, 2.0, 0.05);

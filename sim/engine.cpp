@@ -30,6 +30,10 @@ class EngineImpl {
 namespace {
 
 constexpr std::uint32_t kNoPartner = 0xFFFFFFFFu;
+// Default skin (twice the shell radius) over the smallest radius, and how far ahead of a
+// particle its new shell is centred, in shells; tuned in docs/performance.md.
+constexpr double kDefaultSkinOverRadius = 0.55;
+constexpr double kShellLead = 0.5;
 
 template <class Neighbours, class Queue>
 class EventLoop final : public EngineImpl {
@@ -51,11 +55,17 @@ class EventLoop final : public EngineImpl {
     omega_ = scene_.tray.angular_frequency();
     end_amplitude_ = scene_.tray.end_walls_move ? scene_.tray.end_wall_amplitude : 0.0;
     const double r_min = std::min(radius_[0], radius_[1]);
-    skin_base_ = options.skin > 0 ? options.skin : 0.55 * r_min;
+    shell_base_ = 0.5 * (options.skin > 0 ? options.skin : kDefaultSkinOverRadius * r_min);
     max_window_events_ = static_cast<std::uint64_t>(
         scene_.timing.max_events_per_particle_per_window * static_cast<double>(s_.size())) + 1000;
     radius_vec_.assign(radius_.begin(), radius_.end());
-    rebuild(window_start());
+    // The window-start prediction wants every particle at the window start: a no-op for a fresh
+    // start (t_pos = 0) or a checkpoint (taken at a window start).
+    if constexpr (!Neighbours::kAlwaysValid)
+      for (std::size_t i = 0; i < s_.size(); ++i) drift(i, window_start());
+    remember_response_at_window_start();
+    if constexpr (!Neighbours::kAlwaysValid) rebuild();
+    else nb_.build(s_.x, s_.y, s_.species, {scene_.box.length_x, scene_.box.length_y, &radius_vec_}, 0.0);
     predict_all();
   }
 
@@ -109,6 +119,7 @@ class EventLoop final : public EngineImpl {
     const double t_prev = static_cast<double>(k_ - 1) * h_;
     const double dt = t - t_prev;
     const bool exact = scene_.timing.velocity_update == VelocityUpdate::kExact;
+    remember_response_at_window_start();
     // The drive and the decay depend only on species and window: computed once here.
     struct AxisWindow { double response_from, response_to, decay, noise_sd, tray_from; bool noisy; };
     std::array<std::array<AxisWindow, 2>, kSpeciesCount> w{};
@@ -119,7 +130,7 @@ class EventLoop final : public EngineImpl {
                     exact_noise_sd(L, dt), tray_velocity(L, t_prev), L.noise_over_mass > 0};
       }
     const std::size_t n = s_.size();
-    double max_end_displacement2 = 0;
+    leaving_.clear();
     for (std::size_t i = 0; i < n; ++i) {
       s_.x[i] += s_.vx[i] * (t - s_.t_pos[i]);
       s_.y[i] += s_.vy[i] * (t - s_.t_pos[i]);
@@ -139,13 +150,17 @@ class EventLoop final : public EngineImpl {
           update_velocity(i, t);
         }
       }
-      if constexpr (!Neighbours::kAlwaysValid) {
-        const double ex = s_.x[i] + s_.vx[i] * h_ - build_x_[i], ey = s_.y[i] + s_.vy[i] * h_ - build_y_[i];
-        max_end_displacement2 = std::max(max_end_displacement2, ex * ex + ey * ey);
-      }
+      if (leaves_shell(i)) leaving_.push_back(static_cast<std::uint32_t>(i));
     }
     ++obs_.windows;
-    if (!Neighbours::kAlwaysValid && 4.0 * max_end_displacement2 > skin_ * skin_) rebuild(t);
+    for (const std::uint32_t i : leaving_) recentre(i);
+  }
+
+  // Most particles were last updated at the window start: the collisions' Langevin updates
+  // reuse the drive's response there instead of a sin and cos each.
+  void remember_response_at_window_start() {
+    for (int sp = 0; sp < kSpeciesCount; ++sp)
+      for (int a = 0; a < 2; ++a) response_at_window_start_[sp][a] = periodic_response(axis_[sp][a], window_start());
   }
 
   // Langevin update of one particle from its last update to time t, both components.
@@ -154,13 +169,24 @@ class EventLoop final : public EngineImpl {
     const double dt = t - s_.t_vel[i];
     if (!active_[sp] || dt <= 0.0) return;
     const double t_from = s_.t_vel[i];
+    const bool exact = scene_.timing.velocity_update == VelocityUpdate::kExact;
+    // Both components share tau, so the decay, and where their noise is the same (as in the
+    // paper) the noise amplitude: one exp and one expm1 fewer per particle and collision.
+    std::array<double, 2> decay{}, noise_sd{};
+    if (exact) {
+      decay[0] = decay[1] = decay_factor(axis_[sp][0], dt);
+      noise_sd[0] = exact_noise_sd(axis_[sp][0], dt);
+      noise_sd[1] = axis_[sp][1].noise_over_mass == axis_[sp][0].noise_over_mass ? noise_sd[0]
+                                                                                  : exact_noise_sd(axis_[sp][1], dt);
+    }
     double* v[2] = {&s_.vx[i], &s_.vy[i]};
     for (int a = 0; a < 2; ++a) {
       const AxisLangevin& L = axis_[sp][a];
       const double xi = L.noise_over_mass > 0 ? rng_.gaussian() : 0.0;
-      if (scene_.timing.velocity_update == VelocityUpdate::kExact)
-        *v[a] = exact_update(*v[a], periodic_response(L, t_from), periodic_response(L, t), decay_factor(L, dt),
-                             exact_noise_sd(L, dt), xi);
+      if (exact)
+        *v[a] = exact_update(*v[a],
+                             t_from == window_start() ? response_at_window_start_[sp][a] : periodic_response(L, t_from),
+                             periodic_response(L, t), decay[a], noise_sd[a], xi);
       else
         *v[a] = first_order_update(L, *v[a], tray_velocity(L, t_from), dt, xi);
     }
@@ -202,9 +228,10 @@ class EventLoop final : public EngineImpl {
     ++s_.counter[i];
     ++s_.counter[j];
     ++obs_.events;
-    // Every other particle still flies within its skin to the window end, so the events already
-    // queued stay complete; only i and j, re-predicted next, need the fresh list.
-    if (outgrows_list(i) || outgrows_list(j)) rebuild(t);
+    // Every other particle still flies within its shell to the window end, so the events already
+    // queued stay complete; only i and j, re-predicted next, may need new shells.
+    if (leaves_shell(i)) recentre(i);
+    if (leaves_shell(j)) recentre(j);
     repredict(i, collided ? j : kNoPartner);
     repredict(j, collided ? i : kNoPartner);
   }
@@ -229,7 +256,7 @@ class EventLoop final : public EngineImpl {
     }
     ++s_.counter[i];
     ++obs_.events;
-    if (outgrows_list(i)) rebuild(t);
+    if (leaves_shell(i)) recentre(i);
     repredict(i, kNoPartner);
   }
 
@@ -262,10 +289,46 @@ class EventLoop final : public EngineImpl {
     queue_.push({t, i, kWallPartner + static_cast<std::uint32_t>(wall), s_.counter[i], 0});
   }
 
+  // The reference path predicts plainly; the fast path's shortcuts are checked against it.
   void predict_all() {
-    const double t_end = window_end();
-    nb_.for_each_pair([&](std::uint32_t i, std::uint32_t j) { push_pair(i, j, t_end); });
-    for (std::uint32_t i = 0; i < s_.size(); ++i) push_wall(i, t_end);
+    if constexpr (Neighbours::kAlwaysValid) {
+      const double t_end = window_end();
+      nb_.for_each_pair([&](std::uint32_t i, std::uint32_t j) { push_pair(i, j, t_end); });
+      for (std::uint32_t i = 0; i < s_.size(); ++i) push_wall(i, t_end);
+    } else {
+      predict_all_at_window_start();
+    }
+  }
+
+  // Every particle sits at the window start, so pairs need no drift to a common time, and the
+  // horizon t_end - t0 is exact. The two cheap rejections of time_to_contact_within are taken
+  // first from the same b and c, without a branch each: a pair fails one or the other in no
+  // predictable order, and only a few pass both.
+  void predict_all_at_window_start() {
+    const double t0 = window_start(), t_end = window_end(), horizon = t_end - t0;
+    const std::uint32_t n = static_cast<std::uint32_t>(s_.size());
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const Vec2 ri(s_.x[i], s_.y[i]), vi(s_.vx[i], s_.vy[i]);
+      const double radius_i = radius_[s_.species[i]];
+      nb_.for_each_upper_neighbour(i, [&](std::uint32_t j) {
+        const Vec2 dr = ri - Vec2(s_.x[j], s_.y[j]), dv = vi - Vec2(s_.vx[j], s_.vy[j]);
+        const double contact = radius_i + radius_[s_.species[j]];
+        const double b = dr.dot(dv), c = dr.squaredNorm() - contact * contact;
+        if (!((b < 0.0) & (c <= -2.0 * b * horizon))) return;
+        const double t = t0 + time_to_contact_within(dr, dv, contact, horizon);
+        if (t < t_end) queue_.push({t, i, j, s_.counter[i], s_.counter[j]});
+      });
+      if (may_reach_wall(i, horizon)) push_wall(i, t_end);
+    }
+  }
+
+  // False only if i cannot reach a wall within the horizon. The 1e-9 keeps it a necessary
+  // condition whatever the rounding of push_wall's divisions.
+  bool may_reach_wall(std::uint32_t i, double horizon) const {
+    const double radius = radius_[s_.species[i]];
+    const double reach_x = std::abs(s_.vx[i]) * horizon * (1 + 1e-9), reach_y = std::abs(s_.vy[i]) * horizon * (1 + 1e-9);
+    return s_.x[i] - radius <= reach_x || scene_.box.length_x - radius - s_.x[i] <= reach_x ||
+           s_.y[i] - radius <= reach_y || scene_.box.length_y - radius - s_.y[i] <= reach_y;
   }
 
   void repredict(std::uint32_t i, std::uint32_t skip) {
@@ -275,28 +338,54 @@ class EventLoop final : public EngineImpl {
   }
 
   // ---- neighbour list upkeep ----
-  // Would particle i, flying straight to the window end, leave its skin/2 from the build?
-  bool outgrows_list(std::size_t i) const {
+  // Would particle i, flying straight to the window end, leave its shell? Its distance from the
+  // centre is convex along the flight and it is inside now, so the end point decides.
+  bool leaves_shell(std::size_t i) const {
     if constexpr (Neighbours::kAlwaysValid) return false;
-    const double dt = window_end() - s_.t_pos[i];
-    const double ex = s_.x[i] + s_.vx[i] * dt - build_x_[i], ey = s_.y[i] + s_.vy[i] * dt - build_y_[i];
-    return 4.0 * (ex * ex + ey * ey) > skin_ * skin_;
+    else {
+      const double dt = window_end() - s_.t_pos[i];
+      return nb_.outside_shell(static_cast<std::uint32_t>(i), s_.x[i] + s_.vx[i] * dt, s_.y[i] + s_.vy[i] * dt);
+    }
   }
 
-  void rebuild(double t) {
-    const std::size_t n = s_.size();
-    build_x_.resize(n);
-    build_y_.resize(n);
-    double v_max2 = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      build_x_[i] = s_.x[i] + s_.vx[i] * (t - s_.t_pos[i]);
-      build_y_[i] = s_.y[i] + s_.vy[i] * (t - s_.t_pos[i]);
-      v_max2 = std::max(v_max2, s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i]);
+  // Where i's new shell goes: ahead of i along its flight, so that a particle flying on enters
+  // at the back and its shell lasts up to twice as long. The centre must keep both the present
+  // position and the one at the window end inside: lead in [flight - shell, shell] (with 1 %
+  // to spare). False if the flight to the window end is longer than the shell's diameter.
+  bool shell_centre(std::size_t i, double shell, double* cx, double* cy) const {
+    const double speed = std::hypot(s_.vx[i], s_.vy[i]);
+    const double flight = speed * (window_end() - s_.t_pos[i]);
+    if (flight - 0.99 * shell > 0.99 * shell) return false;
+    const double lead = std::clamp(kShellLead * shell, flight - 0.99 * shell, 0.99 * shell);
+    const double along = speed > 0 ? lead / speed : 0.0;
+    *cx = s_.x[i] + s_.vx[i] * along;
+    *cy = s_.y[i] + s_.vy[i] * along;
+    return true;
+  }
+
+  void recentre(std::uint32_t i) {
+    if constexpr (!Neighbours::kAlwaysValid) {
+      double cx, cy;
+      if (shell_centre(i, nb_.shell(), &cx, &cy)) nb_.recentre(i, cx, cy);
+      else rebuild();
+      ++obs_.rebuilds;
     }
-    // The skin must outlast the rest of this window for the fastest particle.
-    skin_ = std::max(skin_base_, 2.5 * std::sqrt(v_max2) * (window_end() - t));
-    nb_.build(build_x_, build_y_, s_.species, {scene_.box.length_x, scene_.box.length_y, &radius_vec_}, skin_);
-    ++obs_.rebuilds;
+  }
+
+  // All shells anew, each particle as stored (t_pos may differ between particles); the shell
+  // widens if the longest flight to the window end needs it.
+  void rebuild() {
+    const std::size_t n = s_.size();
+    double flight2 = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      flight2 = std::max(flight2, (s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i]) * (window_end() - s_.t_pos[i]) *
+                                      (window_end() - s_.t_pos[i]));
+    // 0.75: every flight then stays below the 1.98 shells that shell_centre can place.
+    const double shell = std::max(shell_base_, 0.75 * std::sqrt(flight2));
+    centre_x_.resize(n);
+    centre_y_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) shell_centre(i, shell, &centre_x_[i], &centre_y_[i]);
+    nb_.build(centre_x_, centre_y_, s_.species, {scene_.box.length_x, scene_.box.length_y, &radius_vec_}, shell);
   }
 
   // ---- data taking (steps 9-10) ----
@@ -376,12 +465,14 @@ class EventLoop final : public EngineImpl {
   std::vector<double> radius_vec_;
   std::array<std::array<AxisLangevin, 2>, kSpeciesCount> axis_{};
   std::array<bool, kSpeciesCount> active_{};
+  std::array<std::array<double, 2>, kSpeciesCount> response_at_window_start_{};
   double h_ = 0, omega_ = 0, end_amplitude_ = 0;
   std::int64_t k_ = 0, next_frame_ = 0;
   Observables obs_;
-  double skin_base_ = 0, skin_ = 0;
+  double shell_base_ = 0;
   std::uint64_t max_window_events_ = 0;
-  std::vector<double> build_x_, build_y_, frame_x_, frame_y_;
+  std::vector<double> centre_x_, centre_y_, frame_x_, frame_y_;
+  std::vector<std::uint32_t> leaving_;
   std::vector<std::uint32_t> counter_at_window_start_;
   Observer* observer_ = nullptr;
 };
@@ -400,7 +491,7 @@ std::unique_ptr<EngineImpl> make_loop(const Scene& scene, ParticleState state, s
     return loop;
   };
   if (options.reference_path) return make(static_cast<EventLoop<AllPairs, SortedListQueue>*>(nullptr));
-  return make(static_cast<EventLoop<VerletList, HeapQueue>*>(nullptr));
+  return make(static_cast<EventLoop<ShellLists, HeapQueue>*>(nullptr));
 }
 
 }  // namespace

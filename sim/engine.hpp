@@ -16,7 +16,8 @@ struct EngineOptions {
   // The slow reference path: all-pairs prediction and a plain sorted event list. Given the
   // same scene, state and seed it produces bit-identical trajectories to the fast path.
   bool reference_path = false;
-  // Verlet-list skin, m; 0 picks 0.55 of the smallest radius (tuned in docs/performance.md).
+  // Neighbour skin (twice the radius of each particle's shell), m; 0 picks 0.55 of the smallest
+  // radius (tuned in docs/performance.md). Results do not depend on it.
   double skin = 0;
 };
 

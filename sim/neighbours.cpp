@@ -66,3 +66,108 @@ void VerletList::build(const std::vector<double>& x, const std::vector<double>& 
 }
 
 }  // namespace granseg
+
+namespace granseg {
+
+void ShellLists::build(const std::vector<double>& cx, const std::vector<double>& cy,
+                       const std::vector<std::uint8_t>& species, const DiskGeometry& geometry, double shell) {
+  const std::uint32_t n = static_cast<std::uint32_t>(cx.size());
+  const auto& radius = *geometry.radius_of_species;
+  shell_ = shell;
+  // The margin is far above the round-off of positions (1e-17 m) and far below any shell.
+  inner2_ = shell * (1 - 1e-9) * shell * (1 - 1e-9);
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b) {
+      const double reach = radius[a] + radius[b] + 2.0 * shell;
+      reach2_[a][b] = reach * reach;
+    }
+  cx_ = cx;
+  cy_ = cy;
+  species_ = species;
+  // Cells at least one reach wide, so the 3x3 block around a centre's cell holds every centre
+  // in reach; never smaller than needed to keep their number near N.
+  const double r_max = std::max(radius[0], radius[1]);
+  const double range = std::max(2.0 * r_max + 2.0 * shell, std::sqrt(geometry.length_x * geometry.length_y / (2.0 * n + 1)));
+  nx_ = std::max(1, static_cast<int>(geometry.length_x / range));
+  ny_ = std::max(1, static_cast<int>(geometry.length_y / range));
+  cell_x_ = geometry.length_x / nx_;
+  cell_y_ = geometry.length_y / ny_;
+  cells_.assign(std::size_t(nx_) * ny_, {});
+  cell_.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    cell_[i] = cell_of(cx_[i], cy_[i]);
+    cells_[cell_[i]].push_back(i);
+  }
+  capacity_ = std::max<std::uint32_t>(capacity_, 16);
+  list_.assign(std::size_t(n) * capacity_, 0);
+  lower_.assign(n, 0);
+  count_.assign(n, 0);
+  for (std::uint32_t i = 0; i < n; ++i) for_each_in_reach(i, [&](std::uint32_t j) { insert(i, j); });
+}
+
+void ShellLists::recentre(std::uint32_t i, double cx, double cy) {
+  const std::uint32_t* row = &list_[std::size_t(i) * capacity_];
+  for (std::uint32_t k = 0; k < count_[i]; ++k) erase(row[k], i);
+  count_[i] = lower_[i] = 0;
+  const std::uint32_t c = cell_of(cx, cy);
+  if (c != cell_[i]) {
+    auto& old_cell = cells_[cell_[i]];
+    *std::find(old_cell.begin(), old_cell.end(), i) = old_cell.back();
+    old_cell.pop_back();
+    cells_[c].push_back(i);
+    cell_[i] = c;
+  }
+  cx_[i] = cx;
+  cy_[i] = cy;
+  for_each_in_reach(i, [&](std::uint32_t j) { insert(i, j); insert(j, i); });
+}
+
+std::uint32_t ShellLists::cell_of(double px, double py) const {
+  const int ix = std::clamp(static_cast<int>(px / cell_x_), 0, nx_ - 1);
+  const int iy = std::clamp(static_cast<int>(py / cell_y_), 0, ny_ - 1);
+  return static_cast<std::uint32_t>(iy * nx_ + ix);
+}
+
+template <class F> void ShellLists::for_each_in_reach(std::uint32_t i, F&& f) const {
+  const int ix = static_cast<int>(cell_[i] % nx_), iy = static_cast<int>(cell_[i] / nx_);
+  for (int jy = std::max(0, iy - 1); jy <= std::min(ny_ - 1, iy + 1); ++jy)
+    for (int jx = std::max(0, ix - 1); jx <= std::min(nx_ - 1, ix + 1); ++jx)
+      for (const std::uint32_t j : cells_[std::size_t(jy) * nx_ + jx])
+        if (j != i && within_reach(i, j)) f(j);
+}
+
+void ShellLists::insert(std::uint32_t i, std::uint32_t j) {
+  if (count_[i] == capacity_) grow();
+  std::uint32_t* row = &list_[std::size_t(i) * capacity_];
+  if (j < i) {
+    row[count_[i]] = row[lower_[i]];
+    row[lower_[i]++] = j;
+  } else {
+    row[count_[i]] = j;
+  }
+  ++count_[i];
+}
+
+void ShellLists::erase(std::uint32_t i, std::uint32_t j) {
+  std::uint32_t* row = &list_[std::size_t(i) * capacity_];
+  const std::uint32_t k = static_cast<std::uint32_t>(std::find(row, row + count_[i], j) - row);
+  const std::uint32_t last = --count_[i];
+  if (k < lower_[i]) {
+    const std::uint32_t last_lower = --lower_[i];
+    row[k] = row[last_lower];
+    row[last_lower] = row[last];
+  } else {
+    row[k] = row[last];
+  }
+}
+
+void ShellLists::grow() {
+  const std::uint32_t wider = 2 * capacity_;
+  std::vector<std::uint32_t> list(count_.size() * std::size_t(wider));
+  for (std::size_t i = 0; i < count_.size(); ++i)
+    std::copy_n(&list_[i * capacity_], count_[i], &list[i * wider]);
+  list_.swap(list);
+  capacity_ = wider;
+}
+
+}  // namespace granseg

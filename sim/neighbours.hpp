@@ -1,8 +1,14 @@
 // Who can collide with whom within the current update window.
 //  - VerletList: pairs whose gap was below `skin` when the list was built, found with a cell
 //    grid; valid while no particle has moved more than skin/2 from where it was at the build.
+//  - ShellLists: per-particle lists (the engine's fast path). Each particle owns a shell, a
+//    circle of radius `shell` around a centre; i and j are listed while their centres are closer
+//    than R_i + R_j + 2 shell, so no pair left out can touch while both stay in their shells.
+//    A particle about to leave its shell gets a new centre and a new list, alone: the cost
+//    follows the particles that move, not the fastest one.
 //  - AllPairs: every pair, always valid; the slow reference that tests compare against.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -32,6 +38,55 @@ class VerletList {
  private:
   std::vector<std::uint32_t> start_, first_upper_, list_;  // CSR rows: partners < i, then > i
   std::vector<std::uint32_t> cell_start_, cell_members_, cell_of_;
+};
+
+class ShellLists {
+ public:
+  static constexpr bool kAlwaysValid = false;
+  // Centres every shell at (cx, cy), shell radius `shell` in m.
+  void build(const std::vector<double>& cx, const std::vector<double>& cy,
+             const std::vector<std::uint8_t>& species, const DiskGeometry& geometry, double shell);
+  double shell() const { return shell_; }
+  // Whether (px, py) lies outside i's shell, with a margin that absorbs round-off in the list test.
+  bool outside_shell(std::uint32_t i, double px, double py) const {
+    const double dx = px - cx_[i], dy = py - cy_[i];
+    return dx * dx + dy * dy > inner2_;
+  }
+  // Moves i's shell to (cx, cy) and rebuilds i's list and its place in its partners' lists.
+  void recentre(std::uint32_t i, double cx, double cy);
+  template <class F> void for_each_neighbour(std::uint32_t i, F&& f) const {
+    const std::uint32_t* row = &list_[std::size_t(i) * capacity_];
+    for (std::uint32_t k = 0; k < count_[i]; ++k) f(row[k]);
+  }
+  // The partners j > i: over all i, each pair once.
+  template <class F> void for_each_upper_neighbour(std::uint32_t i, F&& f) const {
+    const std::uint32_t* row = &list_[std::size_t(i) * capacity_];
+    for (std::uint32_t k = lower_[i]; k < count_[i]; ++k) f(row[k]);
+  }
+
+ private:
+  std::uint32_t cell_of(double px, double py) const;
+  bool within_reach(std::uint32_t i, std::uint32_t j) const {
+    const double dx = cx_[i] - cx_[j], dy = cy_[i] - cy_[j];
+    return dx * dx + dy * dy < reach2_[species_[i]][species_[j]];
+  }
+  template <class F> void for_each_in_reach(std::uint32_t i, F&& f) const;
+  void insert(std::uint32_t i, std::uint32_t j);
+  void erase(std::uint32_t i, std::uint32_t j);
+  void grow();
+
+  double shell_ = 0, inner2_ = 0;
+  std::array<std::array<double, 2>, 2> reach2_{};
+  std::vector<double> cx_, cy_;
+  std::vector<std::uint8_t> species_;
+  // Row i of list_ (capacity_ slots) holds i's partners below i in [0, lower_[i]), then those
+  // above up to count_[i], so for_each_upper_neighbour reads its part without a test per partner.
+  std::uint32_t capacity_ = 0;
+  std::vector<std::uint32_t> list_, lower_, count_;
+  int nx_ = 1, ny_ = 1;
+  double cell_x_ = 1, cell_y_ = 1;
+  std::vector<std::vector<std::uint32_t>> cells_;
+  std::vector<std::uint32_t> cell_;
 };
 
 class AllPairs {

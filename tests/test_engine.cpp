@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include "engine.hpp"
+#include <random>
+
 #include "initial.hpp"
+#include "neighbours.hpp"
 #include "test_scenes.hpp"
 
 using namespace granseg;
@@ -134,4 +137,43 @@ TEST(VelocityUpdate, FirstOrderSchemeRunsAndStaysCloseToExactInTemperature) {
   v2 /= 500;
   const double expected = 1e-14 / (5.2e-7 * 1e-5);
   EXPECT_NEAR(v2 / expected, 1.0, 4 * std::sqrt(2.0 / 500));
+}
+
+TEST(ShellLists, AfterManyRecentringsTheListsHoldExactlyThePairsInReach) {
+  // Shells moved one at a time, as the fast path moves them, must leave the same lists as a
+  // brute-force look at all centres: symmetric, complete, and nothing out of reach.
+  std::mt19937_64 gen(5);
+  const int n = 800;
+  const double lx = 0.06, ly = 0.03, shell = 1.5e-4;
+  const std::vector<double> radius = {7.5e-4, 5.4e-4};
+  std::uniform_real_distribution<double> ux(0, lx), uy(0, ly), step(-3 * shell, 3 * shell);
+  std::vector<double> cx(n), cy(n);
+  std::vector<std::uint8_t> sp(n);
+  for (int i = 0; i < n; ++i) { cx[i] = ux(gen); cy[i] = uy(gen); sp[i] = i % 5 == 0 ? kC : kP; }
+  ShellLists lists;
+  lists.build(cx, cy, sp, {lx, ly, &radius}, shell);
+  std::uniform_int_distribution<int> pick(0, n - 1);
+  for (int k = 0; k < 20 * n; ++k) {
+    const int i = pick(gen);
+    cx[i] = std::clamp(cx[i] + step(gen), 0.0, lx);
+    cy[i] = std::clamp(cy[i] + step(gen), 0.0, ly);
+    lists.recentre(static_cast<std::uint32_t>(i), cx[i], cy[i]);
+  }
+  std::size_t expected = 0, found = 0;
+  for (int i = 0; i < n; ++i) {
+    std::vector<std::uint32_t> partners;
+    lists.for_each_neighbour(static_cast<std::uint32_t>(i), [&](std::uint32_t j) { partners.push_back(j); });
+    std::sort(partners.begin(), partners.end());
+    std::vector<std::uint32_t> in_reach;
+    for (int j = 0; j < n; ++j) {
+      const double reach = radius[sp[i]] + radius[sp[j]] + 2 * shell;
+      if (j != i && (cx[i] - cx[j]) * (cx[i] - cx[j]) + (cy[i] - cy[j]) * (cy[i] - cy[j]) < reach * reach)
+        in_reach.push_back(static_cast<std::uint32_t>(j));
+    }
+    EXPECT_EQ(partners, in_reach) << "particle " << i;
+    lists.for_each_upper_neighbour(static_cast<std::uint32_t>(i), [&](std::uint32_t j) { EXPECT_GT(j, static_cast<std::uint32_t>(i)); ++found; });
+    expected += in_reach.size();
+  }
+  EXPECT_EQ(2 * found, expected);
+  EXPECT_GT(expected, 1000u);
 }
