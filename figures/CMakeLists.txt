@@ -8,16 +8,15 @@ target_compile_definitions(granseg-figure PRIVATE GRANSEG_SOURCE_DIR="${PROJECT_
 target_include_directories(granseg-figure PRIVATE ${PROJECT_BINARY_DIR}/sim)
 
 set(figure_ids fig1 fig2 fig3 fig4 fig5 fig6 fig7 fig8 fig9 fig10 fig11 fig12 fig13 fig14 fig15)
-foreach(fig IN LISTS figure_ids)
+foreach(fig IN ITEMS ${figure_ids} figures)
+  set(id ${fig})
+  if(fig STREQUAL "figures")
+    set(id all)
+  endif()
   add_custom_target(${fig}
-    COMMAND sh -c "exec \"$0\" make ${fig} --profile \"\${PROFILE:-quick}\" --jobs \"\${JOBS:-2}\" --launcher \"\${LAUNCHER:-local}\"" $<TARGET_FILE:granseg-figure>
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_figure.sh $<TARGET_FILE:granseg-figure> ${id}
     DEPENDS granseg granseg-figure
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-    USES_TERMINAL
-    COMMENT "Figure ${fig} (PROFILE=\${PROFILE:-quick})")
+    USES_TERMINAL VERBATIM
+    COMMENT "granseg-figure make ${id} (PROFILE, JOBS, LAUNCHER from the environment)")
 endforeach()
-add_custom_target(figures
-  COMMAND sh -c "exec \"$0\" make all --profile \"\${PROFILE:-quick}\" --jobs \"\${JOBS:-2}\" --launcher \"\${LAUNCHER:-local}\"" $<TARGET_FILE:granseg-figure>
-  DEPENDS granseg granseg-figure
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-  USES_TERMINAL)
