@@ -12,6 +12,7 @@ granseg_test(test_engine engine)
 granseg_test(test_scene_file engine)
 granseg_test(test_initial init)
 granseg_test(test_paper_params init)
+granseg_test(test_stability stability)
 target_compile_definitions(test_paper_params PRIVATE GRANSEG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(test_scene_file PRIVATE GRANSEG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME cli_run_resume_and_errors
