@@ -3,3 +3,5 @@
 set -euo pipefail
 build=${1:-build}
 "$build/bin/bench_engine" "${REPEATS:-3}"
+"$build/bin/bench_analysis" 30
+bash "$(dirname "$0")/speed_accuracy.sh" "$build"
