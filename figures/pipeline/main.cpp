@@ -139,11 +139,12 @@ int report(const Options& o) {
     const std::string known = plan_figure(id, o.profile, paths_of(o)).known_discrepancy;
     const std::string verdict = r.passed ? "pass" : known.empty() ? "**FAIL**" : "fail (known: " + known + ")";
     f << "| [" << id << "](" << id << ".png) | " << r.claim << " | " << verdict << " | " << r.measured << " |\n";
-    failed += r.passed ? 0 : 1;
+    // A failure the profile names as a known discrepancy is reported, not counted.
+    failed += r.passed || !known.empty() ? 0 : 1;
   }
   f.close();
   fs::rename(path + ".tmp", path);
-  std::fprintf(stderr, "granseg-figure: wrote %s (%d failing)\n", path.c_str(), failed);
+  std::fprintf(stderr, "granseg-figure: wrote %s (%d failing beyond the profile's known discrepancies)\n", path.c_str(), failed);
   return failed == 0 ? 0 : 1;
 }
 
