@@ -52,3 +52,8 @@ endforeach()
 # The same figure target through a Slurm job array (skipped without a Slurm controller).
 add_test(NAME figure_pipeline_on_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_slurm.sh $<TARGET_FILE:granseg-figure>)
 set_tests_properties(figure_pipeline_on_slurm PROPERTIES LABELS "slurm;figures" SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# The run cache's keys and invalidation, and refusal of bad figure or profile names.
+add_test(NAME figure_cache_keys_and_errors
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_figure_cache.sh $<TARGET_FILE:granseg-figure> ${PROJECT_SOURCE_DIR})
+set_tests_properties(figure_cache_keys_and_errors PROPERTIES LABELS "figures;reliability")

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The run cache of the figure pipeline, without simulating: a run is keyed by its resolved
+# scene, so marking every run of a figure as present makes it fully cached, and editing one
+# family scene invalidates exactly the runs that extend it. Also: bad figure or profile names
+# are refused naming the file.
+set -euo pipefail
+figure=$1; source=$2
+work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+cp -r "$source/paper_params" "$work/paper_params"
+plan() { "$figure" plan "$@" --source "$work" --cache "$work/cache"; }
+
+[ "$(plan fig9 | grep -c missing)" -eq 6 ] || fail "fig9 should plan 6 missing runs"
+# Fig. 9's standard series is the same physics as the quarter-tray scan, and Fig. 3 shares
+# its runs with Fig. 5: equal scenes get equal keys.
+a=$(plan fig3 | awk '/C=0.401/ {print $1}'); b=$(plan fig5 | awk '/C=0.401 #1/ {print $1}')
+[ "$a" = "$b" ] || fail "fig3 and fig5 do not share the run at C = 0.401 ($a vs $b)"
+for k in $(plan fig9 | awk '/missing/ {print $1}'); do touch "$work/cache/$k.h5"; done
+[ "$(plan fig9 | grep -c cached)" -eq 6 ] || fail "fig9 not fully cached after its runs exist"
+
+# Halve the low noise of Fig. 9: its 4 low-noise runs change, its 2 standard runs do not.
+sed -i 's/^noise_x = 1.0e-8 /noise_x = 0.5e-8 /' "$work/paper_params/fig09_low_noise.toml"
+grep -q '^noise_x = 0.5e-8' "$work/paper_params/fig09_low_noise.toml" || fail "test edit did not apply"
+[ "$(plan fig9 | grep -c missing)" -eq 4 ] || fail "editing fig09_low_noise.toml should invalidate exactly its 4 runs"
+[ "$(plan fig9 | grep 'fig9 standard' | grep -c cached)" -eq 2 ] || fail "the standard series lost its cache"
+
+set +e
+msg=$("$figure" make fig99 --source "$work" --cache "$work/cache" 2>&1); rc=$?
+set -e
+[ $rc -eq 2 ] && echo "$msg" | grep -q "figures.toml: no figure 'fig99'" || fail "bad figure: rc $rc, $msg"
+set +e
+msg=$("$figure" make fig5 --profile bogus --source "$work" --cache "$work/cache" 2>&1); rc=$?
+set -e
+[ $rc -eq 2 ] && echo "$msg" | grep -q "profiles/bogus.toml: no such profile" || fail "bad profile: rc $rc, $msg"
+echo "1 passed, 0 failed"
