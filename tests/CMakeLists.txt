@@ -30,21 +30,15 @@ add_dependencies(test_analysis_io granseg)
 # Figure claims (label `figures`): one setup test regenerates every figure's data at the quick
 # profile (cached runs are reused, so only the first run of a fresh clone simulates), then one
 # test per figure checks the paper's claim on its table. The same checks run on paper-profile
-# data where it exists, and are skipped where it does not.
+# data where it exists, and are skipped where it does not. A claim a profile lists as a known
+# discrepancy (`known_discrepancy` in paper_params/profiles/) must fail there, and the check
+# turns red the day it passes.
 add_test(NAME figures_quick_data
          COMMAND granseg-figure make all --profile quick --jobs 2 --granseg $<TARGET_FILE:granseg>)
 set_tests_properties(figures_quick_data PROPERTIES FIXTURES_SETUP quick_figures LABELS figures TIMEOUT 1800)
 foreach(n RANGE 1 15)
   add_test(NAME figure_claim_fig${n} COMMAND granseg-figure check fig${n} --profile quick)
   set_tests_properties(figure_claim_fig${n} PROPERTIES FIXTURES_REQUIRED quick_figures LABELS figures)
-  if(n EQUAL 10 OR n EQUAL 12)
-    # Known discrepancy (docs/profiles.md, figures/out/REPORT.md): at the quick scale the
-    # identical species with only the p's driven stay mixed: no rise of the available area up
-    # to C = 0.76 in 40 s, nor at C = 0.72 over 200 s (0.677 -> 0.679), where the paper's
-    # Fig. 10 segregates. The check stays strict; this marks it expected to fail at quick scale, and
-    # turns red the day it passes so the mark is removed.
-    set_tests_properties(figure_claim_fig${n} PROPERTIES WILL_FAIL TRUE)
-  endif()
   add_test(NAME figure_claim_fig${n}_paper COMMAND granseg-figure check fig${n} --profile paper --skip-missing)
   set_tests_properties(figure_claim_fig${n}_paper PROPERTIES LABELS figures SKIP_RETURN_CODE 77)
 endforeach()

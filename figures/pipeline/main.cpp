@@ -111,6 +111,8 @@ int show_plan(const Options& o) {
 // CTest's SKIP_RETURN_CODE: the paper-profile checks skip where no paper data exists yet.
 constexpr int kSkipped = 77;
 
+// A claim the profile lists as a known discrepancy is expected to fail there: its failure is
+// reported and passes the check, and its passing fails the check, so that the note is removed.
 int check(const Options& o) {
   int failed = 0;
   for (const auto& id : expand(o)) {
@@ -120,8 +122,12 @@ int check(const Options& o) {
       return kSkipped;
     }
     const ClaimResult r = check_claim(id, data_dir(o));
-    std::printf("%s: %s: %s\n  %s\n", id.c_str(), r.passed ? "PASS" : "FAIL", r.claim.c_str(), r.measured.c_str());
-    failed += r.passed ? 0 : 1;
+    const std::string known = plan_figure(id, o.profile, paths_of(o)).known_discrepancy;
+    const char* verdict = r.passed ? (known.empty() ? "PASS" : "PASS, but the profile lists a known discrepancy: remove it")
+                                   : (known.empty() ? "FAIL" : "FAIL (known discrepancy of this profile)");
+    std::printf("%s: %s: %s\n  %s\n", id.c_str(), verdict, r.claim.c_str(), r.measured.c_str());
+    if (!known.empty()) std::printf("  known discrepancy: %s\n", known.c_str());
+    failed += r.passed == known.empty() ? 0 : 1;
   }
   return failed == 0 ? 0 : 1;
 }
