@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "scene.hpp"
+#include "toml_merge.hpp"
 
 namespace granseg {
 namespace {
@@ -20,17 +21,6 @@ std::string where(const toml::node& node, const std::string& fallback) {
   s << (src.path ? *src.path : fallback);
   if (src.begin.line) s << ":" << src.begin.line;
   return s.str();
-}
-
-// Recursively lays `over` on top of `base`: tables merge, everything else replaces.
-void merge_into(toml::table& base, const toml::table& over) {
-  for (const auto& [key, node] : over) {
-    if (auto* sub = node.as_table(); sub && base.get_as<toml::table>(key)) {
-      merge_into(*base.get_as<toml::table>(key), *sub);
-    } else {
-      base.insert_or_assign(key, node);
-    }
-  }
 }
 
 toml::table load_with_extends(const fs::path& path, int depth) {

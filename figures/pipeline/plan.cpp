@@ -13,6 +13,7 @@
 
 #include "granseg_version.hpp"
 #include "scene.hpp"
+#include "toml_merge.hpp"
 
 namespace granseg::figures {
 namespace fs = std::filesystem;
@@ -35,16 +36,6 @@ void require_known(const toml::table& t, const std::set<std::string>& allowed, c
     for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
     throw PlanError(file + ":" + std::to_string(v.source().begin.line) + ": unknown key '" + where +
                     std::string(k.str()) + "' (allowed: " + list + ")");
-  }
-}
-
-// Deep merge: tables merge key by key, anything else in `over` replaces `base`.
-void merge_into(toml::table& base, const toml::table& over) {
-  for (const auto& [k, v] : over) {
-    if (const auto* sub = v.as_table()) {
-      if (auto* mine = base.get_as<toml::table>(k)) { merge_into(*mine, *sub); continue; }
-    }
-    base.insert_or_assign(k, v);
   }
 }
 
