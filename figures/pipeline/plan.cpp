@@ -197,7 +197,8 @@ FigurePlan plan_figure(const std::string& id, const std::string& profile, const 
       out.scan = "noise_scale";
       values = numbers((*st)["noise_scale"].node(), manifest_file, id + ".series.noise_scale");
     }
-    const Scene base = load_scene(family);
+    // The noise scan multiplies the family's own noise values; only it needs the family resolved.
+    const Scene base = out.scan == "noise_scale" ? load_scene(family) : Scene{};
     for (double v : values) {
       Point point;
       point.value = v;
