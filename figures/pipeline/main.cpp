@@ -111,8 +111,19 @@ int show_plan(const Options& o) {
 // CTest's SKIP_RETURN_CODE: the paper-profile checks skip where no paper data exists yet.
 constexpr int kSkipped = 77;
 
-// A claim the profile lists as a known discrepancy is expected to fail there: its failure is
-// reported and passes the check, and its passing fails the check, so that the note is removed.
+// One figure's claim against its data, judged with the profile's known discrepancy: such a
+// claim is expected to fail there, so its failure passes and its passing fails (the note is
+// then to be removed).
+struct Judgement {
+  ClaimResult claim;
+  std::string known;  // the profile's note, "" if none
+  bool as_expected() const { return claim.passed == known.empty(); }
+};
+
+Judgement judge(const std::string& id, const Options& o) {
+  return {check_claim(id, data_dir(o)), known_discrepancy(id, o.profile, paths_of(o))};
+}
+
 int check(const Options& o) {
   int failed = 0;
   for (const auto& id : expand(o)) {
@@ -121,13 +132,13 @@ int check(const Options& o) {
                   data_dir(o).c_str(), id.c_str(), o.profile.c_str());
       return kSkipped;
     }
-    const ClaimResult r = check_claim(id, data_dir(o));
-    const std::string known = plan_figure(id, o.profile, paths_of(o)).known_discrepancy;
-    const char* verdict = r.passed ? (known.empty() ? "PASS" : "PASS, but the profile lists a known discrepancy: remove it")
-                                   : (known.empty() ? "FAIL" : "FAIL (known discrepancy of this profile)");
-    std::printf("%s: %s: %s\n  %s\n", id.c_str(), verdict, r.claim.c_str(), r.measured.c_str());
-    if (!known.empty()) std::printf("  known discrepancy: %s\n", known.c_str());
-    failed += r.passed == known.empty() ? 0 : 1;
+    const Judgement j = judge(id, o);
+    const char* verdict = j.claim.passed
+                              ? (j.known.empty() ? "PASS" : "PASS, but the profile lists a known discrepancy: remove it")
+                              : (j.known.empty() ? "FAIL" : "FAIL (known discrepancy of this profile)");
+    std::printf("%s: %s: %s\n  %s\n", id.c_str(), verdict, j.claim.claim.c_str(), j.claim.measured.c_str());
+    if (!j.known.empty()) std::printf("  known discrepancy: %s\n", j.known.c_str());
+    failed += j.as_expected() ? 0 : 1;
   }
   return failed == 0 ? 0 : 1;
 }
@@ -141,16 +152,17 @@ int report(const Options& o) {
     << "| figure | claim | result | measured |\n|---|---|---|---|\n";
   int failed = 0;
   for (const auto& id : figure_ids(paths_of(o))) {
-    const ClaimResult r = check_claim(id, data_dir(o));
-    const std::string known = plan_figure(id, o.profile, paths_of(o)).known_discrepancy;
-    const std::string verdict = r.passed ? "pass" : known.empty() ? "**FAIL**" : "fail (known: " + known + ")";
-    f << "| [" << id << "](" << id << ".png) | " << r.claim << " | " << verdict << " | " << r.measured << " |\n";
-    // A failure the profile names as a known discrepancy is reported, not counted.
-    failed += r.passed || !known.empty() ? 0 : 1;
+    const Judgement j = judge(id, o);
+    const std::string verdict = j.claim.passed ? (j.known.empty() ? "pass" : "**pass, remove the known discrepancy**")
+                                               : (j.known.empty() ? "**FAIL**" : "fail (known: " + j.known + ")");
+    f << "| [" << id << "](" << id << ".png) | " << j.claim.claim << " | " << verdict << " | " << j.claim.measured
+      << " |\n";
+    failed += j.as_expected() ? 0 : 1;
   }
   f.close();
   fs::rename(path + ".tmp", path);
-  std::fprintf(stderr, "granseg-figure: wrote %s (%d failing beyond the profile's known discrepancies)\n", path.c_str(), failed);
+  std::fprintf(stderr, "granseg-figure: wrote %s (%d not as expected: failing, or passing despite a known discrepancy)\n",
+               path.c_str(), failed);
   return failed == 0 ? 0 : 1;
 }
 

@@ -120,11 +120,23 @@ std::string run_scene_path(const PlanPaths& p, const RunSpec& r) { return p.cach
 std::string run_file_path(const PlanPaths& p, const RunSpec& r) { return p.cache_dir + "/" + r.hash + ".h5"; }
 std::string run_log_path(const PlanPaths& p, const RunSpec& r) { return p.cache_dir + "/" + r.hash + ".log"; }
 
+namespace {
+
+std::string profile_path(const std::string& profile, const PlanPaths& paths) {
+  const std::string file = paths.params_dir + "/profiles/" + profile + ".toml";
+  if (!fs::exists(file)) throw PlanError(file + ": no such profile (allowed PROFILE: quick, paper)");
+  return file;
+}
+
+}  // namespace
+
+std::string known_discrepancy(const std::string& id, const std::string& profile, const PlanPaths& paths) {
+  return parse_file(profile_path(profile, paths))[id]["known_discrepancy"].value_or(std::string());
+}
+
 FigurePlan plan_figure(const std::string& id, const std::string& profile, const PlanPaths& paths) {
   const std::string manifest_file = paths.params_dir + "/figures.toml";
-  const std::string profile_file = paths.params_dir + "/profiles/" + profile + ".toml";
-  if (!fs::exists(profile_file))
-    throw PlanError(profile_file + ": no such profile (allowed PROFILE: quick, paper)");
+  const std::string profile_file = profile_path(profile, paths);
   const toml::table manifest = parse_file(manifest_file);
   const toml::table prof = parse_file(profile_file);
   const auto* fig = manifest[id].as_table();
@@ -165,7 +177,6 @@ FigurePlan plan_figure(const std::string& id, const std::string& profile, const 
     if (auto t = numbers((*prof_fig)["times"].node(), profile_file, id + ".times"); !t.empty()) plan.times = t;
     if (auto r = (*prof_fig)["runs_per_point"].value<std::int64_t>()) plan.runs_per_point = static_cast<int>(*r);
     if (auto f = (*prof_fig)["frames"].value<std::int64_t>()) plan.frames = static_cast<int>(*f);
-    plan.known_discrepancy = (*prof_fig)["known_discrepancy"].value_or(std::string());
   }
   if (plan.runs_per_point < 1 || plan.runs_per_point > 100)
     throw PlanError(manifest_file + ": key '" + id + ".runs_per_point' out of range (allowed 1 ... 100)");

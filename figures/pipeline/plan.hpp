@@ -50,8 +50,6 @@ struct FigurePlan {
   bool transition_fits = false;
   std::vector<double> experimental_transition;  // {C_t, error}
   std::vector<Series> series;
-  // The profile's note where this profile is known not to reproduce the paper's claim.
-  std::string known_discrepancy;
   std::vector<const RunSpec*> all_runs() const;
 };
 
@@ -62,6 +60,9 @@ struct PlanPaths {
 
 std::vector<std::string> figure_ids(const PlanPaths& paths);  // fig1 ... fig15, in order
 FigurePlan plan_figure(const std::string& id, const std::string& profile, const PlanPaths& paths);
+// The profile's `known_discrepancy` note for a figure ("" if none): where this profile is known
+// not to reproduce the paper's claim. Reads the profile only.
+std::string known_discrepancy(const std::string& id, const std::string& profile, const PlanPaths& paths);
 
 // Cache layout: <cache_dir>/<hash>.toml (the scene), .h5 (the run), .log (its progress).
 std::string run_scene_path(const PlanPaths& paths, const RunSpec& run);
