@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <limits>
 
+#include "hdf5_io.hpp"
+
 namespace granseg::analysis {
 namespace {
 
@@ -12,14 +14,10 @@ void silence_hdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 
 template <class T>
 std::vector<T> read_all(hid_t file, const std::string& file_path, const std::string& name, hid_t type) {
-  hid_t d = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
-  if (d < 0) throw RunFileError(file_path + ": no dataset " + name + " (not a granseg run file?)");
-  hid_t space = H5Dget_space(d);
-  std::vector<T> out(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
-  const herr_t st = out.empty() ? 0 : H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data());
-  H5Sclose(space);
-  H5Dclose(d);
-  if (st < 0) throw RunFileError(file_path + ": cannot read " + name);
+  std::vector<T> out;
+  const h5::ReadStatus status = h5::read_dataset(file, name, type, &out);
+  if (status == h5::ReadStatus::kMissing) throw RunFileError(file_path + ": no dataset " + name + " (not a granseg run file?)");
+  if (status == h5::ReadStatus::kFailed) throw RunFileError(file_path + ": cannot read " + name);
   return out;
 }
 
@@ -139,18 +137,7 @@ namespace {
 
 template <class T>
 void write_dataset(hid_t group, const char* name, hid_t type, const std::vector<T>& values, const std::string& where) {
-  const hsize_t n = values.size();
-  hid_t space = H5Screate_simple(1, &n, nullptr);
-  hid_t d = H5Dcreate2(group, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  const herr_t st = d < 0 ? -1 : (n == 0 ? 0 : H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()));
-  if (d >= 0) H5Dclose(d);
-  H5Sclose(space);
-  if (st < 0) throw RunFileError(where + ": cannot write " + name);
-}
-
-hid_t open_or_create_group(hid_t parent, const char* name) {
-  if (H5Lexists(parent, name, H5P_DEFAULT) > 0) return H5Gopen2(parent, name, H5P_DEFAULT);
-  return H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (h5::write_dataset(group, name, type, values) < 0) throw RunFileError(where + ": cannot write " + name);
 }
 
 }  // namespace
@@ -168,15 +155,7 @@ AnalysisGroup time_series(const std::string& name, const std::vector<std::int64_
 namespace {
 
 void write_string_attribute(hid_t obj, const std::string& name, const std::string& value, const std::string& where) {
-  hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, value.size() + 1);
-  hid_t space = H5Screate(H5S_SCALAR);
-  hid_t a = H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
-  const herr_t st = a < 0 ? -1 : H5Awrite(a, type, value.c_str());
-  if (a >= 0) H5Aclose(a);
-  H5Sclose(space);
-  H5Tclose(type);
-  if (st < 0) throw RunFileError(where + ": cannot write attribute " + name);
+  if (h5::write_string_attribute(obj, name.c_str(), value) < 0) throw RunFileError(where + ": cannot write attribute " + name);
 }
 
 void fill_group(hid_t g, const AnalysisGroup& group, const std::string& where) {
@@ -194,7 +173,7 @@ void write_analysis(const std::string& path, const std::vector<AnalysisGroup>& g
   silence_hdf5();
   hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   if (file < 0) throw RunFileError(path + ": cannot open for writing the /analysis group");
-  hid_t analysis = open_or_create_group(file, "analysis");
+  hid_t analysis = h5::open_or_create_group(file, "analysis");
   try {
     if (analysis < 0) throw RunFileError(path + ": cannot create /analysis");
     for (const auto& group : groups) {

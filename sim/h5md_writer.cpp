@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "granseg_version.hpp"
+#include "hdf5_io.hpp"
 
 namespace granseg {
 namespace {
@@ -15,19 +16,10 @@ void check(herr_t status, const char* what) {
   if (status < 0) throw std::runtime_error(std::string("HDF5 error while ") + what);
 }
 
-hid_t make_group(hid_t parent, const std::string& name) {
-  if (H5Lexists(parent, name.c_str(), H5P_DEFAULT) > 0) return H5Gopen2(parent, name.c_str(), H5P_DEFAULT);
-  return H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-}
+hid_t make_group(hid_t parent, const std::string& name) { return h5::open_or_create_group(parent, name); }
 
 void attr_string(hid_t obj, const char* name, const std::string& value) {
-  hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, value.size() + 1);
-  hid_t space = H5Screate(H5S_SCALAR);
-  if (H5Aexists(obj, name) > 0) H5Adelete(obj, name);
-  hid_t a = H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
-  check(H5Awrite(a, type, value.c_str()), "writing a string attribute");
-  H5Aclose(a); H5Sclose(space); H5Tclose(type);
+  check(h5::write_string_attribute(obj, name, value), "writing a string attribute");
 }
 
 template <class T>
@@ -42,23 +34,15 @@ void attr_array(hid_t obj, const char* name, hid_t type, const std::vector<T>& v
 
 template <class T>
 void dataset(hid_t parent, const char* name, hid_t type, const std::vector<T>& values, std::vector<hsize_t> dims = {}) {
-  if (dims.empty()) dims = {values.size()};
-  if (H5Lexists(parent, name, H5P_DEFAULT) > 0) H5Ldelete(parent, name, H5P_DEFAULT);
-  hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
-  hid_t d = H5Dcreate2(parent, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  check(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), "writing a dataset");
-  H5Dclose(d); H5Sclose(space);
+  check(h5::write_dataset(parent, name, type, values, std::move(dims)), "writing a dataset");
 }
 
 template <class T>
 std::vector<T> read_dataset(hid_t parent, const char* name, hid_t type) {
-  hid_t d = H5Dopen2(parent, name, H5P_DEFAULT);
-  if (d < 0) throw std::runtime_error(std::string("checkpoint lacks dataset ") + name);
-  hid_t space = H5Dget_space(d);
-  const hssize_t n = H5Sget_simple_extent_npoints(space);
-  std::vector<T> out(static_cast<std::size_t>(n));
-  check(H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "reading a checkpoint");
-  H5Sclose(space); H5Dclose(d);
+  std::vector<T> out;
+  const h5::ReadStatus status = h5::read_dataset(parent, name, type, &out);
+  if (status == h5::ReadStatus::kMissing) throw std::runtime_error(std::string("checkpoint lacks dataset ") + name);
+  check(status == h5::ReadStatus::kOk ? 0 : -1, "reading a checkpoint");
   return out;
 }
 

@@ -1,0 +1,62 @@
+// HDF5 primitives shared by the run-file writer (sim/h5md_writer.cpp) and reader
+// (analysis/run_file.cpp). They return HDF5 status; each caller words its own errors, naming
+// what it was writing or which file it was reading.
+#pragma once
+#include <hdf5.h>
+
+#include <string>
+#include <vector>
+
+namespace granseg::h5 {
+
+inline hid_t open_or_create_group(hid_t parent, const std::string& name) {
+  if (H5Lexists(parent, name.c_str(), H5P_DEFAULT) > 0) return H5Gopen2(parent, name.c_str(), H5P_DEFAULT);
+  return H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+}
+
+// A scalar string attribute, replacing one of the same name.
+inline herr_t write_string_attribute(hid_t obj, const char* name, const std::string& value) {
+  hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, value.size() + 1);
+  hid_t space = H5Screate(H5S_SCALAR);
+  if (H5Aexists(obj, name) > 0) H5Adelete(obj, name);
+  hid_t a = H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+  const herr_t status = a < 0 ? -1 : H5Awrite(a, type, value.c_str());
+  if (a >= 0) H5Aclose(a);
+  H5Sclose(space);
+  H5Tclose(type);
+  return status;
+}
+
+// A fixed-size dataset of `dims` (one dimension of values.size() if empty), replacing one of
+// the same name.
+template <class T>
+herr_t write_dataset(hid_t parent, const char* name, hid_t type, const std::vector<T>& values,
+                     std::vector<hsize_t> dims = {}) {
+  if (dims.empty()) dims = {values.size()};
+  if (H5Lexists(parent, name, H5P_DEFAULT) > 0) H5Ldelete(parent, name, H5P_DEFAULT);
+  hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
+  hid_t d = H5Dcreate2(parent, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const herr_t status =
+      d < 0 ? -1 : (values.empty() ? 0 : H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()));
+  if (d >= 0) H5Dclose(d);
+  H5Sclose(space);
+  return status;
+}
+
+enum class ReadStatus { kOk, kMissing, kFailed };
+
+// Every value of dataset `name` (a path relative to `parent`), flattened.
+template <class T>
+ReadStatus read_dataset(hid_t parent, const std::string& name, hid_t type, std::vector<T>* out) {
+  hid_t d = H5Dopen2(parent, name.c_str(), H5P_DEFAULT);
+  if (d < 0) return ReadStatus::kMissing;
+  hid_t space = H5Dget_space(d);
+  out->assign(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)), T{});
+  const herr_t status = out->empty() ? 0 : H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out->data());
+  H5Sclose(space);
+  H5Dclose(d);
+  return status < 0 ? ReadStatus::kFailed : ReadStatus::kOk;
+}
+
+}  // namespace granseg::h5
