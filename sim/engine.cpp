@@ -263,12 +263,36 @@ class EventLoop final : public EngineImpl {
   // ---- prediction (steps 1 and 6), limited to the current window ----
   // Contact time of i < j if before t_end, else kNever: a pure function of both states.
   double predict_pair(std::uint32_t i, std::uint32_t j, double t_end) const {
+    const Relative r = relative(i, j);
+    return r.t_ref + time_to_contact_within(r.dr, r.dv, r.contact, t_end - r.t_ref);
+  }
+
+  // Separation and relative velocity of i and j at the later of their two clocks.
+  struct Relative { Vec2 dr, dv; double t_ref, contact; };
+  Relative relative(std::uint32_t i, std::uint32_t j) const {
     const double t_ref = std::max(s_.t_pos[i], s_.t_pos[j]);
     const double di = t_ref - s_.t_pos[i], dj = t_ref - s_.t_pos[j];
-    const Vec2 dr(s_.x[i] + s_.vx[i] * di - (s_.x[j] + s_.vx[j] * dj),
-                  s_.y[i] + s_.vy[i] * di - (s_.y[j] + s_.vy[j] * dj));
-    const Vec2 dv(s_.vx[i] - s_.vx[j], s_.vy[i] - s_.vy[j]);
-    return t_ref + time_to_contact_within(dr, dv, radius_[s_.species[i]] + radius_[s_.species[j]], t_end - t_ref);
+    return {Vec2(s_.x[i] + s_.vx[i] * di - (s_.x[j] + s_.vx[j] * dj), s_.y[i] + s_.vy[i] * di - (s_.y[j] + s_.vy[j] * dj)),
+            Vec2(s_.vx[i] - s_.vx[j], s_.vy[i] - s_.vy[j]), t_ref, radius_[s_.species[i]] + radius_[s_.species[j]]};
+  }
+
+  // time_to_contact_within's two cheap rejections, with the same arithmetic, so that a pair
+  // it rejects here predict_pair would reject too.
+  static bool may_touch_within(const Vec2& dr, const Vec2& dv, double contact, double horizon) {
+    const double b = dr.dot(dv), c = dr.squaredNorm() - contact * contact;
+    return (b < 0.0) & !(c > -2.0 * b * horizon);
+  }
+
+  // Gathers into candidate_ the j for which keep(j) holds, without a branch: the slot is always
+  // written and kept only if it passes. Returns their number.
+  template <class Range, class Keep> std::uint32_t gather_candidates(Range&& for_each, Keep&& keep) {
+    std::uint32_t candidates = 0;
+    for_each([&](std::uint32_t j) {
+      if (candidates == candidate_.size()) candidate_.resize(2 * candidates);
+      candidate_[candidates] = j;
+      candidates += static_cast<std::uint32_t>(keep(j));
+    });
+    return candidates;
   }
 
   void push_pair(std::uint32_t a, std::uint32_t b, double t_end) {
@@ -301,23 +325,26 @@ class EventLoop final : public EngineImpl {
   }
 
   // Every particle sits at the window start, so pairs need no drift to a common time, and the
-  // horizon t_end - t0 is exact. The two cheap rejections of time_to_contact_within are taken
-  // first from the same b and c, without a branch each: a pair fails one or the other in no
-  // predictable order, and only a few pass both.
+  // horizon t_end - t0 is exact. A pair fails one cheap rejection or the other in no predictable
+  // order and only a few pass both, so the survivors are gathered without a branch first.
   void predict_all_at_window_start() {
     const double t0 = window_start(), t_end = window_end(), horizon = t_end - t0;
     const std::uint32_t n = static_cast<std::uint32_t>(s_.size());
     for (std::uint32_t i = 0; i < n; ++i) {
       const Vec2 ri(s_.x[i], s_.y[i]), vi(s_.vx[i], s_.vy[i]);
       const double radius_i = radius_[s_.species[i]];
-      nb_.for_each_upper_neighbour(i, [&](std::uint32_t j) {
+      const std::uint32_t candidates = gather_candidates(
+          [&](auto&& f) { nb_.for_each_upper_neighbour(i, f); },
+          [&](std::uint32_t j) {
+            return may_touch_within(ri - Vec2(s_.x[j], s_.y[j]), vi - Vec2(s_.vx[j], s_.vy[j]),
+                                    radius_i + radius_[s_.species[j]], horizon);
+          });
+      for (std::uint32_t k = 0; k < candidates; ++k) {
+        const std::uint32_t j = candidate_[k];
         const Vec2 dr = ri - Vec2(s_.x[j], s_.y[j]), dv = vi - Vec2(s_.vx[j], s_.vy[j]);
-        const double contact = radius_i + radius_[s_.species[j]];
-        const double b = dr.dot(dv), c = dr.squaredNorm() - contact * contact;
-        if (!((b < 0.0) & (c <= -2.0 * b * horizon))) return;
-        const double t = t0 + time_to_contact_within(dr, dv, contact, horizon);
+        const double t = t0 + time_to_contact_within(dr, dv, radius_i + radius_[s_.species[j]], horizon);
         if (t < t_end) queue_.push({t, i, j, s_.counter[i], s_.counter[j]});
-      });
+      }
       if (may_reach_wall(i, horizon)) push_wall(i, t_end);
     }
   }
@@ -333,8 +360,19 @@ class EventLoop final : public EngineImpl {
 
   void repredict(std::uint32_t i, std::uint32_t skip) {
     const double t_end = window_end();
-    nb_.for_each_neighbour(i, [&](std::uint32_t j) { if (j != skip) push_pair(i, j, t_end); });
-    push_wall(i, t_end);
+    if constexpr (Neighbours::kAlwaysValid) {
+      nb_.for_each_neighbour(i, [&](std::uint32_t j) { if (j != skip) push_pair(i, j, t_end); });
+    } else {
+      const std::uint32_t candidates = gather_candidates(
+          [&](auto&& f) { nb_.for_each_neighbour(i, f); },
+          [&](std::uint32_t j) {
+            const Relative r = relative(i, j);
+            return (j != skip) & may_touch_within(r.dr, r.dv, r.contact, t_end - r.t_ref);
+          });
+      for (std::uint32_t k = 0; k < candidates; ++k) push_pair(i, candidate_[k], t_end);
+    }
+    // The reference path predicts plainly, so that the tests check the shortcut against it.
+    if (Neighbours::kAlwaysValid || may_reach_wall(i, t_end - s_.t_pos[i])) push_wall(i, t_end);
   }
 
   // ---- neighbour list upkeep ----
@@ -473,6 +511,7 @@ class EventLoop final : public EngineImpl {
   std::uint64_t max_window_events_ = 0;
   std::vector<double> centre_x_, centre_y_, frame_x_, frame_y_;
   std::vector<std::uint32_t> leaving_;
+  std::vector<std::uint32_t> candidate_ = std::vector<std::uint32_t>(64);
   std::vector<std::uint32_t> counter_at_window_start_;
   Observer* observer_ = nullptr;
 };
