@@ -50,6 +50,7 @@ class EventLoop final : public EngineImpl {
       axis_[sp][0] = {p.relaxation_time(), p.noise_x / p.mass, drive, scene_.tray.angular_frequency()};
       axis_[sp][1] = {p.relaxation_time(), p.noise_y / p.mass, 0.0, scene_.tray.angular_frequency()};
       active_[sp] = axis_[sp][0].active() || axis_[sp][1].active();
+      driven_ = driven_ || drive != 0.0;
     }
     h_ = 0.5 * scene_.timing.t_minupdate;
     omega_ = scene_.tray.angular_frequency();
@@ -172,13 +173,8 @@ class EventLoop final : public EngineImpl {
     const bool exact = scene_.timing.velocity_update == VelocityUpdate::kExact;
     // Both components share tau, so the decay, and where their noise is the same (as in the
     // paper) the noise amplitude: one exp and one expm1 fewer per particle and collision.
-    std::array<double, 2> decay{}, noise_sd{};
-    if (exact) {
-      decay[0] = decay[1] = decay_factor(axis_[sp][0], dt);
-      noise_sd[0] = exact_noise_sd(axis_[sp][0], dt);
-      noise_sd[1] = axis_[sp][1].noise_over_mass == axis_[sp][0].noise_over_mass ? noise_sd[0]
-                                                                                  : exact_noise_sd(axis_[sp][1], dt);
-    }
+    const IntervalFactors& f = exact ? interval_factors(sp, dt) : IntervalFactors{};
+    const std::array<double, 2>& response_to = exact ? responses_at(t)[sp] : std::array<double, 2>{};
     double* v[2] = {&s_.vx[i], &s_.vy[i]};
     for (int a = 0; a < 2; ++a) {
       const AxisLangevin& L = axis_[sp][a];
@@ -186,11 +182,45 @@ class EventLoop final : public EngineImpl {
       if (exact)
         *v[a] = exact_update(*v[a],
                              t_from == window_start() ? response_at_window_start_[sp][a] : periodic_response(L, t_from),
-                             periodic_response(L, t), decay[a], noise_sd[a], xi);
+                             response_to[a], f.decay[a], f.noise_sd[a], xi);
       else
         *v[a] = first_order_update(L, *v[a], tray_velocity(L, t_from), dt, xi);
     }
     s_.t_vel[i] = t;
+  }
+
+  // Both partners of a collision are updated to the same time, often from the same window
+  // start: what depends only on the time, or on species and interval, is computed once and kept
+  // for the next call (same functions, same arguments, so the same bits).
+  struct IntervalFactors { std::array<double, 2> decay{}, noise_sd{}; };
+  const IntervalFactors& interval_factors(int sp, double dt) {
+    Memo& m = factors_memo_[sp];
+    if (dt != m.dt) {
+      // Both components share tau, so the decay, and where their noise is the same (as in the
+      // paper) the noise amplitude.
+      m.factors.decay[0] = m.factors.decay[1] = decay_factor(axis_[sp][0], dt);
+      m.factors.noise_sd[0] = exact_noise_sd(axis_[sp][0], dt);
+      m.factors.noise_sd[1] = axis_[sp][1].noise_over_mass == axis_[sp][0].noise_over_mass
+                                  ? m.factors.noise_sd[0] : exact_noise_sd(axis_[sp][1], dt);
+      m.dt = dt;
+    }
+    return m.factors;
+  }
+  const std::array<std::array<double, 2>, kSpeciesCount>& responses_at(double t) {
+    if (t != response_memo_time_) {
+      const Phase phase = driven_ ? phase_at(t) : Phase{0, 1};
+      for (int sp = 0; sp < kSpeciesCount; ++sp)
+        for (int a = 0; a < 2; ++a) response_memo_[sp][a] = periodic_response(axis_[sp][a], phase);
+      response_memo_time_ = t;
+    }
+    return response_memo_;
+  }
+  const Phase& phase_at(double t) {
+    if (t != phase_memo_time_) {
+      phase_memo_ = phase_of(omega_, t);
+      phase_memo_time_ = t;
+    }
+    return phase_memo_;
   }
 
   void drift(std::size_t i, double t) {
@@ -248,7 +278,7 @@ class EventLoop final : public EngineImpl {
     if (upper ? u > 0.0 : u < 0.0) {
       const int sp = s_.species[i];
       const double r = tc_applies(i, t) ? 1.0 : scene_.restitution.wall(sp);
-      const double u_new = bounce_off_wall(u, wall_velocity(wall, omega_, end_amplitude_, t), r);
+      const double u_new = bounce_off_wall(u, wall_velocity_at_phase(wall, omega_, end_amplitude_, phase_at(t).sin), r);
       obs_.wall_impulse[wall] += mass_[sp] * std::abs(u_new - u);
       u = u_new;
       s_.t_coll[i] = t;
@@ -504,6 +534,12 @@ class EventLoop final : public EngineImpl {
   std::array<std::array<AxisLangevin, 2>, kSpeciesCount> axis_{};
   std::array<bool, kSpeciesCount> active_{};
   std::array<std::array<double, 2>, kSpeciesCount> response_at_window_start_{};
+  struct Memo { double dt = NAN; IntervalFactors factors; };
+  std::array<Memo, kSpeciesCount> factors_memo_{};
+  double response_memo_time_ = NAN, phase_memo_time_ = NAN;
+  Phase phase_memo_{0, 1};
+  std::array<std::array<double, 2>, kSpeciesCount> response_memo_{};
+  bool driven_ = false;  // some component feels the tray (else no phase is ever needed)
   double h_ = 0, omega_ = 0, end_amplitude_ = 0;
   std::int64_t k_ = 0, next_frame_ = 0;
   Observables obs_;

@@ -23,10 +23,19 @@ inline double tray_velocity(const AxisLangevin& a, double t) {
 // The noise-averaged periodic (steady) response to the tray,
 //   u(t) = omega A / (1 + omega^2 tau^2) (sin(omega t) - omega tau cos(omega t)),
 // the solution that the exact update relaxes around. Without damping there is no response.
-inline double periodic_response(const AxisLangevin& a, double t) {
+// sin and cos of the drive's phase omega t: computed once where several responses at one time
+// are wanted (both partners of a collision).
+struct Phase { double sin, cos; };
+inline Phase phase_of(double omega, double t) { return {std::sin(omega * t), std::cos(omega * t)}; }
+
+inline double periodic_response(const AxisLangevin& a, const Phase& phase) {
   if (a.drive_velocity == 0 || !std::isfinite(a.tau)) return 0.0;
   const double wt = a.omega * a.tau;
-  return a.drive_velocity / (1.0 + wt * wt) * (std::sin(a.omega * t) - wt * std::cos(a.omega * t));
+  return a.drive_velocity / (1.0 + wt * wt) * (phase.sin - wt * phase.cos);
+}
+inline double periodic_response(const AxisLangevin& a, double t) {
+  if (a.drive_velocity == 0 || !std::isfinite(a.tau)) return 0.0;
+  return periodic_response(a, phase_of(a.omega, t));
 }
 
 // exp(-dt/tau): how much of the deviation from the periodic response survives dt.
