@@ -168,7 +168,7 @@ ParticleState compress_reduced(const Scene& scene, std::uint64_t seed) {
     // The force is carried through the packing (affine compression along x), so the density
     // stays uniform and the relaxation never has to push a compression front across the box.
     for (double& x : trial.x) x *= next / length;
-    if (relax_overlaps(trial, radii, next, height, 2000) > 0) {
+    if (relax_overlaps(trial, radii, next, height, 10000) > 0) {
       stride *= 0.5;
       if (stride > 1e-4 * travel) continue;
       std::ostringstream m;
