@@ -18,6 +18,7 @@ option(GRANSEG_BUILD_BENCH "Build the benchmarks in bench/" ON)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(GSL REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # header-only Boost.Random: the optional boost_mt19937_64 stream
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(CGAL REQUIRED)

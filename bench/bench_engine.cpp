@@ -11,6 +11,7 @@
 #include "collision.hpp"
 
 #include "engine.hpp"
+#include "rng.hpp"
 #include "initial.hpp"
 #include "../tests/test_scenes.hpp"
 
@@ -21,28 +22,37 @@ namespace {
 
 struct Measure { double wall, simulated, collisions; };
 
-Measure run_once(const Scene& s, const ParticleState& initial, bool reference, double duration) {
+// Times `duration` simulated seconds after an untimed `warm_up`, which takes the start's
+// transient (and the first list build) out of the figure.
+Measure run_once(const Scene& s, const ParticleState& initial, bool reference, double duration, double warm_up) {
   EngineOptions o;
   o.reference_path = reference;
   Engine e(s, initial, o);
   NullObserver none;
+  e.run_until(warm_up, none);
+  const double t_start = e.time();
+  double c0 = 0;
+  for (auto k : e.observables().collisions) c0 += static_cast<double>(k);
   const auto t0 = Clock::now();
-  e.run_until(duration, none);
+  e.run_until(t_start + duration, none);
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   double c = 0;
   for (auto k : e.observables().collisions) c += static_cast<double>(k);
-  return {wall, e.time(), c};
+  return {wall, e.time() - t_start, c - c0};
 }
 
-Measure median(const Scene& s, const ParticleState& initial, bool reference, double duration, int repeats) {
+Measure median(const Scene& s, const ParticleState& initial, bool reference, double duration, int repeats,
+               double warm_up = 0) {
   std::vector<Measure> m;
-  for (int r = 0; r < repeats; ++r) m.push_back(run_once(s, initial, reference, duration));
+  for (int r = 0; r < repeats; ++r) m.push_back(run_once(s, initial, reference, duration, warm_up));
   std::sort(m.begin(), m.end(), [](auto& a, auto& b) { return a.wall < b.wall; });
   return m[m.size() / 2];
 }
 
+// The standard scene on a tray of lx x ly, started as the figure runs are (the paper's replicas).
 Scene standard_at(double lx, double ly, int n_c, double compacity) {
   Scene s = testing::standard_scene(lx, ly, n_c, 0, 1.0);
+  s.initial.generator = InitialGenerator::kPaperReplicas;
   const double area_c = n_c * M_PI * 7.5e-4 * 7.5e-4;
   s.species[kP].count = static_cast<int>(std::lround((compacity * lx * ly - area_c) / (M_PI * 5.4e-4 * 5.4e-4)));
   return s;
@@ -119,12 +129,31 @@ void eigen_cost(int repeats) {
               sum_eigen == sum_plain && imp_eigen == imp_plain ? "bit-identical" : "DIFFER");
 }
 
+// Cost of one Gaussian draw from each random stream (sim/rng.hpp), best of `repeats`.
+void gaussian_cost(int repeats) {
+  const int draws = 20000000;
+  double ns[2] = {INFINITY, INFINITY}, sum[2] = {0, 0};
+  const RandomStreamKind kinds[2] = {RandomStreamKind::kGslMt19937, RandomStreamKind::kBoostMt19937_64};
+  for (int r = 0; r < repeats; ++r)
+    for (int k = 0; k < 2; ++k) {
+      RandomStream rng(kinds[k], 1);
+      double acc = 0;
+      const auto t0 = Clock::now();
+      for (int i = 0; i < draws; ++i) acc += rng.gaussian();
+      ns[k] = std::min(ns[k], 1e9 * std::chrono::duration<double>(Clock::now() - t0).count() / draws);
+      sum[k] = acc;
+    }
+  std::printf("Gaussian draw: gsl_mt19937 %.2f ns, boost_mt19937_64 %.2f ns, ratio %.2f (sums %.4g, %.4g)\n", ns[0], ns[1],
+              ns[0] / ns[1], sum[0], sum[1]);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const int repeats = argc > 1 ? std::atoi(argv[1]) : 3;
   std::printf("# granseg engine benchmark, medians of %d runs, one core\n", repeats);
   eigen_cost(std::max(5, repeats));
+  gaussian_cost(std::max(3, repeats));
 
   {  // Elastic hard disks, area fraction 0.6.
     const Scene big = testing::elastic_gas(10000, 0.6, 2.0, 0.05);
@@ -140,26 +169,34 @@ int main(int argc, char** argv) {
   {  // The standard scene at C = 0.60.
     const Scene quarter = standard_at(0.09, 0.045, 400, 0.6043);
     const ParticleState iq = make_initial_state(quarter);
-    const Measure q = median(quarter, iq, false, 1.0, repeats);
+    const Measure q = median(quarter, iq, false, 1.0, repeats, 0.02);
     std::printf("standard scene, quarter tray, C=0.60 (N_c=400, N_p=%d): %.3g simulated s per wall s\n",
                 quarter.species[kP].count, q.simulated / q.wall);
+    Scene quarter_boost = quarter;
+    quarter_boost.random_stream = RandomStreamKind::kBoostMt19937_64;
+    const Measure qb = median(quarter_boost, make_initial_state(quarter_boost), false, 1.0, repeats, 0.02);
+    std::printf("  the same with random_stream = boost_mt19937_64: %.3g simulated s per wall s\n", qb.simulated / qb.wall);
     const Scene full = standard_at(0.18, 0.09, 1600, 0.6043);
     const ParticleState iff = make_initial_state(full);
-    const Measure fu = median(full, iff, false, 0.5, repeats);
+    const Measure fu = median(full, iff, false, 0.5, repeats, 0.02);
     std::printf("standard scene, full tray, C=0.60 (N_c=1600, N_p=%d): %.3g simulated s per wall s\n",
                 full.species[kP].count, fu.simulated / fu.wall);
+    Scene full_boost = full;
+    full_boost.random_stream = RandomStreamKind::kBoostMt19937_64;
+    const Measure fb = median(full_boost, make_initial_state(full_boost), false, 0.5, repeats, 0.02);
+    std::printf("  the same with random_stream = boost_mt19937_64: %.3g simulated s per wall s\n", fb.simulated / fb.wall);
     const Scene tiny = standard_at(0.03, 0.015, 44, 0.6043);
     const ParticleState it = make_initial_state(tiny);
     const Measure tf = median(tiny, it, false, 0.2, repeats), tr = median(tiny, it, true, 0.2, repeats);
     std::printf("standard scene, 1/36 tray (N=%d): fast/reference speed ratio %.1f\n", tiny.particle_count(), tr.wall / tf.wall);
   }
-  std::printf("# cost per particle: standard scene at C=0.60, tray scaled to hold N particles\n");
+  std::printf("# cost per particle: standard scene at C=0.60, tray scaled to hold N particles, timed after 0.02 s\n");
   for (int n : {1000, 3000, 10000, 30000, 100000}) {
     const double scale = std::sqrt(n / 9200.0);  // the full tray at C = 0.60 holds 9200
     const Scene s = standard_at(0.18 * scale, 0.09 * scale, static_cast<int>(std::lround(1600 * scale * scale)), 0.6043);
     const ParticleState init = make_initial_state(s);
-    const double duration = std::max(0.02, 0.3 * 1000.0 / n);
-    const Measure m = median(s, init, false, duration, n >= 30000 ? 1 : repeats);
+    const double duration = std::max(0.04, 0.3 * 1000.0 / n);
+    const Measure m = median(s, init, false, duration, n >= 30000 ? 1 : repeats, 0.02);
     std::printf("N=%6d: %.3g microseconds of wall time per particle per simulated ms\n", s.particle_count(),
                 1e6 * m.wall / (s.particle_count() * m.simulated * 1e3));
   }

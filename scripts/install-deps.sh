@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages granseg builds against, only those missing.
 set -euo pipefail
-packages=(cmake g++ make pkg-config libeigen3-dev libhdf5-dev hdf5-tools libgsl-dev
+packages=(cmake g++ make pkg-config libeigen3-dev libhdf5-dev hdf5-tools libgsl-dev libboost-dev
           libcgal-dev gnuplot-nox libtomlplusplus-dev libcli11-dev libgtest-dev)
 missing=()
 for p in "${packages[@]}"; do

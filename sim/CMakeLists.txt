@@ -4,7 +4,7 @@ add_library(granseg_sim STATIC
   engine.cpp neighbours.cpp scene_io.cpp initial.cpp h5md_writer.cpp)
 target_include_directories(granseg_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(granseg_sim
-  PUBLIC Eigen3::Eigen GSL::gsl tomlplusplus::tomlplusplus hdf5::hdf5
+  PUBLIC Eigen3::Eigen GSL::gsl Boost::headers tomlplusplus::tomlplusplus hdf5::hdf5
   PRIVATE granseg_warnings)
 
 add_executable(granseg main.cpp)

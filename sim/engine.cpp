@@ -40,7 +40,7 @@ class EventLoop final : public EngineImpl {
  public:
   EventLoop(const Scene& scene, ParticleState state, std::int64_t window, std::int64_t next_frame,
             const Observables& obs, const EngineOptions& options)
-      : scene_(scene), s_(std::move(state)), rng_(scene.seed), k_(window), next_frame_(next_frame), obs_(obs) {
+      : scene_(scene), s_(std::move(state)), rng_(scene.random_stream, scene.seed), k_(window), next_frame_(next_frame), obs_(obs) {
     for (int sp = 0; sp < kSpeciesCount; ++sp) {
       const SpeciesParams& p = scene_.species[sp];
       radius_[sp] = p.radius;

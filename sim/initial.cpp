@@ -68,7 +68,7 @@ void assign_species(ParticleState& s, int n_c) {
 // Start in each free particle's steady state: periodic tray response plus thermal spread
 // (or initial.velocity_rms for a species without noise).
 void assign_velocities(ParticleState& s, const Scene& scene) {
-  RandomStream rng(scene.seed ^ kVelocityStream);
+  RandomStream rng(scene.random_stream, scene.seed ^ kVelocityStream);
   const double omega = scene.tray.angular_frequency();
   for (std::size_t i = 0; i < s.size(); ++i) {
     const SpeciesParams& q = scene.species[s.species[i]];
@@ -85,7 +85,7 @@ void assign_velocities(ParticleState& s, const Scene& scene) {
 }
 
 ParticleState random_relaxed(const Scene& scene) {
-  RandomStream rng(scene.seed ^ kPlacementStream);
+  RandomStream rng(scene.random_stream, scene.seed ^ kPlacementStream);
   ParticleState s;
   s.resize(scene.particle_count());
   assign_species(s, scene.species[kC].count);
@@ -137,7 +137,7 @@ ParticleState compress_reduced(const Scene& scene, std::uint64_t seed) {
   const int columns = static_cast<int>((n + rows - 1) / rows);
   std::vector<std::size_t> site(static_cast<std::size_t>(rows) * columns);
   std::iota(site.begin(), site.end(), 0);
-  RandomStream rng(seed ^ kPlacementStream);
+  RandomStream rng(scene.random_stream, seed ^ kPlacementStream);
   shuffle(site, rng);
   const auto radii = radii_of(scene);
   // A perfect lattice compressed along x jams row by row (the pushes are exactly horizontal and
@@ -224,7 +224,7 @@ ParticleState tile(const Scene& scene, const ParticleState& reduced, std::uint64
   const int n_side = scene.initial.replicas_per_side;
   const int tiles = n_side * n_side;
   const double width = scene.box.length_x / n_side, height = scene.box.length_y / n_side;
-  RandomStream rng(seed ^ kTilingStream);
+  RandomStream rng(scene.random_stream, seed ^ kTilingStream);
   // Which particle of the reduced system each tile leaves out: the surplus of rounding N_s/25
   // up is removed one particle per tile, from tiles and particles drawn at random.
   std::vector<std::vector<bool>> dropped(tiles, std::vector<bool>(reduced.size(), false));

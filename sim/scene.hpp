@@ -73,6 +73,10 @@ struct Initial {
   double velocity_rms = 0;
 };
 
+// The run's random stream (sim/rng.hpp, docs/model.md). The two give statistically the same
+// physics but different realisations; the Boost one draws Gaussians about twice as fast.
+enum class RandomStreamKind { kGslMt19937, kBoostMt19937_64 };
+
 struct Scene {
   std::string source;  // file the scene came from (for messages and provenance)
   Box box;
@@ -82,6 +86,7 @@ struct Scene {
   Timing timing;
   Initial initial;
   std::uint64_t seed = 1;
+  RandomStreamKind random_stream = RandomStreamKind::kGslMt19937;
   double compacity() const;  // C = (N_c pi R_c^2 + N_p pi R_p^2) / (Lx Ly)
   int particle_count() const { return species[kC].count + species[kP].count; }
 };

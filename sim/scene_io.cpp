@@ -132,6 +132,8 @@ Scene scene_from_table(const toml::table& root, const std::string& source) {
   s.source = source;
   constexpr double inf = INFINITY;
   s.seed = static_cast<std::uint64_t>(r.integer("seed", 1, 0, (std::int64_t(1) << 62), false));
+  s.random_stream = r.choice("random_stream", "gsl_mt19937", {"gsl_mt19937", "boost_mt19937_64"}) == "gsl_mt19937"
+                        ? RandomStreamKind::kGslMt19937 : RandomStreamKind::kBoostMt19937_64;
   s.box.length_x = r.number("box.length_x", 0, 0, inf, true, "m", true);
   s.box.length_y = r.number("box.length_y", 0, 0, inf, true, "m", true);
   for (int sp = 0; sp < kSpeciesCount; ++sp) {
@@ -286,6 +288,7 @@ Scene parse_scene(const std::string& toml_text, const std::string& source_name) 
 std::string scene_to_toml(const Scene& s) {
   toml::table root;
   root.insert("seed", static_cast<std::int64_t>(s.seed));
+  root.insert("random_stream", s.random_stream == RandomStreamKind::kGslMt19937 ? "gsl_mt19937" : "boost_mt19937_64");
   root.insert("box", toml::table{{"length_x", s.box.length_x}, {"length_y", s.box.length_y}});
   toml::table species;
   for (int sp = 0; sp < kSpeciesCount; ++sp) {

@@ -99,16 +99,31 @@ TEST(ReferencePath, ElasticGasAgreesBitForBit) {
 }
 
 TEST(Checkpoint, ResumingContinuesBitIdentically) {
-  const Scene s = standard_scene(0.03, 0.015, 40, 250, 0.2);
+  for (RandomStreamKind stream : {RandomStreamKind::kGslMt19937, RandomStreamKind::kBoostMt19937_64}) {
+    Scene s = standard_scene(0.03, 0.015, 40, 250, 0.2);
+    s.random_stream = stream;
+    const ParticleState initial = make_initial_state(s);
+    NullObserver none;
+    Engine whole(s, initial);
+    whole.run_until(0.2, none);
+    Engine first(s, initial);
+    first.run_until(0.1, none);
+    Engine second(s, first.checkpoint());
+    second.run_until(0.2, none);
+    EXPECT_TRUE(same_state(whole.state(), second.state())) << "stream " << static_cast<int>(stream);
+  }
+}
+
+TEST(Seeds, TheTwoRandomStreamsGiveDifferentRealisations) {
+  Scene s = standard_scene(0.03, 0.015, 40, 250, 0.05);
   const ParticleState initial = make_initial_state(s);
+  Engine a(s, initial);
+  s.random_stream = RandomStreamKind::kBoostMt19937_64;
+  Engine b(s, initial);
   NullObserver none;
-  Engine whole(s, initial);
-  whole.run_until(0.2, none);
-  Engine first(s, initial);
-  first.run_until(0.1, none);
-  Engine second(s, first.checkpoint());
-  second.run_until(0.2, none);
-  EXPECT_TRUE(same_state(whole.state(), second.state()));
+  a.run_until(0.05, none);
+  b.run_until(0.05, none);
+  EXPECT_FALSE(same_state(a.state(), b.state()));
 }
 
 TEST(Seeds, DifferentSeedsGiveDifferentTrajectories) {

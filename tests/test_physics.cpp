@@ -51,8 +51,11 @@ ParticleState centred(const Scene& s) {
 
 }  // namespace
 
-TEST(FreeParticles, StationaryVarianceIsSigmaSquaredOverMGamma) {
-  const Scene s = free_particles(1000, 1000, 4.0);
+namespace {
+
+void expect_stationary_variance(RandomStreamKind stream) {
+  Scene s = free_particles(1000, 1000, 4.0);
+  s.random_stream = stream;
   Engine engine(s, centred(s));
   Recorder rec;
   engine.run_until(s.timing.duration, rec);
@@ -76,6 +79,15 @@ TEST(FreeParticles, StationaryVarianceIsSigmaSquaredOverMGamma) {
     const double standard_error = expected * std::sqrt(2.0 / n * corr) / frames;
     EXPECT_NEAR(sum / count, expected, 4 * standard_error) << "species " << species_name(sp);
   }
+}
+
+}  // namespace
+
+TEST(FreeParticles, StationaryVarianceIsSigmaSquaredOverMGamma) { expect_stationary_variance(RandomStreamKind::kGslMt19937); }
+
+// The faster stream gives the same physics (a different realisation).
+TEST(FreeParticles, StationaryVarianceIsSigmaSquaredOverMGammaWithTheBoostStream) {
+  expect_stationary_variance(RandomStreamKind::kBoostMt19937_64);
 }
 
 TEST(FreeParticles, TrayResponseHasTheExactAmplitudeAndPhase) {

@@ -64,6 +64,7 @@ TEST(SceneFile, RefusesBadInputNamingFileKeyAndRange) {
       {"duration = 200.0", "", "missing key 'timing.duration'"},
       {"velocity_update = \"exact\"", "velocity_update = \"rk4\"", "must be one of \"exact\", \"first_order\""},
       {"count = 1600", "count = 1600.5", "'species.c.count' must be an integer"},
+      {"seed = 1", "seed = 1\nrandom_stream = \"mt19937\"", "'random_stream' must be one of \"boost_mt19937_64\", \"gsl_mt19937\""},
   };
   for (const auto& c : cases) {
     const std::string msg = error_of(table1_with(c.from, c.to));

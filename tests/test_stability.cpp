@@ -23,7 +23,7 @@ struct Moments {
 // Iterates one update `steps` times from the stationary state and returns the sample variance.
 template <class Update>
 Moments iterate(Update update, int steps, std::uint64_t seed) {
-  RandomStream rng(seed);
+  RandomStream rng(RandomStreamKind::kGslMt19937, seed);
   double v = rng.gaussian(), sum = 0, sum2 = 0, max_abs = 0;
   for (int n = 0; n < steps; ++n) {
     v = update(v, rng.gaussian());
