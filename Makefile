@@ -5,6 +5,8 @@ JOBS    ?=
 jobs     = $(or $(JOBS),$(patsubst -j%,%,$(filter -j%,$(MAKEFLAGS))),2)
 PROFILE ?= quick
 LAUNCHER ?= local
+# Seed of each point's first run: FIRST_SEED=11 gives another realisation of every figure.
+FIRST_SEED ?= 1
 FIGURES := fig1 fig2 fig3 fig4 fig5 fig6 fig7 fig8 fig9 fig10 fig11 fig12 fig13 fig14 fig15
 
 .PHONY: all deps build test bench clean figures nightly $(FIGURES)
@@ -23,9 +25,10 @@ build: deps $(BUILD)/CMakeCache.txt
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(jobs)
 
-# make fig5 [PROFILE=quick|paper] [JOBS=2]: simulate what the run cache lacks, then data and plot.
+# make fig5 [PROFILE=quick|paper] [JOBS=2] [FIRST_SEED=1]: simulate what the run cache lacks,
+# then data and plot.
 $(FIGURES) figures: build
-	PROFILE=$(PROFILE) JOBS=$(jobs) LAUNCHER=$(LAUNCHER) cmake --build $(BUILD) --target $@
+	PROFILE=$(PROFILE) JOBS=$(jobs) LAUNCHER=$(LAUNCHER) FIRST_SEED=$(FIRST_SEED) cmake --build $(BUILD) --target $@
 
 # All figures at the quick profile, their claim tests, and figures/out/REPORT.md.
 nightly: build

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The run cache of the figure pipeline, without simulating: a run is keyed by its resolved
 # scene, so marking every run of a figure as present makes it fully cached, and editing one
-# family scene invalidates exactly the runs that extend it. Also: bad figure or profile names
-# are refused naming the file.
+# family scene invalidates exactly the runs that extend it; another realisation (--first-seed)
+# shares no run with the default one. Also: bad figure or profile names are refused naming the file.
 set -euo pipefail
 figure=$1; source=$2
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
@@ -23,6 +23,14 @@ sed -i 's/^noise_x = 1.0e-8 /noise_x = 0.5e-8 /' "$work/paper_params/fig09_low_n
 grep -q '^noise_x = 0.5e-8' "$work/paper_params/fig09_low_noise.toml" || fail "test edit did not apply"
 [ "$(plan fig9 | grep -c missing)" -eq 4 ] || fail "editing fig09_low_noise.toml should invalidate exactly its 4 runs"
 [ "$(plan fig9 | grep 'fig9 standard' | grep -c cached)" -eq 2 ] || fail "the standard series lost its cache"
+
+# Another realisation (--first-seed): every run gets other seeds, so other keys, and none of
+# the default realisation's runs is reused.
+plan fig5 | awk '/#/ {print $1}' | sort > "$work/keys.default"
+plan fig5 --first-seed 11 | awk '/#/ {print $1}' | sort > "$work/keys.seed11"
+[ "$(wc -l < "$work/keys.seed11")" -eq 16 ] || fail "fig5 should plan 16 runs with --first-seed 11"
+[ -z "$(comm -12 "$work/keys.default" "$work/keys.seed11")" ] || fail "--first-seed 11 reused default runs"
+plan fig5 --first-seed 11 | grep -q 'C=0.401 #12' || fail "the second run of a point should have seed 12"
 
 set +e
 msg=$("$figure" make fig99 --source "$work" --cache "$work/cache" 2>&1); rc=$?

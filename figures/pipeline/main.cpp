@@ -30,13 +30,18 @@ struct Options {
   bool no_plot = false;
   bool skip_missing = false;
   std::string launcher = "local";
+  int first_seed = 1;  // the realisation: run k of a point has seed first_seed + k - 1
 };
 
 PlanPaths paths_of(const Options& o) {
   return {o.source + "/paper_params", o.cache.empty() ? o.source + "/runs/cache" : o.cache};
 }
 std::string out_dir(const Options& o) { return o.out.empty() ? o.source + "/figures/out" : o.out; }
-std::string data_dir(const Options& o) { return out_dir(o) + "/" + o.profile; }
+// Another realisation's tables (and plots) go beside the default's, never over them.
+std::string data_dir(const Options& o) {
+  return out_dir(o) + "/" + o.profile + (o.first_seed == 1 ? "" : "-seed" + std::to_string(o.first_seed));
+}
+std::string plot_dir(const Options& o) { return o.first_seed == 1 ? out_dir(o) : data_dir(o); }
 
 std::vector<std::string> expand(const Options& o) {
   if (o.figures.size() == 1 && o.figures[0] == "all") return figure_ids(paths_of(o));
@@ -60,10 +65,11 @@ void plot(const FigurePlan& plan, const Options& o, const std::string& commit) {
   const std::string script = o.source + "/figures/" + plan.id + ".gp";
   if (!fs::exists(script)) throw PlanError(script + ": no gnuplot script for " + plan.id);
   const std::string dat = data_dir(o) + "/" + plan.id;
-  const std::string stamp = plan.id + " | profile " + plan.profile + " | commit " + commit + " | " +
-                            std::to_string(plan.all_runs().size()) + " runs";
+  const std::string stamp = plan.id + " | profile " + plan.profile +
+                            (o.first_seed == 1 ? "" : " | first seed " + std::to_string(o.first_seed)) + " | commit " +
+                            commit + " | " + std::to_string(plan.all_runs().size()) + " runs";
   for (const char* term : {"png", "pdf"}) {
-    const std::string target = out_dir(o) + "/" + plan.id + "." + term;
+    const std::string target = plot_dir(o) + "/" + plan.id + "." + term;
     const std::string cmd = "gnuplot -e \"dir='" + o.source + "/figures/'; data='" + dat + ".dat'; extra='" + dat +
                             (plan.kind == Kind::kSnapshots ? ".summary.dat" : ".fits") + "'; out='" + target +
                             ".tmp'; term='" + term + "'; stamp='" + stamp + "'\" '" + script + "'";
@@ -79,7 +85,7 @@ int make(const Options& o, const std::string& granseg) {
   std::vector<FigurePlan> plans;
   std::vector<const RunSpec*> runs;
   for (const auto& id : expand(o)) {
-    plans.push_back(plan_figure(id, o.profile, paths_of(o)));
+    plans.push_back(plan_figure(id, o.profile, paths_of(o), o.first_seed));
     std::fprintf(stderr, "granseg-figure: %s (%s), profile %s: %zu runs\n", id.c_str(), plans.back().title.c_str(),
                  o.profile.c_str(), plans.back().all_runs().size());
   }
@@ -90,7 +96,7 @@ int make(const Options& o, const std::string& granseg) {
     write_figure_data(plan, paths_of(o), {commit}, data_dir(o));
     if (!o.no_plot) plot(plan, o, commit);
     std::fprintf(stderr, "granseg-figure: %s written: %s/%s.{png,pdf}, data %s/%s.dat\n", plan.id.c_str(),
-                 out_dir(o).c_str(), plan.id.c_str(), data_dir(o).c_str(), plan.id.c_str());
+                 plot_dir(o).c_str(), plan.id.c_str(), data_dir(o).c_str(), plan.id.c_str());
   }
   std::fprintf(stderr, "granseg-figure: %zu figure(s) in %.1f s wall\n", plans.size(),
                std::chrono::duration<double>(Clock::now() - start).count());
@@ -99,7 +105,7 @@ int make(const Options& o, const std::string& granseg) {
 
 int show_plan(const Options& o) {
   for (const auto& id : expand(o)) {
-    const FigurePlan plan = plan_figure(id, o.profile, paths_of(o));
+    const FigurePlan plan = plan_figure(id, o.profile, paths_of(o), o.first_seed);
     std::printf("%s: %s (%s)\n", id.c_str(), plan.title.c_str(), kind_name(plan.kind));
     for (const RunSpec* r : plan.all_runs())
       std::printf("  %s  %-8s  C = %.4f  %s\n", r->hash.c_str(), is_cached(paths_of(o), *r) ? "cached" : "missing",
@@ -144,10 +150,10 @@ int check(const Options& o) {
 }
 
 int report(const Options& o) {
-  const std::string path = out_dir(o) + "/REPORT.md";
+  const std::string path = plot_dir(o) + "/REPORT.md";
   std::ofstream f(path + ".tmp");
   f << "# Figure report (profile " << o.profile << ", commit " << git_commit(o.source) << ")\n\n"
-    << "Each figure's data table (figures/out/" << o.profile << "/figN.dat) against the paper's claim; "
+    << "Each figure's data table (" << data_dir(o) << "/figN.dat) against the paper's claim; "
     << "tolerances are stated and justified in figures/pipeline/claims.cpp.\n\n"
     << "| figure | claim | result | measured |\n|---|---|---|---|\n";
   int failed = 0;
@@ -179,6 +185,9 @@ int main(int argc, char** argv) {
     c->add_option("--source", o.source, "source tree (paper_params/, figures/)");
     c->add_option("--cache", o.cache, "run cache (default <source>/runs/cache)");
     c->add_option("--out", o.out, "output folder (default <source>/figures/out)");
+    c->add_option("--first-seed", o.first_seed,
+                  "seed of each point's first run (another realisation; tables in <out>/<profile>-seed<N>)")
+        ->check(CLI::Range(0, 1000000000));
   };
   auto* make_cmd = app.add_subcommand("make", "simulate what the cache lacks, write the data, plot");
   common(make_cmd);
@@ -196,6 +205,7 @@ int main(int argc, char** argv) {
   report_cmd->add_option("--profile", o.profile, "quick or paper");
   report_cmd->add_option("--source", o.source, "source tree");
   report_cmd->add_option("--out", o.out, "output folder");
+  report_cmd->add_option("--first-seed", o.first_seed, "as for make")->check(CLI::Range(0, 1000000000));
   CLI11_PARSE(app, argc, argv);
   try {
     if (*make_cmd) return make(o, granseg);

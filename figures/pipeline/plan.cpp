@@ -134,7 +134,8 @@ std::string known_discrepancy(const std::string& id, const std::string& profile,
   return parse_file(profile_path(profile, paths))[id]["known_discrepancy"].value_or(std::string());
 }
 
-FigurePlan plan_figure(const std::string& id, const std::string& profile, const PlanPaths& paths) {
+FigurePlan plan_figure(const std::string& id, const std::string& profile, const PlanPaths& paths,
+                       std::int64_t first_seed) {
   const std::string manifest_file = paths.params_dir + "/figures.toml";
   const std::string profile_file = profile_path(profile, paths);
   const toml::table manifest = parse_file(manifest_file);
@@ -223,13 +224,15 @@ FigurePlan plan_figure(const std::string& id, const std::string& profile, const 
             set_path(t, {"species", sp, "noise_y"}, v * q.noise_y);
           }
         }
-        t.insert_or_assign("seed", static_cast<std::int64_t>(replica));
+        const std::int64_t seed = first_seed + replica - 1;
+        t.insert_or_assign("seed", seed);
         RunSpec run;
         run.value = v;
         run.replica = replica;
+        run.seed = seed;
         run.label = id + (out.name.empty() ? "" : " " + out.name) +
                     (out.scan.empty() ? "" : " " + std::string(out.scan == "compacity" ? "C" : "sigma") + "=" + format_value(v)) +
-                    " #" + std::to_string(replica);
+                    " #" + std::to_string(seed);
         std::ostringstream text;
         text << "# " << run.label << " (profile " << profile << "), written by granseg-figure from "
              << "paper_params/figures.toml and profiles/" << profile << ".toml\n";

@@ -22,13 +22,14 @@ struct RunSpec {
   std::string scene_text;   // TOML that extends the family scene with the overrides
   std::string hash;         // cache key: resolved scene + model version (16 hex digits)
   double value = 0;         // the scanned value (compacity or noise scale; 0 if no scan)
-  int replica = 1;          // run number within the point (the seed)
+  int replica = 1;          // run number within the point, from 1
+  std::int64_t seed = 1;    // first_seed + replica - 1
   double compacity = 0;     // of the resolved scene
 };
 
 struct Point {
   double value = 0;              // scanned value
-  std::vector<RunSpec> runs;     // runs_per_point runs with seeds 1, 2, ...
+  std::vector<RunSpec> runs;     // runs_per_point runs with seeds first_seed, first_seed + 1, ...
 };
 
 struct Series {
@@ -59,7 +60,9 @@ struct PlanPaths {
 };
 
 std::vector<std::string> figure_ids(const PlanPaths& paths);  // fig1 ... fig15, in order
-FigurePlan plan_figure(const std::string& id, const std::string& profile, const PlanPaths& paths);
+// first_seed picks the realisation: run k of each point gets seed first_seed + k - 1.
+FigurePlan plan_figure(const std::string& id, const std::string& profile, const PlanPaths& paths,
+                       std::int64_t first_seed = 1);
 // The profile's `known_discrepancy` note for a figure ("" if none): where this profile is known
 // not to reproduce the paper's claim. Reads the profile only.
 std::string known_discrepancy(const std::string& id, const std::string& profile, const PlanPaths& paths);
