@@ -171,8 +171,6 @@ class EventLoop final : public EngineImpl {
     if (!active_[sp] || dt <= 0.0) return;
     const double t_from = s_.t_vel[i];
     const bool exact = scene_.timing.velocity_update == VelocityUpdate::kExact;
-    // Both components share tau, so the decay, and where their noise is the same (as in the
-    // paper) the noise amplitude: one exp and one expm1 fewer per particle and collision.
     const IntervalFactors& f = exact ? interval_factors(sp, dt) : IntervalFactors{};
     const std::array<double, 2>& response_to = exact ? responses_at(t)[sp] : std::array<double, 2>{};
     double* v[2] = {&s_.vx[i], &s_.vy[i]};
@@ -197,7 +195,7 @@ class EventLoop final : public EngineImpl {
     Memo& m = factors_memo_[sp];
     if (dt != m.dt) {
       // Both components share tau, so the decay, and where their noise is the same (as in the
-      // paper) the noise amplitude.
+      // paper) the noise amplitude: one exp and one expm1 fewer.
       m.factors.decay[0] = m.factors.decay[1] = decay_factor(axis_[sp][0], dt);
       m.factors.noise_sd[0] = exact_noise_sd(axis_[sp][0], dt);
       m.factors.noise_sd[1] = axis_[sp][1].noise_over_mass == axis_[sp][0].noise_over_mass
@@ -278,7 +276,8 @@ class EventLoop final : public EngineImpl {
     if (upper ? u > 0.0 : u < 0.0) {
       const int sp = s_.species[i];
       const double r = tc_applies(i, t) ? 1.0 : scene_.restitution.wall(sp);
-      const double u_new = bounce_off_wall(u, wall_velocity_at_phase(wall, omega_, end_amplitude_, phase_at(t).sin), r);
+      const double sin_wt = end_amplitude_ != 0.0 && wall <= kRightWall ? phase_at(t).sin : 0.0;
+      const double u_new = bounce_off_wall(u, wall_velocity_at_phase(wall, omega_, end_amplitude_, sin_wt), r);
       obs_.wall_impulse[wall] += mass_[sp] * std::abs(u_new - u);
       u = u_new;
       s_.t_coll[i] = t;
