@@ -172,19 +172,19 @@ int main(int argc, char** argv) {
     const Measure q = median(quarter, iq, false, 1.0, repeats, 0.02);
     std::printf("standard scene, quarter tray, C=0.60 (N_c=400, N_p=%d): %.3g simulated s per wall s\n",
                 quarter.species[kP].count, q.simulated / q.wall);
-    Scene quarter_boost = quarter;
-    quarter_boost.random_stream = RandomStreamKind::kBoostMt19937_64;
-    const Measure qb = median(quarter_boost, make_initial_state(quarter_boost), false, 1.0, repeats, 0.02);
-    std::printf("  the same with random_stream = boost_mt19937_64: %.3g simulated s per wall s\n", qb.simulated / qb.wall);
+    // The same scene with the faster random stream (another realisation, so its own start).
+    auto with_boost_stream = [&](Scene s, double duration) {
+      s.random_stream = RandomStreamKind::kBoostMt19937_64;
+      const Measure m = median(s, make_initial_state(s), false, duration, repeats, 0.02);
+      std::printf("  the same with random_stream = boost_mt19937_64: %.3g simulated s per wall s\n", m.simulated / m.wall);
+    };
+    with_boost_stream(quarter, 1.0);
     const Scene full = standard_at(0.18, 0.09, 1600, 0.6043);
     const ParticleState iff = make_initial_state(full);
     const Measure fu = median(full, iff, false, 0.5, repeats, 0.02);
     std::printf("standard scene, full tray, C=0.60 (N_c=1600, N_p=%d): %.3g simulated s per wall s\n",
                 full.species[kP].count, fu.simulated / fu.wall);
-    Scene full_boost = full;
-    full_boost.random_stream = RandomStreamKind::kBoostMt19937_64;
-    const Measure fb = median(full_boost, make_initial_state(full_boost), false, 0.5, repeats, 0.02);
-    std::printf("  the same with random_stream = boost_mt19937_64: %.3g simulated s per wall s\n", fb.simulated / fb.wall);
+    with_boost_stream(full, 0.5);
     const Scene tiny = standard_at(0.03, 0.015, 44, 0.6043);
     const ParticleState it = make_initial_state(tiny);
     const Measure tf = median(tiny, it, false, 0.2, repeats), tr = median(tiny, it, true, 0.2, repeats);

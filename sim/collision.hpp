@@ -65,15 +65,15 @@ inline double time_to_wall(double q, double u, double radius, double length, int
 
 // Velocity an end wall has in a collision at time t: the left one pushes only inwards
 // (max(omega A1 sin(omega t), 0)), the right one too (min(..., 0)); side walls are at rest.
+inline bool end_wall_moves(int wall, double end_amplitude) { return wall <= kRightWall && end_amplitude != 0.0; }
 // sin_wt = sin(omega t), which the engine may have at hand.
 inline double wall_velocity_at_phase(int wall, double omega, double end_amplitude, double sin_wt) {
-  if (wall > kRightWall || end_amplitude == 0.0) return 0.0;
+  if (!end_wall_moves(wall, end_amplitude)) return 0.0;
   const double u = omega * end_amplitude * sin_wt;
   return wall == kLeftWall ? std::max(u, 0.0) : std::min(u, 0.0);
 }
 inline double wall_velocity(int wall, double omega, double end_amplitude, double t) {
-  if (wall > kRightWall || end_amplitude == 0.0) return 0.0;
-  return wall_velocity_at_phase(wall, omega, end_amplitude, std::sin(omega * t));
+  return end_wall_moves(wall, end_amplitude) ? wall_velocity_at_phase(wall, omega, end_amplitude, std::sin(omega * t)) : 0.0;
 }
 
 // Normal velocity after bouncing off a wall moving with velocity w along the normal:

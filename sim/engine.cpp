@@ -276,7 +276,7 @@ class EventLoop final : public EngineImpl {
     if (upper ? u > 0.0 : u < 0.0) {
       const int sp = s_.species[i];
       const double r = tc_applies(i, t) ? 1.0 : scene_.restitution.wall(sp);
-      const double sin_wt = end_amplitude_ != 0.0 && wall <= kRightWall ? phase_at(t).sin : 0.0;
+      const double sin_wt = end_wall_moves(wall, end_amplitude_) ? phase_at(t).sin : 0.0;
       const double u_new = bounce_off_wall(u, wall_velocity_at_phase(wall, omega_, end_amplitude_, sin_wt), r);
       obs_.wall_impulse[wall] += mass_[sp] * std::abs(u_new - u);
       u = u_new;

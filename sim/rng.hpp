@@ -29,7 +29,8 @@ namespace granseg {
 class RandomStream {
  public:
   RandomStream(RandomStreamKind kind, std::uint64_t seed)
-      : boost_(kind == RandomStreamKind::kBoostMt19937_64), gsl_(gsl_rng_alloc(gsl_rng_mt19937), gsl_rng_free) {
+      : boost_(kind == RandomStreamKind::kBoostMt19937_64),
+        gsl_(boost_ ? nullptr : gsl_rng_alloc(gsl_rng_mt19937), gsl_rng_free) {
     if (boost_) engine_.seed(seed);
     else gsl_rng_set(gsl_.get(), static_cast<unsigned long>(seed));
   }
@@ -66,7 +67,7 @@ class RandomStream {
  private:
   using Engine = boost::random::mt19937_64;
   bool boost_;
-  std::unique_ptr<gsl_rng, void (*)(gsl_rng*)> gsl_;
+  std::unique_ptr<gsl_rng, void (*)(gsl_rng*)> gsl_;  // only for the GSL stream
   Engine engine_;
   // Both Boost samplers are stateless (no cached second draw): the engine is the whole state.
   boost::random::normal_distribution<double> gaussian_;
