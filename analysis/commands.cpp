@@ -221,9 +221,8 @@ void emit(const Table& t, const std::string& output) {
 }
 
 int fit_saturation_files(const FitOptions& o) {
-  if (o.files.empty() || o.files.size() > 2)
-    throw std::invalid_argument("fit saturation takes one or two tables (two runs at the same parameters), got " +
-                                std::to_string(o.files.size()));
+  if (o.files.empty())
+    throw std::invalid_argument("fit saturation takes one or more tables (runs at the same parameters), got none");
   if (o.column.empty()) throw std::invalid_argument("fit saturation needs --column NAME (e.g. W_m, available_area)");
   Table out;
   out.comments.push_back("granseg fit saturation: y(t) = y_sat - (y_sat - y_0) exp(-t / tau), column " + o.column +
@@ -258,9 +257,12 @@ int fit_saturation_files(const FitOptions& o) {
     std::fprintf(stderr, "granseg fit: a fit did not converge; no saturated value is given\n");
     return 4;
   }
-  // Two runs: their mean and half their difference (Figs. 5 and 6); one run: its fit error.
-  const RunPair pair = y_sat.size() == 2 ? combine_two_runs(y_sat[0], y_sat[1]) : RunPair{y_sat[0], y_sat_error[0]};
-  out.keys.emplace_back("error_from", y_sat.size() == 2 ? "half the difference of the two runs" : "the fit (one run)");
+  // Several runs: their mean and its standard error (two runs: half their difference, Figs. 5
+  // and 6); one run: its fit error.
+  const RunMean pair = y_sat.size() > 1 ? combine_runs(y_sat) : RunMean{y_sat[0], y_sat_error[0]};
+  out.keys.emplace_back("error_from", y_sat.size() == 2   ? "half the difference of the two runs"
+                                      : y_sat.size() > 2 ? "the standard error of the mean over the runs"
+                                                         : "the fit (one run)");
   out.columns = {"C", "y_sat", "error"};
   out.rows.push_back({compacity, pair.mean, pair.error});
   emit(out, o.output);
@@ -343,7 +345,7 @@ AnalysisCommands::AnalysisCommands(CLI::App& app) {
   auto& f = fit_options_;
   fit_ = app.add_subcommand("fit", "fit saturation values (W(t), available area(t)) or the W_sat(C) transition");
   fit_->add_option("form", f.form, "saturation or transition")->required()->check(CLI::IsMember({"saturation", "transition"}));
-  fit_->add_option("tables", f.files, "saturation: one or two tables from granseg analyze; transition: a C, W_sat, error table")->required();
+  fit_->add_option("tables", f.files, "saturation: one table per run (runs at the same parameters) from granseg analyze; transition: a C, W_sat, error table")->required();
   fit_->add_option("--column", f.column, "saturation: the column to fit, e.g. W_m or available_area");
   fit_->add_option("--from", f.from, "saturation: fit only rows with time_s >= this, s");
   fit_->add_option("--compacity", f.compacity, "saturation: C to print (default: the tables' 'compacity' key)");

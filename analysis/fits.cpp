@@ -21,7 +21,15 @@ const FitParameter& FitResult::parameter(const std::string& name) const {
   throw std::out_of_range("fit has no parameter '" + name + "'");
 }
 
-RunPair combine_two_runs(double a, double b) { return {0.5 * (a + b), 0.5 * std::abs(a - b)}; }
+RunMean combine_runs(const std::vector<double>& values) {
+  const double n = static_cast<double>(values.size());
+  if (values.empty()) return {NAN, NAN};
+  double mean = 0, var = 0;
+  for (double v : values) mean += v / n;
+  if (values.size() == 2) return {mean, 0.5 * std::abs(values[0] - values[1])};  // exact form, same value
+  for (double v : values) var += (v - mean) * (v - mean) / (n - 1);
+  return {mean, values.size() > 1 ? std::sqrt(var / n) : NAN};
+}
 
 namespace {
 

@@ -40,10 +40,12 @@ FitResult fit_sqrt_transition(const std::vector<double>& c, const std::vector<do
 FitResult fit_sigmoid_transition(const std::vector<double>& c, const std::vector<double>& w,
                                  const std::vector<double>& error);
 
-// Two runs per point (Figs. 5 and 6): the mean, and half their difference as the error bar.
-struct RunPair {
+// Several runs per point (Figs. 5 and 6): their mean, and its standard error from their scatter,
+// s / sqrt(n) with s the sample standard deviation; for two runs that is the paper's bar, half
+// their difference. One run has no scatter: error NaN.
+struct RunMean {
   double mean = 0, error = 0;
 };
-RunPair combine_two_runs(double a, double b);
+RunMean combine_runs(const std::vector<double>& values);
 
 }  // namespace granseg::analysis

@@ -160,6 +160,7 @@ class EventLoop final : public EngineImpl {
   // Most particles were last updated at the window start: the collisions' Langevin updates
   // reuse the drive's response there instead of a sin and cos each.
   void remember_response_at_window_start() {
+    window_phase_ = phase_of(omega_, window_start());
     for (int sp = 0; sp < kSpeciesCount; ++sp)
       for (int a = 0; a < 2; ++a) response_at_window_start_[sp][a] = periodic_response(axis_[sp][a], window_start());
   }
@@ -179,7 +180,8 @@ class EventLoop final : public EngineImpl {
       const double xi = L.noise_over_mass > 0 ? rng_.gaussian() : 0.0;
       if (exact)
         *v[a] = exact_update(*v[a],
-                             t_from == window_start() ? response_at_window_start_[sp][a] : periodic_response(L, t_from),
+                             t_from == window_start() ? response_at_window_start_[sp][a]
+                                                      : periodic_response(L, phase_near_window_start(t_from)),
                              response_to[a], f.decay[a], f.noise_sd[a], xi);
       else
         *v[a] = first_order_update(L, *v[a], tray_velocity(L, t_from), dt, xi);
@@ -215,10 +217,17 @@ class EventLoop final : public EngineImpl {
   }
   const Phase& phase_at(double t) {
     if (t != phase_memo_time_) {
-      phase_memo_ = phase_of(omega_, t);
+      phase_memo_ = phase_near_window_start(t);
       phase_memo_time_ = t;
     }
     return phase_memo_;
+  }
+
+  // Every time the loop asks about lies within a window or two of the window start, so the
+  // drive's phase there is turned by a small angle (series) instead of taking sin and cos of
+  // the large omega t.
+  Phase phase_near_window_start(double t) const {
+    return phase_after(window_phase_, omega_ * (t - window_start()));
   }
 
   void drift(std::size_t i, double t) {
@@ -536,7 +545,7 @@ class EventLoop final : public EngineImpl {
   struct Memo { double dt = NAN; IntervalFactors factors; };
   std::array<Memo, kSpeciesCount> factors_memo_{};
   double response_memo_time_ = NAN, phase_memo_time_ = NAN;
-  Phase phase_memo_{0, 1};
+  Phase phase_memo_{0, 1}, window_phase_{0, 1};
   std::array<std::array<double, 2>, kSpeciesCount> response_memo_{};
   bool driven_ = false;  // some component feels the tray (else no phase is ever needed)
   double h_ = 0, omega_ = 0, end_amplitude_ = 0;

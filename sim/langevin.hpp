@@ -28,6 +28,47 @@ inline double tray_velocity(const AxisLangevin& a, double t) {
 struct Phase { double sin, cos; };
 inline Phase phase_of(double omega, double t) { return {std::sin(omega * t), std::cos(omega * t)}; }
 
+// Inside one update window the drive turns by less than 0.02 rad and dt/tau stays below 0.01,
+// so sin, cos, exp and expm1 of such small arguments are summed as series instead of calling
+// libm: below kSmallArgument the first omitted term is under 1e-19 of the sum (round-off).
+// Larger arguments go to libm. Measured: about 2 % of a quarter-tray run (docs/performance.md).
+inline constexpr double kSmallArgument = 0.03;
+
+// Taylor coefficients 1/k!, as constants: Horner's form with divisions would chain a dozen
+// divisions and cost more than libm.
+inline constexpr double kInverseFactorial[] = {1.0, 1.0, 1.0 / 2, 1.0 / 6, 1.0 / 24, 1.0 / 120, 1.0 / 720,
+                                               1.0 / 5040, 1.0 / 40320, 1.0 / 362880, 1.0 / 3628800,
+                                               1.0 / 39916800};
+
+// sin x and cos x, Horner form in x^2.
+inline Phase sin_cos_small(double x) {
+  if (std::abs(x) >= kSmallArgument) return {std::sin(x), std::cos(x)};
+  const double* f = kInverseFactorial;
+  const double x2 = x * x;
+  const double s = x * (f[1] - x2 * (f[3] - x2 * (f[5] - x2 * (f[7] - x2 * (f[9] - x2 * f[11])))));
+  const double c = f[0] - x2 * (f[2] - x2 * (f[4] - x2 * (f[6] - x2 * (f[8] - x2 * f[10]))));
+  return {s, c};
+}
+
+// The phase at t from the phase at a nearby time t0 (angle = omega (t - t0)), by the angle
+// addition formulas: no sin or cos of the large argument omega t.
+inline Phase phase_after(const Phase& at_t0, double angle) {
+  const Phase d = sin_cos_small(angle);
+  return {at_t0.sin * d.cos + at_t0.cos * d.sin, at_t0.cos * d.cos - at_t0.sin * d.sin};
+}
+
+// e^(-u) and -expm1(-u) = 1 - e^(-u) for u >= 0 (series below kSmallArgument, else libm).
+inline double exp_minus(double u) {
+  if (u >= kSmallArgument) return std::exp(-u);
+  const double* f = kInverseFactorial;
+  return f[0] - u * (f[1] - u * (f[2] - u * (f[3] - u * (f[4] - u * (f[5] - u * (f[6] - u * (f[7] - u * (f[8] - u * f[9]))))))));
+}
+inline double one_minus_exp_minus(double u) {
+  if (u >= kSmallArgument) return -std::expm1(-u);
+  const double* f = kInverseFactorial;
+  return u * (f[1] - u * (f[2] - u * (f[3] - u * (f[4] - u * (f[5] - u * (f[6] - u * (f[7] - u * (f[8] - u * (f[9] - u * f[10])))))))));
+}
+
 inline double periodic_response(const AxisLangevin& a, const Phase& phase) {
   if (a.drive_velocity == 0 || !std::isfinite(a.tau)) return 0.0;
   const double wt = a.omega * a.tau;
@@ -40,14 +81,14 @@ inline double periodic_response(const AxisLangevin& a, double t) {
 
 // exp(-dt/tau): how much of the deviation from the periodic response survives dt.
 inline double decay_factor(const AxisLangevin& a, double dt) {
-  return std::isfinite(a.tau) ? std::exp(-dt / a.tau) : 1.0;
+  return std::isfinite(a.tau) ? exp_minus(dt / a.tau) : 1.0;
 }
 
 // Standard deviation of the velocity noise gathered over dt by the exact OU solution,
 //   (sigma/m) sqrt(tau (1 - exp(-2 dt/tau))), which tends to (sigma/m) sqrt(2 dt) as tau -> inf.
 inline double exact_noise_sd(const AxisLangevin& a, double dt) {
   if (a.noise_over_mass == 0) return 0.0;
-  const double spread = std::isfinite(a.tau) ? -a.tau * std::expm1(-2.0 * dt / a.tau) : 2.0 * dt;
+  const double spread = std::isfinite(a.tau) ? a.tau * one_minus_exp_minus(2.0 * dt / a.tau) : 2.0 * dt;
   return a.noise_over_mass * std::sqrt(spread);
 }
 

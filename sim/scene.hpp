@@ -86,7 +86,7 @@ struct Scene {
   Timing timing;
   Initial initial;
   std::uint64_t seed = 1;
-  RandomStreamKind random_stream = RandomStreamKind::kGslMt19937;
+  RandomStreamKind random_stream = RandomStreamKind::kBoostMt19937_64;
   double compacity() const;  // C = (N_c pi R_c^2 + N_p pi R_p^2) / (Lx Ly)
   int particle_count() const { return species[kC].count + species[kP].count; }
 };

@@ -132,7 +132,7 @@ Scene scene_from_table(const toml::table& root, const std::string& source) {
   s.source = source;
   constexpr double inf = INFINITY;
   s.seed = static_cast<std::uint64_t>(r.integer("seed", 1, 0, (std::int64_t(1) << 62), false));
-  s.random_stream = r.choice("random_stream", "gsl_mt19937", {"gsl_mt19937", "boost_mt19937_64"}) == "gsl_mt19937"
+  s.random_stream = r.choice("random_stream", "boost_mt19937_64", {"boost_mt19937_64", "gsl_mt19937"}) == "gsl_mt19937"
                         ? RandomStreamKind::kGslMt19937 : RandomStreamKind::kBoostMt19937_64;
   s.box.length_x = r.number("box.length_x", 0, 0, inf, true, "m", true);
   s.box.length_y = r.number("box.length_y", 0, 0, inf, true, "m", true);

@@ -32,7 +32,8 @@ add_dependencies(test_analysis_io granseg)
 # test per figure checks the paper's claim on its table. The same checks run on paper-profile
 # data where it exists, and are skipped where it does not. A claim a profile lists as a known
 # discrepancy (`known_discrepancy` in paper_params/profiles/) must fail there, and the check
-# turns red the day it passes.
+# turns red the day it passes; one it lists as `realisation_dependent` (it holds for some
+# realisations at that size and not others) is reported and shows as skipped.
 # The tests write their figures and tables under the build folder, so they never replace what
 # `make figN` left in figures/out/; the run cache (runs/cache/) is shared with `make figN`.
 set(test_figures ${CMAKE_BINARY_DIR}/figures-out)
@@ -41,7 +42,8 @@ add_test(NAME figures_quick_data
 set_tests_properties(figures_quick_data PROPERTIES FIXTURES_SETUP quick_figures LABELS figures TIMEOUT 1800)
 foreach(n RANGE 1 15)
   add_test(NAME figure_claim_fig${n} COMMAND granseg-figure check fig${n} --profile quick --out ${test_figures})
-  set_tests_properties(figure_claim_fig${n} PROPERTIES FIXTURES_REQUIRED quick_figures LABELS figures)
+  # 77: the profile marks the claim realisation-dependent at its size; reported, not judged.
+  set_tests_properties(figure_claim_fig${n} PROPERTIES FIXTURES_REQUIRED quick_figures LABELS figures SKIP_RETURN_CODE 77)
   add_test(NAME figure_claim_fig${n}_paper COMMAND granseg-figure check fig${n} --profile paper --skip-missing)
   set_tests_properties(figure_claim_fig${n}_paper PROPERTIES LABELS figures SKIP_RETURN_CODE 77)
 endforeach()

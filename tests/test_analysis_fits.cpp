@@ -150,9 +150,17 @@ TEST(FitTransition, BadErrorBarsAndUndeterminedTransitionAreRefused) {
   EXPECT_FALSE(flat.reason.empty());
 }
 
-TEST(CombineTwoRuns, MeanAndHalfDifference) {
-  const RunPair p = combine_two_runs(3.0, 4.0);
+TEST(CombineRuns, TwoRunsGiveMeanAndHalfDifference) {
+  const RunMean p = combine_runs({3.0, 4.0});
   EXPECT_DOUBLE_EQ(p.mean, 3.5);
   EXPECT_DOUBLE_EQ(p.error, 0.5);
-  EXPECT_DOUBLE_EQ(combine_two_runs(4.0, 3.0).error, 0.5);
+  EXPECT_DOUBLE_EQ(combine_runs({4.0, 3.0}).error, 0.5);
+}
+
+TEST(CombineRuns, SeveralRunsGiveTheStandardErrorOfTheMean) {
+  // 1, 2, 3, 6: mean 3, sample variance (4 + 1 + 0 + 9) / 3 = 14/3, error sqrt(14/3 / 4).
+  const RunMean p = combine_runs({1.0, 2.0, 3.0, 6.0});
+  EXPECT_DOUBLE_EQ(p.mean, 3.0);
+  EXPECT_NEAR(p.error, std::sqrt(14.0 / 12.0), 1e-15);
+  EXPECT_TRUE(std::isnan(combine_runs({2.0}).error));
 }

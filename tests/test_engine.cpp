@@ -117,8 +117,9 @@ TEST(Checkpoint, ResumingContinuesBitIdentically) {
 TEST(Seeds, TheTwoRandomStreamsGiveDifferentRealisations) {
   Scene s = standard_scene(0.03, 0.015, 40, 250, 0.05);
   const ParticleState initial = make_initial_state(s);
-  Engine a(s, initial);
   s.random_stream = RandomStreamKind::kBoostMt19937_64;
+  Engine a(s, initial);
+  s.random_stream = RandomStreamKind::kGslMt19937;
   Engine b(s, initial);
   NullObserver none;
   a.run_until(0.05, none);

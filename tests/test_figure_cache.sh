@@ -13,7 +13,7 @@ plan() { "$figure" plan "$@" --source "$work" --cache "$work/cache"; }
 [ "$(plan fig9 | grep -c missing)" -eq 6 ] || fail "fig9 should plan 6 missing runs"
 # Fig. 9's standard series is the same physics as the quarter-tray scan, and Fig. 3 shares
 # its runs with Fig. 5: equal scenes get equal keys.
-a=$(plan fig3 | awk '/C=0.401/ {print $1}'); b=$(plan fig5 | awk '/C=0.401 #1/ {print $1}')
+a=$(plan fig3 | awk '/C=0.401 #1/ {print $1}'); b=$(plan fig5 | awk '/C=0.401 #1/ {print $1}')
 [ "$a" = "$b" ] || fail "fig3 and fig5 do not share the run at C = 0.401 ($a vs $b)"
 for k in $(plan fig9 | awk '/missing/ {print $1}'); do touch "$work/cache/$k.h5"; done
 [ "$(plan fig9 | grep -c cached)" -eq 6 ] || fail "fig9 not fully cached after its runs exist"
@@ -28,7 +28,8 @@ grep -q '^noise_x = 0.5e-8' "$work/paper_params/fig09_low_noise.toml" || fail "t
 # the default realisation's runs is reused.
 plan fig5 | awk '/#/ {print $1}' | sort > "$work/keys.default"
 plan fig5 --first-seed 11 | awk '/#/ {print $1}' | sort > "$work/keys.seed11"
-[ "$(wc -l < "$work/keys.seed11")" -eq 16 ] || fail "fig5 should plan 16 runs with --first-seed 11"
+# quick profile: 3 runs at each of 8 compacities
+[ "$(wc -l < "$work/keys.seed11")" -eq 24 ] || fail "fig5 should plan 24 runs with --first-seed 11"
 [ -z "$(comm -12 "$work/keys.default" "$work/keys.seed11")" ] || fail "--first-seed 11 reused default runs"
 plan fig5 --first-seed 11 | grep -q 'C=0.401 #12' || fail "the second run of a point should have seed 12"
 

@@ -1,6 +1,8 @@
 // Unit tests of the pure physics rules and of the data structures against their references.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
 
 
@@ -124,6 +126,37 @@ TEST(Langevin, FirstOrderAgreesWithExactToFirstOrder) {
     const double euler = first_order_update(a, v0, tray_velocity(a, t0), dt, 0);
     EXPECT_LT(std::abs(exact - euler), 2 * (dt / a.tau) * (dt / a.tau) * 1.0 + 1e-3 * dt);
   }
+}
+
+// The series that replace libm inside a window must agree with libm to round-off: a few ulp
+// of the result, over the whole range where they are used and at the switch to libm.
+TEST(Langevin, SmallArgumentSeriesAgreeWithLibmToRoundOff) {
+  std::mt19937_64 gen(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double ulp = std::numeric_limits<double>::epsilon();
+  for (int k = 0; k < 20000; ++k) {
+    // Arguments spread over decades down to 1e-12, and up to just past the switch.
+    const double u = (k == 0 ? kSmallArgument * (1 - ulp) : 1.05 * kSmallArgument * std::pow(1e-10, unit(gen)));
+    EXPECT_NEAR(exp_minus(u), std::exp(-u), 2 * ulp) << u;
+    EXPECT_NEAR(one_minus_exp_minus(u), -std::expm1(-u), 4 * ulp * u) << u;
+    for (double x : {u, -u}) {
+      const Phase p = sin_cos_small(x);
+      EXPECT_NEAR(p.sin, std::sin(x), 4 * ulp * std::abs(x)) << x;
+      EXPECT_NEAR(p.cos, std::cos(x), 2 * ulp) << x;
+    }
+  }
+}
+
+TEST(Langevin, PhaseTurnedByASmallAngleMatchesTheDirectPhase) {
+  const double omega = 2 * M_PI * 12.0;  // rad/s
+  for (double t0 : {0.0, 1.3, 57.9, 199.7})
+    for (double dt : {0.0, 1e-7, 2.6e-4, -2.6e-4, 5.2e-4}) {
+      const Phase turned = phase_after(phase_of(omega, t0), omega * dt), direct = phase_of(omega, t0 + dt);
+      // The direct phase rounds omega t (up to 1.5e4 rad): its own error is ~ulp(omega t).
+      const double tol = 8 * std::numeric_limits<double>::epsilon() * std::max(1.0, omega * (t0 + std::abs(dt)));
+      EXPECT_NEAR(turned.sin, direct.sin, tol) << t0 << " " << dt;
+      EXPECT_NEAR(turned.cos, direct.cos, tol) << t0 << " " << dt;
+    }
 }
 
 TEST(EventQueues, HeapAndSortedListPopTheSameOrder) {

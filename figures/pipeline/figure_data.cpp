@@ -122,17 +122,36 @@ void snapshots(const FigurePlan& plan, const PlanPaths& paths, Table& table, std
           << "# columns: time_s available_area\n";
   for (std::size_t k = 0; k < f.times().size(); ++k)
     summary << fmt(f.times()[k]) << " " << fmt(available_area_fraction(c_of_frame(f, k), f.box(), f.radius()[kP])) << "\n";
+  // W measured in situ on every frame: a single snapshot's W is set by a few chance contacts.
+  const TimeSeries w = measure_series(f, "W");
+  summary << "\n\n# block 2: W against time (" << panels.back().first->label << ")\n# columns: time_s W_m\n";
+  for (std::size_t k = 0; k < w.t.size(); ++k) summary << fmt(w.t[k]) << " " << fmt(w.y[k]) << "\n";
 }
 
+// One curve per point; with several runs per point the curve is their mean, and each run's
+// series follows in its own column so that the claims can see the scatter between runs.
 void time_series(const FigurePlan& plan, const PlanPaths& paths, Table& table) {
+  const std::string name = plan.measure == "W" ? "W_m" : "available_area";
   for (const Series& s : plan.series)
     for (const Point& p : s.points) {
-      const RunSpec& r = p.runs[0];
-      const RunFile f(run_file_path(paths, r));
-      const TimeSeries ts = measure_series(f, plan.measure);
-      table.block("C = " + fmt(r.compacity) + " (" + r.label + ")");
-      table.text << "# columns: time_s " << (plan.measure == "W" ? "W_m" : "available_area") << "\n";
-      for (std::size_t k = 0; k < ts.t.size(); ++k) table.text << fmt(ts.t[k]) << " " << fmt(ts.y[k]) << "\n";
+      std::vector<TimeSeries> runs;
+      std::string labels;
+      for (const RunSpec& r : p.runs) {
+        runs.push_back(measure_series(RunFile(run_file_path(paths, r)), plan.measure));
+        labels += (labels.empty() ? "" : ", ") + r.label;
+      }
+      std::size_t n = runs[0].t.size();
+      for (const auto& ts : runs) n = std::min(n, ts.t.size());  // same cadence; a shorter run cuts all
+      table.block("C = " + fmt(p.runs[0].compacity) + " (" + labels + ")");
+      table.text << "# columns: time_s " << name << (runs.size() > 1 ? "_mean " + name + "_per_run..." : "") << "\n";
+      for (std::size_t k = 0; k < n; ++k) {
+        double mean = 0;
+        for (const auto& ts : runs) mean += ts.y[k] / static_cast<double>(runs.size());
+        table.text << fmt(runs[0].t[k]) << " " << fmt(mean);
+        if (runs.size() > 1)
+          for (const auto& ts : runs) table.text << " " << fmt(ts.y[k]);
+        table.text << "\n";
+      }
     }
 }
 
@@ -201,8 +220,9 @@ void saturation(const FigurePlan& plan, const PlanPaths& paths, Table& table, st
     std::vector<double> xs, ys, errs;
     table.block(s.name.empty() ? s.scene_file : s.name);
     table.text << "# columns: " << (s.scan == "noise_scale" ? "sigma_over_sigma_standard" : "C") << " " << unit
-               << "_mean error early_mean " << unit << "_per_run... (error: two runs: half their difference "
-               << "combined with their own errors; one run: its error; early: 5-15 % of the run)\n";
+               << "_mean error early_mean " << unit << "_per_run... (error: several runs: the standard error of "
+               << "their mean, s/sqrt(n), two runs: half their difference, combined with their own errors; one run: "
+               << "its error; early: 5-15 % of the run)\n";
     for (const Point& p : s.points) {
       std::vector<LateValue> runs;
       for (const RunSpec& r : p.runs) {
@@ -212,18 +232,21 @@ void saturation(const FigurePlan& plan, const PlanPaths& paths, Table& table, st
              << " from " << runs.back().how << "; early " << fmt(runs.back().early) << "\n";
       }
       double mean = 0, early = 0, own = 0;
+      std::vector<double> values;
       for (const auto& v : runs) {
         mean += v.value / runs.size();
         early += v.early / runs.size();
         own += v.error * v.error / (runs.size() * runs.size());
+        values.push_back(v.value);
       }
       double error = std::sqrt(own);
-      if (runs.size() == 2) {
-        // The paper's bar is half the difference of the two runs; their own errors are added in
-        // quadrature so that two runs agreeing by chance do not give a zero bar.
-        const RunPair pair = combine_two_runs(runs[0].value, runs[1].value);
-        mean = pair.mean;
-        error = std::hypot(pair.error, error);
+      if (runs.size() > 1) {
+        // The scatter between runs carries what one run's error cannot: which pattern of
+        // stripes it ended in. The paper's bar (two runs) is half their difference; their own
+        // errors are added in quadrature so that runs agreeing by chance do not give a zero bar.
+        const RunMean across = combine_runs(values);
+        mean = across.mean;
+        error = std::hypot(across.error, error);
       }
       const double x = s.scan == "noise_scale" ? p.value : p.runs[0].compacity;
       table.text << fmt(x) << " " << fmt(mean) << " " << fmt(error) << " " << fmt(early);
@@ -251,25 +274,28 @@ struct VoronoiResult {
   std::string label;
 };
 
-VoronoiResult voronoi_of(const FigurePlan& plan, const PlanPaths& paths, const RunSpec& r) {
-  const RunFile f(run_file_path(paths, r));
-  const std::size_t n = f.times().size();
-  const std::size_t first = n > static_cast<std::size_t>(plan.frames) ? n - plan.frames : 0;
+// The histogram of a point pools the last `frames` frames of each of its runs.
+VoronoiResult voronoi_of(const FigurePlan& plan, const PlanPaths& paths, const Point& p) {
   std::vector<double> rho;
-  for (std::size_t k = first; k < n; ++k)
-    for (double v : voronoi_densities(c_of_frame(f, k), f.box())) if (std::isfinite(v)) rho.push_back(v);
   VoronoiResult out;
+  for (const RunSpec& r : p.runs) {
+    const RunFile f(run_file_path(paths, r));
+    const std::size_t n = f.times().size();
+    const std::size_t first = n > static_cast<std::size_t>(plan.frames) ? n - plan.frames : 0;
+    for (std::size_t k = first; k < n; ++k)
+      for (double v : voronoi_densities(c_of_frame(f, k), f.box())) if (std::isfinite(v)) rho.push_back(v);
+    out.label += (out.label.empty() ? "" : "; ") + r.label + ", frames " + std::to_string(first) + "-" +
+                 std::to_string(n - 1) + " (t >= " + fmt(n ? f.times()[first] : 0) + " s)";
+  }
   out.histogram = normalized_histogram(rho, 0.0, 1.0, kVoronoiBins);
   out.peaks = find_peaks(out.histogram);
-  out.compacity = r.compacity;
-  out.label = r.label + ", frames " + std::to_string(first) + "-" + std::to_string(n - 1) + " (t >= " +
-              fmt(n ? f.times()[first] : 0) + " s)";
+  out.compacity = p.runs[0].compacity;
   return out;
 }
 
 void voronoi(const FigurePlan& plan, const PlanPaths& paths, Table& table) {
   for (const Point& p : plan.series.front().points) {
-    const VoronoiResult v = voronoi_of(plan, paths, p.runs[0]);
+    const VoronoiResult v = voronoi_of(plan, paths, p);
     table.block("C = " + fmt(v.compacity) + " (" + v.label + ")");
     table.text << "# samples " << v.histogram.samples << "; peaks:";
     for (const Peak& pk : v.peaks)
@@ -286,7 +312,7 @@ void voronoi_peaks(const FigurePlan& plan, const PlanPaths& paths, Table& table)
   table.text << "# columns: C peak_index(0 = leftmost) position height width_3/4 (nan where the peak has no "
                 "3/4-maximum width) width_status\n";
   for (const Point& p : plan.series.front().points) {
-    const VoronoiResult v = voronoi_of(plan, paths, p.runs[0]);
+    const VoronoiResult v = voronoi_of(plan, paths, p);
     for (std::size_t i = 0; i < v.peaks.size(); ++i) {
       const Peak& pk = v.peaks[i];
       table.text << fmt(v.compacity) << " " << i << " " << fmt(pk.position) << " " << fmt(pk.height) << " "

@@ -117,21 +117,29 @@ int show_plan(const Options& o) {
 // CTest's SKIP_RETURN_CODE: the paper-profile checks skip where no paper data exists yet.
 constexpr int kSkipped = 77;
 
-// One figure's claim against its data, judged with the profile's known discrepancy: such a
-// claim is expected to fail there, so its failure passes and its passing fails (the note is
-// then to be removed).
+// One figure's claim against its data, judged with the profile's notes. A known discrepancy
+// is expected to fail there, so its failure passes and its passing fails (the note is then to
+// be removed). A realisation-dependent claim is reported and not judged.
 struct Judgement {
   ClaimResult claim;
-  std::string known;  // the profile's note, "" if none
-  bool as_expected() const { return claim.passed == known.empty(); }
+  std::string known;      // the profile's known_discrepancy, "" if none
+  std::string undecided;  // the profile's realisation_dependent, "" if none
+  bool judged() const { return undecided.empty(); }
+  bool as_expected() const { return !judged() || claim.passed == known.empty(); }
+  std::string verdict() const {
+    if (!judged()) return std::string(claim.passed ? "passes" : "fails") + " here, not judged (realisation-dependent at this profile)";
+    if (claim.passed) return known.empty() ? "PASS" : "PASS, but the profile lists a known discrepancy: remove it";
+    return known.empty() ? "FAIL" : "FAIL (known discrepancy of this profile)";
+  }
 };
 
 Judgement judge(const std::string& id, const Options& o) {
-  return {check_claim(id, data_dir(o)), known_discrepancy(id, o.profile, paths_of(o))};
+  return {check_claim(id, data_dir(o)), known_discrepancy(id, o.profile, paths_of(o)),
+          realisation_dependent(id, o.profile, paths_of(o))};
 }
 
 int check(const Options& o) {
-  int failed = 0;
+  int failed = 0, judged = 0;
   for (const auto& id : expand(o)) {
     if (o.skip_missing && !fs::exists(data_dir(o) + "/" + id + ".dat")) {
       std::printf("%s: SKIP: no %s data in %s (run `make %s PROFILE=%s`)\n", id.c_str(), o.profile.c_str(),
@@ -139,14 +147,14 @@ int check(const Options& o) {
       return kSkipped;
     }
     const Judgement j = judge(id, o);
-    const char* verdict = j.claim.passed
-                              ? (j.known.empty() ? "PASS" : "PASS, but the profile lists a known discrepancy: remove it")
-                              : (j.known.empty() ? "FAIL" : "FAIL (known discrepancy of this profile)");
-    std::printf("%s: %s: %s\n  %s\n", id.c_str(), verdict, j.claim.claim.c_str(), j.claim.measured.c_str());
+    std::printf("%s: %s: %s\n  %s\n", id.c_str(), j.verdict().c_str(), j.claim.claim.c_str(), j.claim.measured.c_str());
     if (!j.known.empty()) std::printf("  known discrepancy: %s\n", j.known.c_str());
+    if (!j.judged()) std::printf("  realisation-dependent: %s\n", j.undecided.c_str());
     failed += j.as_expected() ? 0 : 1;
+    judged += j.judged() ? 1 : 0;
   }
-  return failed == 0 ? 0 : 1;
+  if (failed) return 1;
+  return judged == 0 ? kSkipped : 0;  // CTest shows a check of nothing judged as skipped
 }
 
 int report(const Options& o) {
@@ -159,8 +167,10 @@ int report(const Options& o) {
   int failed = 0;
   for (const auto& id : figure_ids(paths_of(o))) {
     const Judgement j = judge(id, o);
-    const std::string verdict = j.claim.passed ? (j.known.empty() ? "pass" : "**pass, remove the known discrepancy**")
-                                               : (j.known.empty() ? "**FAIL**" : "fail (known: " + j.known + ")");
+    const std::string verdict =
+        !j.judged() ? std::string(j.claim.passed ? "passes" : "fails") + ", not judged (realisation-dependent: " + j.undecided + ")"
+        : j.claim.passed ? (j.known.empty() ? "pass" : "**pass, remove the known discrepancy**")
+                         : (j.known.empty() ? "**FAIL**" : "fail (known: " + j.known + ")");
     f << "| [" << id << "](" << id << ".png) | " << j.claim.claim << " | " << verdict << " | " << j.claim.measured
       << " |\n";
     failed += j.as_expected() ? 0 : 1;

@@ -134,6 +134,10 @@ std::string known_discrepancy(const std::string& id, const std::string& profile,
   return parse_file(profile_path(profile, paths))[id]["known_discrepancy"].value_or(std::string());
 }
 
+std::string realisation_dependent(const std::string& id, const std::string& profile, const PlanPaths& paths) {
+  return parse_file(profile_path(profile, paths))[id]["realisation_dependent"].value_or(std::string());
+}
+
 FigurePlan plan_figure(const std::string& id, const std::string& profile, const PlanPaths& paths,
                        std::int64_t first_seed) {
   const std::string manifest_file = paths.params_dir + "/figures.toml";
@@ -149,7 +153,7 @@ FigurePlan plan_figure(const std::string& id, const std::string& profile, const 
   for (const auto& f : figure_ids(paths)) profile_keys.insert(f);
   require_known(prof, profile_keys, profile_file, "");
   const toml::table* prof_fig = prof[id].as_table();
-  if (prof_fig) require_known(*prof_fig, {"times", "runs_per_point", "scene", "frames", "known_discrepancy"}, profile_file, id + ".");
+  if (prof_fig) require_known(*prof_fig, {"times", "runs_per_point", "scene", "frames", "known_discrepancy", "realisation_dependent"}, profile_file, id + ".");
 
   FigurePlan plan;
   plan.id = id;

@@ -66,6 +66,10 @@ FigurePlan plan_figure(const std::string& id, const std::string& profile, const 
 // The profile's `known_discrepancy` note for a figure ("" if none): where this profile is known
 // not to reproduce the paper's claim. Reads the profile only.
 std::string known_discrepancy(const std::string& id, const std::string& profile, const PlanPaths& paths);
+// The profile's `realisation_dependent` note ("" if none): where at this profile's size the
+// claim holds for some realisations and not others (measured over several `--first-seed`
+// realisations), so its check is reported but not judged.
+std::string realisation_dependent(const std::string& id, const std::string& profile, const PlanPaths& paths);
 
 // Cache layout: <cache_dir>/<hash>.toml (the scene), .h5 (the run), .log (its progress).
 std::string run_scene_path(const PlanPaths& paths, const RunSpec& run);
