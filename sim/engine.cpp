@@ -50,6 +50,7 @@ class EventLoop final : public EngineImpl {
       axis_[sp][0] = {p.relaxation_time(), p.noise_x / p.mass, drive, scene_.tray.angular_frequency()};
       axis_[sp][1] = {p.relaxation_time(), p.noise_y / p.mass, 0.0, scene_.tray.angular_frequency()};
       active_[sp] = axis_[sp][0].active() || axis_[sp][1].active();
+      for (int a = 0; a < 2; ++a) gain_[sp][a] = response_gain(axis_[sp][a]);
       driven_ = driven_ || drive != 0.0;
     }
     h_ = 0.5 * scene_.timing.t_minupdate;
@@ -127,8 +128,9 @@ class EventLoop final : public EngineImpl {
     for (int sp = 0; sp < kSpeciesCount; ++sp)
       for (int a = 0; a < 2; ++a) {
         const AxisLangevin& L = axis_[sp][a];
-        w[sp][a] = {periodic_response(L, t_prev), periodic_response(L, t), decay_factor(L, dt),
-                    exact_noise_sd(L, dt), tray_velocity(L, t_prev), L.noise_over_mass > 0};
+        const ExactFactors x = exact_factors(L, dt);
+        w[sp][a] = {periodic_response(L, t_prev), periodic_response(L, t), x.decay, x.noise_sd,
+                    tray_velocity(L, t_prev), L.noise_over_mass > 0};
       }
     const std::size_t n = s_.size();
     leaving_.clear();
@@ -181,7 +183,7 @@ class EventLoop final : public EngineImpl {
       if (exact)
         *v[a] = exact_update(*v[a],
                              t_from == window_start() ? response_at_window_start_[sp][a]
-                                                      : periodic_response(L, phase_near_window_start(t_from)),
+                                                      : periodic_response(gain_[sp][a], phase_near_window_start(t_from)),
                              response_to[a], f.decay[a], f.noise_sd[a], xi);
       else
         *v[a] = first_order_update(L, *v[a], tray_velocity(L, t_from), dt, xi);
@@ -198,10 +200,11 @@ class EventLoop final : public EngineImpl {
     if (dt != m.dt) {
       // Both components share tau, so the decay, and where their noise is the same (as in the
       // paper) the noise amplitude: one exp and one expm1 fewer.
-      m.factors.decay[0] = m.factors.decay[1] = decay_factor(axis_[sp][0], dt);
-      m.factors.noise_sd[0] = exact_noise_sd(axis_[sp][0], dt);
+      const ExactFactors x = exact_factors(axis_[sp][0], dt);
+      m.factors.decay[0] = m.factors.decay[1] = x.decay;
+      m.factors.noise_sd[0] = x.noise_sd;
       m.factors.noise_sd[1] = axis_[sp][1].noise_over_mass == axis_[sp][0].noise_over_mass
-                                  ? m.factors.noise_sd[0] : exact_noise_sd(axis_[sp][1], dt);
+                                  ? x.noise_sd : exact_noise_sd(axis_[sp][1], dt);
       m.dt = dt;
     }
     return m.factors;
@@ -210,7 +213,7 @@ class EventLoop final : public EngineImpl {
     if (t != response_memo_time_) {
       const Phase phase = driven_ ? phase_at(t) : Phase{0, 1};
       for (int sp = 0; sp < kSpeciesCount; ++sp)
-        for (int a = 0; a < 2; ++a) response_memo_[sp][a] = periodic_response(axis_[sp][a], phase);
+        for (int a = 0; a < 2; ++a) response_memo_[sp][a] = periodic_response(gain_[sp][a], phase);
       response_memo_time_ = t;
     }
     return response_memo_;
@@ -392,8 +395,10 @@ class EventLoop final : public EngineImpl {
   bool may_reach_wall(std::uint32_t i, double horizon) const {
     const double radius = radius_[s_.species[i]];
     const double reach_x = std::abs(s_.vx[i]) * horizon * (1 + 1e-9), reach_y = std::abs(s_.vy[i]) * horizon * (1 + 1e-9);
-    return s_.x[i] - radius <= reach_x || scene_.box.length_x - radius - s_.x[i] <= reach_x ||
-           s_.y[i] - radius <= reach_y || scene_.box.length_y - radius - s_.y[i] <= reach_y;
+    // One test of the nearer wall per axis instead of four short-circuit branches.
+    const double gap_x = std::min(s_.x[i], scene_.box.length_x - s_.x[i]) - radius;
+    const double gap_y = std::min(s_.y[i], scene_.box.length_y - s_.y[i]) - radius;
+    return (gap_x <= reach_x) | (gap_y <= reach_y);
   }
 
   void repredict(std::uint32_t i, std::uint32_t skip) {
@@ -540,6 +545,7 @@ class EventLoop final : public EngineImpl {
   std::array<double, kSpeciesCount> radius_{}, mass_{};
   std::vector<double> radius_vec_;
   std::array<std::array<AxisLangevin, 2>, kSpeciesCount> axis_{};
+  std::array<std::array<ResponseGain, 2>, kSpeciesCount> gain_{};
   std::array<bool, kSpeciesCount> active_{};
   std::array<std::array<double, 2>, kSpeciesCount> response_at_window_start_{};
   struct Memo { double dt = NAN; IntervalFactors factors; };

@@ -3,6 +3,8 @@
 // every sweep. Stale events are recognised by the particles' counters when popped.
 #pragma once
 #include <algorithm>
+
+#include <boost/heap/d_ary_heap.hpp>
 #include <cstdint>
 #include <vector>
 
@@ -28,19 +30,21 @@ inline bool earlier(const Event& a, const Event& b) {
   return a.cj < b.cj;
 }
 
-// The fast queue: a binary heap on a vector.
+// The fast queue: a 4-ary heap (Boost.Heap), half the depth of a binary one.
 class HeapQueue {
  public:
-  void push(const Event& e) { heap_.push_back(e); std::push_heap(heap_.begin(), heap_.end(), later); }
-  const Event& top() const { return heap_.front(); }
-  void pop() { std::pop_heap(heap_.begin(), heap_.end(), later); heap_.pop_back(); }
+  void push(const Event& e) { heap_.push(e); }
+  const Event& top() const { return heap_.top(); }
+  void pop() { heap_.pop(); }
   bool empty() const { return heap_.empty(); }
   void clear() { heap_.clear(); }
   std::size_t size() const { return heap_.size(); }
 
  private:
-  static bool later(const Event& a, const Event& b) { return earlier(b, a); }
-  std::vector<Event> heap_;
+  struct Later {
+    bool operator()(const Event& a, const Event& b) const { return earlier(b, a); }
+  };
+  boost::heap::d_ary_heap<Event, boost::heap::arity<4>, boost::heap::compare<Later>> heap_;
 };
 
 // The reference queue: a plainly sorted list, earliest event last.

@@ -29,24 +29,18 @@ struct Phase { double sin, cos; };
 inline Phase phase_of(double omega, double t) { return {std::sin(omega * t), std::cos(omega * t)}; }
 
 // Inside one update window the drive turns by less than 0.02 rad and dt/tau stays below 0.01,
-// so sin, cos, exp and expm1 of such small arguments are summed as series instead of calling
-// libm: below kSmallArgument the first omitted term is under 1e-19 of the sum (round-off).
-// Larger arguments go to libm. Measured: about 2 % of a quarter-tray run (docs/performance.md).
+// so sin, cos and expm1 of such small arguments are summed as series instead of calling libm:
+// below kSmallArgument the first omitted term is under 1e-17 of the sum (round-off). Larger
+// arguments go to libm. The series are evaluated in Estrin's form (independent halves), since
+// the collisions wait on their result: Horner's dependent chain cost more than libm.
 inline constexpr double kSmallArgument = 0.03;
 
-// Taylor coefficients 1/k!, as constants: Horner's form with divisions would chain a dozen
-// divisions and cost more than libm.
-inline constexpr double kInverseFactorial[] = {1.0, 1.0, 1.0 / 2, 1.0 / 6, 1.0 / 24, 1.0 / 120, 1.0 / 720,
-                                               1.0 / 5040, 1.0 / 40320, 1.0 / 362880, 1.0 / 3628800,
-                                               1.0 / 39916800};
-
-// sin x and cos x, Horner form in x^2.
+// sin x and cos x: series to x^7 and x^6.
 inline Phase sin_cos_small(double x) {
   if (std::abs(x) >= kSmallArgument) return {std::sin(x), std::cos(x)};
-  const double* f = kInverseFactorial;
-  const double x2 = x * x;
-  const double s = x * (f[1] - x2 * (f[3] - x2 * (f[5] - x2 * (f[7] - x2 * (f[9] - x2 * f[11])))));
-  const double c = f[0] - x2 * (f[2] - x2 * (f[4] - x2 * (f[6] - x2 * (f[8] - x2 * f[10]))));
+  const double x2 = x * x, x4 = x2 * x2;
+  const double s = x * ((1.0 - x2 * (1.0 / 6)) + x4 * (1.0 / 120 - x2 * (1.0 / 5040)));
+  const double c = (1.0 - x2 * 0.5) + x4 * (1.0 / 24 - x2 * (1.0 / 720));
   return {s, c};
 }
 
@@ -57,40 +51,51 @@ inline Phase phase_after(const Phase& at_t0, double angle) {
   return {at_t0.sin * d.cos + at_t0.cos * d.sin, at_t0.cos * d.cos - at_t0.sin * d.sin};
 }
 
-// e^(-u) and -expm1(-u) = 1 - e^(-u) for u >= 0 (series below kSmallArgument, else libm).
-inline double exp_minus(double u) {
-  if (u >= kSmallArgument) return std::exp(-u);
-  const double* f = kInverseFactorial;
-  return f[0] - u * (f[1] - u * (f[2] - u * (f[3] - u * (f[4] - u * (f[5] - u * (f[6] - u * (f[7] - u * (f[8] - u * f[9]))))))));
-}
+// 1 - e^(-u) = -expm1(-u) for u >= 0: the series u (1 - u/2 + u^2/6 - ... - u^7/8!) below
+// kSmallArgument, else libm.
 inline double one_minus_exp_minus(double u) {
   if (u >= kSmallArgument) return -std::expm1(-u);
-  const double* f = kInverseFactorial;
-  return u * (f[1] - u * (f[2] - u * (f[3] - u * (f[4] - u * (f[5] - u * (f[6] - u * (f[7] - u * (f[8] - u * (f[9] - u * f[10])))))))));
+  const double u2 = u * u, u4 = u2 * u2;
+  const double low = (1.0 - u * 0.5) + u2 * (1.0 / 6 - u * (1.0 / 24));
+  const double high = (1.0 / 120 - u * (1.0 / 720)) + u2 * (1.0 / 5040 - u * (1.0 / 40320));
+  return u * (low + u4 * high);
 }
 
-inline double periodic_response(const AxisLangevin& a, const Phase& phase) {
-  if (a.drive_velocity == 0 || !std::isfinite(a.tau)) return 0.0;
+// The response is gain (sin - omega tau cos): its two constants, kept per species by the
+// engine so that a collision's responses need no division. Without damping there is no response.
+struct ResponseGain { double gain = 0, omega_tau = 0; };
+inline ResponseGain response_gain(const AxisLangevin& a) {
+  if (a.drive_velocity == 0 || !std::isfinite(a.tau)) return {};
   const double wt = a.omega * a.tau;
-  return a.drive_velocity / (1.0 + wt * wt) * (phase.sin - wt * phase.cos);
+  return {a.drive_velocity / (1.0 + wt * wt), wt};
+}
+inline double periodic_response(const ResponseGain& g, const Phase& phase) {
+  return g.gain * (phase.sin - g.omega_tau * phase.cos);
+}
+inline double periodic_response(const AxisLangevin& a, const Phase& phase) {
+  return periodic_response(response_gain(a), phase);
 }
 inline double periodic_response(const AxisLangevin& a, double t) {
   if (a.drive_velocity == 0 || !std::isfinite(a.tau)) return 0.0;
   return periodic_response(a, phase_of(a.omega, t));
 }
 
-// exp(-dt/tau): how much of the deviation from the periodic response survives dt.
-inline double decay_factor(const AxisLangevin& a, double dt) {
-  return std::isfinite(a.tau) ? exp_minus(dt / a.tau) : 1.0;
+// The exact update's two factors over dt, from one evaluation of m = 1 - e^(-dt/tau):
+//  - decay e^(-dt/tau) = 1 - m, how much of the deviation from the periodic response survives;
+//  - noise_sd, the standard deviation of the velocity noise gathered over dt,
+//    (sigma/m) sqrt(tau (1 - e^(-2 dt/tau))), with 1 - e^(-2 dt/tau) = m (2 - m); it tends to
+//    (sigma/m) sqrt(2 dt) as tau -> inf (no damping).
+struct ExactFactors { double decay, noise_sd; };
+inline ExactFactors exact_factors(const AxisLangevin& a, double dt) {
+  if (!std::isfinite(a.tau)) return {1.0, a.noise_over_mass * std::sqrt(2.0 * dt)};
+  const double u = dt / a.tau;
+  const double m = one_minus_exp_minus(u);
+  // 1 - m loses nothing near 1; far from it (large u) e^(-u) itself keeps its relative precision.
+  const double decay = u < kSmallArgument ? 1.0 - m : std::exp(-u);
+  return {decay, a.noise_over_mass * std::sqrt(a.tau * (m * (2.0 - m)))};
 }
-
-// Standard deviation of the velocity noise gathered over dt by the exact OU solution,
-//   (sigma/m) sqrt(tau (1 - exp(-2 dt/tau))), which tends to (sigma/m) sqrt(2 dt) as tau -> inf.
-inline double exact_noise_sd(const AxisLangevin& a, double dt) {
-  if (a.noise_over_mass == 0) return 0.0;
-  const double spread = std::isfinite(a.tau) ? a.tau * one_minus_exp_minus(2.0 * dt / a.tau) : 2.0 * dt;
-  return a.noise_over_mass * std::sqrt(spread);
-}
+inline double decay_factor(const AxisLangevin& a, double dt) { return exact_factors(a, dt).decay; }
+inline double exact_noise_sd(const AxisLangevin& a, double dt) { return exact_factors(a, dt).noise_sd; }
 
 // Exact update: v(t+dt) = u(t+dt) + (v(t) - u(t)) e^(-dt/tau) + sd * xi, xi ~ N(0, 1).
 // The response values and factors are arguments so a sweep can compute them once per species.

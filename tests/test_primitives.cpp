@@ -137,8 +137,11 @@ TEST(Langevin, SmallArgumentSeriesAgreeWithLibmToRoundOff) {
   for (int k = 0; k < 20000; ++k) {
     // Arguments spread over decades down to 1e-12, and up to just past the switch.
     const double u = (k == 0 ? kSmallArgument * (1 - ulp) : 1.05 * kSmallArgument * std::pow(1e-10, unit(gen)));
-    EXPECT_NEAR(exp_minus(u), std::exp(-u), 2 * ulp) << u;
     EXPECT_NEAR(one_minus_exp_minus(u), -std::expm1(-u), 4 * ulp * u) << u;
+    // The exact update's factors against their closed forms with libm (tau = 1 s, sigma/m = 1).
+    const ExactFactors f = exact_factors(AxisLangevin{1.0, 1.0, 0.0, 0.0}, u);
+    EXPECT_NEAR(f.decay, std::exp(-u), 2 * ulp) << u;
+    EXPECT_NEAR(f.noise_sd, std::sqrt(-std::expm1(-2 * u)), 4 * ulp * f.noise_sd) << u;
     for (double x : {u, -u}) {
       const Phase p = sin_cos_small(x);
       EXPECT_NEAR(p.sin, std::sin(x), 4 * ulp * std::abs(x)) << x;
