@@ -172,19 +172,19 @@ int main(int argc, char** argv) {
     const Measure q = median(quarter, iq, false, 1.0, repeats, 0.02);
     std::printf("standard scene, quarter tray, C=0.60 (N_c=400, N_p=%d): %.3g simulated s per wall s\n",
                 quarter.species[kP].count, q.simulated / q.wall);
-    // The same scene with the faster random stream (another realisation, so its own start).
-    auto with_boost_stream = [&](Scene s, double duration) {
-      s.random_stream = RandomStreamKind::kBoostMt19937_64;
+    // The same scene with the slower GSL stream (another realisation, so its own start).
+    auto with_gsl_stream = [&](Scene s, double duration) {
+      s.random_stream = RandomStreamKind::kGslMt19937;
       const Measure m = median(s, make_initial_state(s), false, duration, repeats, 0.02);
-      std::printf("  the same with random_stream = boost_mt19937_64: %.3g simulated s per wall s\n", m.simulated / m.wall);
+      std::printf("  the same with random_stream = gsl_mt19937 (the default up to model version 3): %.3g simulated s per wall s\n", m.simulated / m.wall);
     };
-    with_boost_stream(quarter, 1.0);
+    with_gsl_stream(quarter, 1.0);
     const Scene full = standard_at(0.18, 0.09, 1600, 0.6043);
     const ParticleState iff = make_initial_state(full);
     const Measure fu = median(full, iff, false, 0.5, repeats, 0.02);
     std::printf("standard scene, full tray, C=0.60 (N_c=1600, N_p=%d): %.3g simulated s per wall s\n",
                 full.species[kP].count, fu.simulated / fu.wall);
-    with_boost_stream(full, 0.5);
+    with_gsl_stream(full, 0.5);
     const Scene tiny = standard_at(0.03, 0.015, 44, 0.6043);
     const ParticleState it = make_initial_state(tiny);
     const Measure tf = median(tiny, it, false, 0.2, repeats), tr = median(tiny, it, true, 0.2, repeats);

@@ -1,9 +1,9 @@
 // The random stream of a run, one of two (the scene's `random_stream`):
-//  - gsl_mt19937 (default): GSL's MT19937 with GSL's ziggurat Gaussian sampler
-//    (gsl_ran_gaussian_ziggurat, Marsaglia & Tsang 2000);
-//  - boost_mt19937_64: Boost.Random's 64-bit Mersenne Twister with its ziggurat sampler
-//    (boost::random::normal_distribution), about twice as fast per Gaussian: GSL's sampler
-//    spends an integer division on each draw (docs/performance.md).
+//  - boost_mt19937_64 (default since model version 4): Boost.Random's 64-bit Mersenne Twister
+//    with its ziggurat sampler (boost::random::normal_distribution);
+//  - gsl_mt19937: GSL's MT19937 with GSL's ziggurat Gaussian sampler (gsl_ran_gaussian_ziggurat,
+//    Marsaglia & Tsang 2000), the default up to model version 3, about half as fast per
+//    Gaussian: GSL's sampler spends an integer division on each draw (docs/performance.md).
 // One stream per run, seeded from the scene, so a scene file and a seed give bit-identical
 // output; its state can be saved and restored for resuming.
 #pragma once
