@@ -2,7 +2,8 @@
 # The run cache of the figure pipeline, without simulating: a run is keyed by its resolved
 # scene, so marking every run of a figure as present makes it fully cached, and editing one
 # family scene invalidates exactly the runs that extend it; another realisation (--first-seed)
-# shares no run with the default one. Also: bad figure or profile names are refused naming the file.
+# shares no run with the default one. Also: bad figure or profile names are refused naming the
+# file, and a profile's notes (known discrepancy, realisation-dependent) decide a check's verdict.
 set -euo pipefail
 figure=$1; source=$2
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
@@ -32,6 +33,20 @@ plan fig5 --first-seed 11 | awk '/#/ {print $1}' | sort > "$work/keys.seed11"
 [ "$(wc -l < "$work/keys.seed11")" -eq 24 ] || fail "fig5 should plan 24 runs with --first-seed 11"
 [ -z "$(comm -12 "$work/keys.default" "$work/keys.seed11")" ] || fail "--first-seed 11 reused default runs"
 plan fig5 --first-seed 11 | grep -q 'C=0.401 #12' || fail "the second run of a point should have seed 12"
+
+# Judging a claim against a profile's notes, on a hand-made Fig. 10 table whose rise is zero
+# (the claim fails): plain, it fails (1); as a known discrepancy, the failure is expected (0);
+# as realisation-dependent, it is reported and not judged (77, CTest's skip).
+mkdir -p "$work/out/judging"
+printf '# block 0: test\n0.35 0.68 0.001 0.68 0.68\n0.65 0.68 0.001 0.68 0.68\n' > "$work/out/judging/fig10.dat"
+judge() {
+  printf 'description = "test"\n%s\n' "$1" > "$work/paper_params/profiles/judging.toml"
+  set +e; out=$("$figure" check fig10 --profile judging --source "$work" --out "$work/out"); rc=$?; set -e
+}
+judge ''; [ $rc -eq 1 ] && echo "$out" | grep -q '^fig10: FAIL:' || fail "plain failing claim: rc $rc, $out"
+judge $'[fig10]\nknown_discrepancy = "test"'; [ $rc -eq 0 ] || fail "known discrepancy: rc $rc, $out"
+judge $'[fig10]\nrealisation_dependent = "test"'
+[ $rc -eq 77 ] && echo "$out" | grep -q 'not judged' || fail "realisation-dependent: rc $rc, $out"
 
 set +e
 msg=$("$figure" make fig99 --source "$work" --cache "$work/cache" 2>&1); rc=$?
