@@ -1,6 +1,8 @@
-# Fig. 5: saturated stripe width against compacity, two runs per point (error bar: their
-# difference), with the square-root and sigmoid fits and the experimental transition (inset).
+# Fig. 5: saturated stripe width against compacity, several runs per point (the caption's two;
+# error bar: their standard error, for two runs half their difference), with the square-root
+# and sigmoid fits and the experimental transition (inset).
 load dir.'style.gp'
+runs_per_point = system("sed -n 's/.*; runs per point \\([0-9]*\\);.*/\\1/p' '".data."' | head -1")
 load extra
 set title 'Fig. 5: saturated stripe width W_{sat}(C)'
 set xlabel 'compacity C'
@@ -14,6 +16,6 @@ set arrow 1 from experiment_Ct, graph 0 to experiment_Ct, graph 1 nohead dt 3 lc
 set label 1 sprintf('experiment: C_t = %.3f {/Symbol \261} %.3f', experiment_Ct, experiment_Ct_err) \
     at experiment_Ct, graph 0.95 center font ',9'
 set samples 400
-plot data index 0 using 1:2:3 with yerrorbars lt 1 ps 1.5 title 'simulation (mean of 2 runs)', \
+plot data index 0 using 1:2:3 with yerrorbars lt 1 ps 1.5 title sprintf('simulation (mean of %s runs)', runs_per_point), \
      (sqrt_ok ? sqrt_form(x) : 1/0) with lines lt 2 title (sqrt_ok ? sprintf('square root, C_t = %.3f {/Symbol \261} %.3f', sqrt_C_t, sqrt_C_t_err) : 'square-root fit failed'), \
      (sigmoid_ok ? sigmoid_form(x) : 1/0) with lines lt 3 title (sigmoid_ok ? sprintf('sigmoid, C_t = %.3f {/Symbol \261} %.3f', sigmoid_C_t, sigmoid_C_t_err) : 'sigmoid fit failed')

@@ -1,8 +1,9 @@
-# Fig. 6: saturated available area against compacity (two runs per point), and the
-# standard scene without oscillatory driving (Sec. IV A) for comparison.
+# Fig. 6: saturated available area against compacity (several runs per point, the caption's
+# two), and the standard scene without oscillatory driving (Sec. IV A) for comparison.
 load dir.'style.gp'
+runs_per_point = system("sed -n 's/.*; runs per point \\([0-9]*\\);.*/\\1/p' '".data."' | head -1")
 title_text = 'Fig. 6: saturated available area for the p''s'
 set xlabel 'compacity C'
 set ylabel 'available area (late time)'
-series_title(k) = k == 0 ? 'standard (mean of 2 runs)' : 'no oscillatory driving'
+series_title(k) = k == 0 ? sprintf('standard (mean of %s runs)', runs_per_point) : 'no oscillatory driving'
 load dir.'saturation.gp'

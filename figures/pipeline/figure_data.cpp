@@ -37,7 +37,8 @@ std::string header(const FigurePlan& plan, const PlanPaths& paths, const Provena
   std::ostringstream h;
   const auto runs = plan.all_runs();
   h << "# " << plan.id << ": " << plan.title << "\n";
-  h << "# profile " << plan.profile << "; commit " << prov.commit << "; runs " << runs.size() << "; kind "
+  h << "# profile " << plan.profile << "; commit " << prov.commit << "; runs " << runs.size()
+    << "; runs per point " << plan.runs_per_point << "; kind "
     << kind_name(plan.kind) << (plan.measure.empty() ? "" : "; measure " + plan.measure) << "\n";
   for (const RunSpec* r : runs)
     h << "# source " << run_file_path(paths, *r) << "  (" << r->label << ", C = " << r->compacity << ")\n";
