@@ -52,6 +52,12 @@ endforeach()
 add_test(NAME figure_pipeline_on_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_slurm.sh $<TARGET_FILE:granseg-figure>)
 set_tests_properties(figure_pipeline_on_slurm PROPERTIES LABELS "slurm;figures" SKIP_RETURN_CODE 77 TIMEOUT 600)
 
+# Several runs per point (time series mean, pooled Voronoi histogram), on tiny runs.
+add_test(NAME figure_several_runs_per_point
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_figure_runs.sh $<TARGET_FILE:granseg-figure> $<TARGET_FILE:granseg>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(figure_several_runs_per_point PROPERTIES LABELS figures TIMEOUT 300)
+
 # The run cache's keys and invalidation, and refusal of bad figure or profile names.
 add_test(NAME figure_cache_keys_and_errors
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_figure_cache.sh $<TARGET_FILE:granseg-figure> ${PROJECT_SOURCE_DIR})

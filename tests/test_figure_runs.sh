@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Several runs per point, end to end on tiny runs (1/64 of the tray, 1 s): a time series is the
+# mean of its runs with each run in a column after it, and a Voronoi histogram pools the frames
+# of all the point's runs.
+set -euo pipefail
+figure=$1; granseg=$2; source=$3
+work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+mkdir -p "$work/paper_params/profiles"
+cp "$source"/paper_params/*.toml "$work/paper_params/"
+cat > "$work/paper_params/figures.toml" <<'TOML'
+[fig4]
+title = "test: available area, two runs per point"
+kind = "time_series"
+measure = "area"
+[[fig4.series]]
+scene = "standard_scan.toml"
+compacity = [0.401]
+
+[fig7]
+title = "test: Voronoi histogram"
+kind = "voronoi"
+frames = 3
+[[fig7.series]]
+scene = "standard_scan.toml"
+compacity = [0.401]
+TOML
+profile() {  # NAME RUNS_PER_POINT
+  cat > "$work/paper_params/profiles/$1.toml" <<TOML
+description = "test: 1/64 of the tray, 1 s"
+runs_per_point = $2
+[scene]
+box.length_x = 0.0225
+box.length_y = 0.01125
+species.c.count = 25
+timing.duration = 1.0
+timing.position_every = 10
+initial.replicas_per_side = 1
+TOML
+}
+profile one 1; profile two 2
+make() { "$figure" make fig4 fig7 --profile "$1" --source "$work" --cache "$work/cache" --out "$work/out" \
+           --granseg "$granseg" --jobs 2 --no-plot > "$work/$1.log" 2>&1 || { cat "$work/$1.log"; fail "make --profile $1"; }; }
+make one; make two
+
+# Time series: four columns (time, mean, run 1, run 2); the mean is the runs' mean; run 1's
+# column is the one-run profile's curve (the same run, from the cache).
+awk '!/^#/ && NF { if (NF != 4) exit 1; if (($3 + $4) / 2 - $2 > 1e-4 || $2 - ($3 + $4) / 2 > 1e-4) exit 2 }' \
+  "$work/out/two/fig4.dat" || fail "fig4 with two runs: not time, mean, run 1, run 2"
+paste <(awk '!/^#/ && NF {print $2}' "$work/out/one/fig4.dat") <(awk '!/^#/ && NF {print $3}' "$work/out/two/fig4.dat") |
+  awk '$1 != $2 {exit 1}' || fail "run 1's column differs from the one-run curve"
+grep -q '#1, fig4 C=0.401 #2' "$work/out/two/fig4.dat" || fail "fig4 block does not name both runs"
+
+# Voronoi: the two-run histogram counts the frames of both runs.
+samples() { sed -n 's/^# samples \([0-9]*\);.*/\1/p' "$1"; }
+s1=$(samples "$work/out/one/fig7.dat"); s2=$(samples "$work/out/two/fig7.dat")
+[ -n "$s1" ] && [ "$s1" -gt 0 ] || fail "no Voronoi samples with one run"
+[ "$s2" -gt "$s1" ] && [ "$s2" -lt $((3 * s1)) ] || fail "two runs pooled $s2 samples against $s1 for one"
+grep -q '#1, frames.*; fig7 C=0.401 #2, frames' "$work/out/two/fig7.dat" || fail "fig7 block does not name both runs"
+echo "samples: one run $s1, two runs $s2"; echo "1 passed, 0 failed"
