@@ -102,13 +102,12 @@ void ShellLists::build(const std::vector<double>& cx, const std::vector<double>&
   list_.assign(std::size_t(n) * capacity_, 0);
   lower_.assign(n, 0);
   count_.assign(n, 0);
+  mark_.assign(n, 0);
+  epoch_ = 0;
   for (std::uint32_t i = 0; i < n; ++i) for_each_in_reach(i, [&](std::uint32_t j) { insert(i, j); });
 }
 
 void ShellLists::recentre(std::uint32_t i, double cx, double cy) {
-  const std::uint32_t* row = &list_[std::size_t(i) * capacity_];
-  for (std::uint32_t k = 0; k < count_[i]; ++k) erase(row[k], i);
-  count_[i] = lower_[i] = 0;
   const std::uint32_t c = cell_of(cx, cy);
   if (c != cell_[i]) {
     auto& old_cell = cells_[cell_[i]];
@@ -119,7 +118,27 @@ void ShellLists::recentre(std::uint32_t i, double cx, double cy) {
   }
   cx_[i] = cx;
   cy_[i] = cy;
-  for_each_in_reach(i, [&](std::uint32_t j) { insert(i, j); insert(j, i); });
+  // The shell moves by less than its radius, so most partners stay in reach: they keep their
+  // places in both rows, those now out of reach leave both, and only centres newly in reach
+  // join (the same set as clearing the row and listing afresh).
+  if (++epoch_ == 0) {  // the marks wrapped around: forget them all
+    std::fill(mark_.begin(), mark_.end(), 0);
+    epoch_ = 1;
+  }
+  const std::uint32_t* row = &list_[std::size_t(i) * capacity_];
+  for (std::uint32_t k = 0; k < count_[i];) {
+    const std::uint32_t j = row[k];
+    if (within_reach(i, j)) {
+      mark_[j] = epoch_;
+      ++k;
+    } else {  // erase refills slot k from slots at or after it, which are still to be seen
+      erase(j, i);
+      erase(i, j);
+    }
+  }
+  for_each_in_reach(i, [&](std::uint32_t j) {
+    if (mark_[j] != epoch_) { insert(i, j); insert(j, i); }
+  });
 }
 
 std::uint32_t ShellLists::cell_of(double px, double py) const {

@@ -83,6 +83,9 @@ class ShellLists {
   // above up to count_[i], so for_each_upper_neighbour reads its part without a test per partner.
   std::uint32_t capacity_ = 0;
   std::vector<std::uint32_t> list_, lower_, count_;
+  // recentre marks the partners that stay with the current epoch (no clearing between calls).
+  std::vector<std::uint32_t> mark_;
+  std::uint32_t epoch_ = 0;
   int nx_ = 1, ny_ = 1;
   double cell_x_ = 1, cell_y_ = 1;
   std::vector<std::vector<std::uint32_t>> cells_;
