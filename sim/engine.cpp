@@ -121,6 +121,8 @@ class EventLoop final : public EngineImpl {
     const double t_prev = static_cast<double>(k_ - 1) * h_;
     const double dt = t - t_prev;
     const bool exact = scene_.timing.velocity_update == VelocityUpdate::kExact;
+    // The responses remembered at the previous window start are those at t_prev.
+    const auto response_from = response_at_window_start_;
     remember_response_at_window_start();
     // The drive and the decay depend only on species and window: computed once here.
     struct AxisWindow { double response_from, response_to, decay, noise_sd, tray_from; bool noisy; };
@@ -129,7 +131,7 @@ class EventLoop final : public EngineImpl {
       for (int a = 0; a < 2; ++a) {
         const AxisLangevin& L = axis_[sp][a];
         const ExactFactors x = exact_factors(L, dt);
-        w[sp][a] = {periodic_response(L, t_prev), periodic_response(L, t), x.decay, x.noise_sd,
+        w[sp][a] = {response_from[sp][a], response_at_window_start_[sp][a], x.decay, x.noise_sd,
                     tray_velocity(L, t_prev), L.noise_over_mass > 0};
       }
     const std::size_t n = s_.size();
@@ -164,7 +166,7 @@ class EventLoop final : public EngineImpl {
   void remember_response_at_window_start() {
     window_phase_ = phase_of(omega_, window_start());
     for (int sp = 0; sp < kSpeciesCount; ++sp)
-      for (int a = 0; a < 2; ++a) response_at_window_start_[sp][a] = periodic_response(axis_[sp][a], window_start());
+      for (int a = 0; a < 2; ++a) response_at_window_start_[sp][a] = periodic_response(gain_[sp][a], window_phase_);
   }
 
   // Langevin update of one particle from its last update to time t, both components.
@@ -199,7 +201,7 @@ class EventLoop final : public EngineImpl {
     Memo& m = factors_memo_[sp];
     if (dt != m.dt) {
       // Both components share tau, so the decay, and where their noise is the same (as in the
-      // paper) the noise amplitude: one exp and one expm1 fewer.
+      // paper) the noise amplitude: one evaluation of the factors serves both.
       const ExactFactors x = exact_factors(axis_[sp][0], dt);
       m.factors.decay[0] = m.factors.decay[1] = x.decay;
       m.factors.noise_sd[0] = x.noise_sd;

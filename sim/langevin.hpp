@@ -76,8 +76,8 @@ inline double periodic_response(const AxisLangevin& a, const Phase& phase) {
   return periodic_response(response_gain(a), phase);
 }
 inline double periodic_response(const AxisLangevin& a, double t) {
-  if (a.drive_velocity == 0 || !std::isfinite(a.tau)) return 0.0;
-  return periodic_response(a, phase_of(a.omega, t));
+  const ResponseGain g = response_gain(a);
+  return g.gain == 0 ? 0.0 : periodic_response(g, phase_of(a.omega, t));  // no sin, cos without a drive
 }
 
 // The exact update's two factors over dt, from one evaluation of m = 1 - e^(-dt/tau):
