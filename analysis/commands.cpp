@@ -259,12 +259,12 @@ int fit_saturation_files(const FitOptions& o) {
   }
   // Several runs: their mean and its standard error (two runs: half their difference, Figs. 5
   // and 6); one run: its fit error.
-  const RunMean pair = y_sat.size() > 1 ? combine_runs(y_sat) : RunMean{y_sat[0], y_sat_error[0]};
+  const RunMean point = y_sat.size() > 1 ? combine_runs(y_sat) : RunMean{y_sat[0], y_sat_error[0]};
   out.keys.emplace_back("error_from", y_sat.size() == 2   ? "half the difference of the two runs"
                                       : y_sat.size() > 2 ? "the standard error of the mean over the runs"
                                                          : "the fit (one run)");
   out.columns = {"C", "y_sat", "error"};
-  out.rows.push_back({compacity, pair.mean, pair.error});
+  out.rows.push_back({compacity, point.mean, point.error});
   emit(out, o.output);
   return 0;
 }

@@ -122,20 +122,38 @@ constexpr int kSkipped = 77;
 // be removed). A realisation-dependent claim is reported and not judged.
 struct Judgement {
   ClaimResult claim;
-  std::string known;      // the profile's known_discrepancy, "" if none
-  std::string undecided;  // the profile's realisation_dependent, "" if none
-  bool judged() const { return undecided.empty(); }
-  bool as_expected() const { return !judged() || claim.passed == known.empty(); }
-  std::string verdict() const {
-    if (!judged()) return std::string(claim.passed ? "passes" : "fails") + " here, not judged (realisation-dependent at this profile)";
-    if (claim.passed) return known.empty() ? "PASS" : "PASS, but the profile lists a known discrepancy: remove it";
-    return known.empty() ? "FAIL" : "FAIL (known discrepancy of this profile)";
+  ProfileNotes notes;
+  enum class Outcome { kPass, kFail, kKnownFail, kPassDespiteKnown, kNotJudged };
+  Outcome outcome() const {
+    if (!notes.realisation_dependent.empty()) return Outcome::kNotJudged;
+    if (notes.known_discrepancy.empty()) return claim.passed ? Outcome::kPass : Outcome::kFail;
+    return claim.passed ? Outcome::kPassDespiteKnown : Outcome::kKnownFail;
+  }
+  bool judged() const { return outcome() != Outcome::kNotJudged; }
+  bool as_expected() const {
+    const Outcome k = outcome();
+    return k == Outcome::kPass || k == Outcome::kKnownFail || k == Outcome::kNotJudged;
+  }
+  // For the check's terminal lines (markdown = false) or REPORT.md's table.
+  std::string verdict(bool markdown) const {
+    switch (outcome()) {
+      case Outcome::kPass: return markdown ? "pass" : "PASS";
+      case Outcome::kFail: return markdown ? "**FAIL**" : "FAIL";
+      case Outcome::kKnownFail:
+        return markdown ? "fail (known: " + notes.known_discrepancy + ")" : "FAIL (known discrepancy of this profile)";
+      case Outcome::kPassDespiteKnown:
+        return markdown ? "**pass, remove the known discrepancy**" : "PASS, but the profile lists a known discrepancy: remove it";
+      case Outcome::kNotJudged:
+        return std::string(claim.passed ? "passes" : "fails") +
+               (markdown ? ", not judged (realisation-dependent: " + notes.realisation_dependent + ")"
+                         : " here, not judged (realisation-dependent at this profile)");
+    }
+    return "";
   }
 };
 
 Judgement judge(const std::string& id, const Options& o) {
-  return {check_claim(id, data_dir(o)), known_discrepancy(id, o.profile, paths_of(o)),
-          realisation_dependent(id, o.profile, paths_of(o))};
+  return {check_claim(id, data_dir(o)), profile_notes(id, o.profile, paths_of(o))};
 }
 
 int check(const Options& o) {
@@ -147,9 +165,9 @@ int check(const Options& o) {
       return kSkipped;
     }
     const Judgement j = judge(id, o);
-    std::printf("%s: %s: %s\n  %s\n", id.c_str(), j.verdict().c_str(), j.claim.claim.c_str(), j.claim.measured.c_str());
-    if (!j.known.empty()) std::printf("  known discrepancy: %s\n", j.known.c_str());
-    if (!j.judged()) std::printf("  realisation-dependent: %s\n", j.undecided.c_str());
+    std::printf("%s: %s: %s\n  %s\n", id.c_str(), j.verdict(false).c_str(), j.claim.claim.c_str(), j.claim.measured.c_str());
+    if (!j.notes.known_discrepancy.empty()) std::printf("  known discrepancy: %s\n", j.notes.known_discrepancy.c_str());
+    if (!j.judged()) std::printf("  realisation-dependent: %s\n", j.notes.realisation_dependent.c_str());
     failed += j.as_expected() ? 0 : 1;
     judged += j.judged() ? 1 : 0;
   }
@@ -167,12 +185,8 @@ int report(const Options& o) {
   int failed = 0;
   for (const auto& id : figure_ids(paths_of(o))) {
     const Judgement j = judge(id, o);
-    const std::string verdict =
-        !j.judged() ? std::string(j.claim.passed ? "passes" : "fails") + ", not judged (realisation-dependent: " + j.undecided + ")"
-        : j.claim.passed ? (j.known.empty() ? "pass" : "**pass, remove the known discrepancy**")
-                         : (j.known.empty() ? "**FAIL**" : "fail (known: " + j.known + ")");
-    f << "| [" << id << "](" << id << ".png) | " << j.claim.claim << " | " << verdict << " | " << j.claim.measured
-      << " |\n";
+    f << "| [" << id << "](" << id << ".png) | " << j.claim.claim << " | " << j.verdict(true) << " | "
+      << j.claim.measured << " |\n";
     failed += j.as_expected() ? 0 : 1;
   }
   f.close();

@@ -130,12 +130,9 @@ std::string profile_path(const std::string& profile, const PlanPaths& paths) {
 
 }  // namespace
 
-std::string known_discrepancy(const std::string& id, const std::string& profile, const PlanPaths& paths) {
-  return parse_file(profile_path(profile, paths))[id]["known_discrepancy"].value_or(std::string());
-}
-
-std::string realisation_dependent(const std::string& id, const std::string& profile, const PlanPaths& paths) {
-  return parse_file(profile_path(profile, paths))[id]["realisation_dependent"].value_or(std::string());
+ProfileNotes profile_notes(const std::string& id, const std::string& profile, const PlanPaths& paths) {
+  const toml::table prof = parse_file(profile_path(profile, paths));
+  return {prof[id]["known_discrepancy"].value_or(std::string()), prof[id]["realisation_dependent"].value_or(std::string())};
 }
 
 FigurePlan plan_figure(const std::string& id, const std::string& profile, const PlanPaths& paths,

@@ -63,13 +63,13 @@ std::vector<std::string> figure_ids(const PlanPaths& paths);  // fig1 ... fig15,
 // first_seed picks the realisation: run k of each point gets seed first_seed + k - 1.
 FigurePlan plan_figure(const std::string& id, const std::string& profile, const PlanPaths& paths,
                        std::int64_t first_seed = 1);
-// The profile's `known_discrepancy` note for a figure ("" if none): where this profile is known
-// not to reproduce the paper's claim. Reads the profile only.
-std::string known_discrepancy(const std::string& id, const std::string& profile, const PlanPaths& paths);
-// The profile's `realisation_dependent` note ("" if none): where at this profile's size the
-// claim holds for some realisations and not others (measured over several `--first-seed`
-// realisations), so its check is reported but not judged.
-std::string realisation_dependent(const std::string& id, const std::string& profile, const PlanPaths& paths);
+// What the profile notes about a figure's claim ("" where it notes nothing). Reads the profile only.
+struct ProfileNotes {
+  std::string known_discrepancy;      // this profile is known not to reproduce the claim
+  std::string realisation_dependent;  // at this size the claim holds for some realisations and not
+                                      // others (measured with `--first-seed`): reported, not judged
+};
+ProfileNotes profile_notes(const std::string& id, const std::string& profile, const PlanPaths& paths);
 
 // Cache layout: <cache_dir>/<hash>.toml (the scene), .h5 (the run), .log (its progress).
 std::string run_scene_path(const PlanPaths& paths, const RunSpec& run);
