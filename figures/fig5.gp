@@ -2,8 +2,6 @@
 # error bar: their standard error, for two runs half their difference), with the square-root
 # and sigmoid fits and the experimental transition (inset).
 load dir.'style.gp'
-runs_per_point = system("sed -n 's/.*; runs per point \\([0-9]*\\);.*/\\1/p' '".data."' | head -1")
-if (strlen(runs_per_point) == 0) runs_per_point = '1'  # tables written before the header said it
 load extra
 set title 'Fig. 5: saturated stripe width W_{sat}(C)'
 set xlabel 'compacity C'

@@ -1,8 +1,6 @@
 # Fig. 6: saturated available area against compacity (several runs per point, the caption's
 # two), and the standard scene without oscillatory driving (Sec. IV A) for comparison.
 load dir.'style.gp'
-runs_per_point = system("sed -n 's/.*; runs per point \\([0-9]*\\);.*/\\1/p' '".data."' | head -1")
-if (strlen(runs_per_point) == 0) runs_per_point = '1'  # tables written before the header said it
 title_text = 'Fig. 6: saturated available area for the p''s'
 set xlabel 'compacity C'
 set ylabel 'available area (late time)'

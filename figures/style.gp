@@ -10,6 +10,9 @@ set encoding utf8
 set border lw 1.2
 set tics nomirror out
 set key top left box opaque
+# Runs averaged per point, from the table's header (1 for tables written before it said so).
+runs_per_point = system("sed -n 's/.*; runs per point \\([0-9]*\\);.*/\\1/p' '".data."' | head -1")
+if (strlen(runs_per_point) == 0) runs_per_point = '1'
 # Provenance in a corner: figure, profile, git commit, number of runs.
 set label 999 stamp at screen 0.995, 0.008 right font ',8' tc rgb 'gray40' front
 # c's bronze, p's black (the captions colour the p's black).

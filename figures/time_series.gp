@@ -1,8 +1,6 @@
 # One curve per block of `data` (time, value: with several runs per point their mean),
 # labelled with the block's compacity.
 # The figure script sets ylabel and title_text.
-runs_per_point = system("sed -n 's/.*; runs per point \\([0-9]*\\);.*/\\1/p' '".data."' | head -1")
-if (strlen(runs_per_point) == 0) runs_per_point = '1'  # tables written before the header said it
 if (runs_per_point + 0 > 1) title_text = title_text.sprintf(' (each curve the mean of %s runs)', runs_per_point)
 set title title_text
 set xlabel 'time t (s)'
