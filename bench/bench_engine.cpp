@@ -1,11 +1,14 @@
 // Engine benchmarks of issue 2 (not a test). Each line says what it ran; timings are medians of
 // `repeats` runs, and every fast-path figure is paired with the reference path measured in the
-// same process, so the ratio is meaningful on a noisy machine. Usage: bench_engine [repeats]
+// same process, so the ratio is meaningful on a noisy machine.
+// Usage: bench_engine [repeats [section...]], sections kernels, elastic, standard, scaling (all by default).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
+#include <set>
+#include <string>
 #include <vector>
 
 #include "collision.hpp"
@@ -24,9 +27,11 @@ struct Measure { double wall, simulated, collisions; };
 
 // Times `duration` simulated seconds after an untimed `warm_up`, which takes the start's
 // transient (and the first list build) out of the figure.
-Measure run_once(const Scene& s, const ParticleState& initial, bool reference, double duration, double warm_up) {
+Measure run_once(const Scene& s, const ParticleState& initial, bool reference, double duration, double warm_up,
+                 bool update_windows = false) {
   EngineOptions o;
   o.reference_path = reference;
+  o.update_windows = update_windows;
   Engine e(s, initial, o);
   NullObserver none;
   e.run_until(warm_up, none);
@@ -42,9 +47,9 @@ Measure run_once(const Scene& s, const ParticleState& initial, bool reference, d
 }
 
 Measure median(const Scene& s, const ParticleState& initial, bool reference, double duration, int repeats,
-               double warm_up = 0) {
+               double warm_up = 0, bool update_windows = false) {
   std::vector<Measure> m;
-  for (int r = 0; r < repeats; ++r) m.push_back(run_once(s, initial, reference, duration, warm_up));
+  for (int r = 0; r < repeats; ++r) m.push_back(run_once(s, initial, reference, duration, warm_up, update_windows));
   std::sort(m.begin(), m.end(), [](auto& a, auto& b) { return a.wall < b.wall; });
   return m[m.size() / 2];
 }
@@ -151,22 +156,29 @@ void gaussian_cost(int repeats) {
 
 int main(int argc, char** argv) {
   const int repeats = argc > 1 ? std::atoi(argv[1]) : 3;
+  const std::set<std::string> sections(argv + std::min(argc, 2), argv + argc);
+  auto wanted = [&](const char* name) { return sections.empty() || sections.count(name) > 0; };
   std::printf("# granseg engine benchmark, medians of %d runs, one core\n", repeats);
-  eigen_cost(std::max(5, repeats));
-  gaussian_cost(std::max(3, repeats));
-
-  {  // Elastic hard disks, area fraction 0.6.
+  if (wanted("kernels")) {
+    eigen_cost(std::max(5, repeats));
+    gaussian_cost(std::max(3, repeats));
+  }
+  if (wanted("elastic")) {  // Elastic hard disks, area fraction 0.6.
     const Scene big = testing::elastic_gas(10000, 0.6, 2.0, 0.05);
     const ParticleState ib = make_initial_state(big);
     const Measure f = median(big, ib, false, 2.0, repeats);
-    std::printf("elastic disks N=10000 phi=0.6, fast path: %.3g collisions per wall s\n", f.collisions / f.wall);
+    std::printf("elastic disks N=10000 phi=0.6, fast path (free flight): %.3g collisions per wall s\n", f.collisions / f.wall);
+    // The same in update windows of 0.05 s (about 0.3 collisions per disk per window).
+    const Measure w = median(big, ib, false, 2.0, repeats, 0, true);
+    std::printf("  the same in update windows (EngineOptions::update_windows): %.3g collisions per wall s, free flight %.2fx\n",
+                w.collisions / w.wall, (f.collisions / f.wall) / (w.collisions / w.wall));
     const Scene small = testing::elastic_gas(1000, 0.6, 1.0, 0.05);
     const ParticleState is = make_initial_state(small);
     const Measure fs = median(small, is, false, 1.0, repeats), rs = median(small, is, true, 1.0, repeats);
     std::printf("elastic disks N=1000 phi=0.6: fast %.3g, reference %.3g collisions per wall s, ratio %.1f\n",
                 fs.collisions / fs.wall, rs.collisions / rs.wall, (fs.collisions / fs.wall) / (rs.collisions / rs.wall));
   }
-  {  // The standard scene at C = 0.60.
+  if (wanted("standard")) {  // The standard scene at C = 0.60.
     const Scene quarter = standard_at(0.09, 0.045, 400, 0.6043);
     const ParticleState iq = make_initial_state(quarter);
     const Measure q = median(quarter, iq, false, 1.0, repeats, 0.02);
@@ -190,8 +202,9 @@ int main(int argc, char** argv) {
     const Measure tf = median(tiny, it, false, 0.2, repeats), tr = median(tiny, it, true, 0.2, repeats);
     std::printf("standard scene, 1/36 tray (N=%d): fast/reference speed ratio %.1f\n", tiny.particle_count(), tr.wall / tf.wall);
   }
-  std::printf("# cost per particle: standard scene at C=0.60, tray scaled to hold N particles, timed after 0.02 s\n");
+  if (wanted("scaling")) std::printf("# cost per particle: standard scene at C=0.60, tray scaled to hold N particles, timed after 0.02 s\n");
   for (int n : {1000, 3000, 10000, 30000, 100000}) {
+    if (!wanted("scaling")) break;
     const double scale = std::sqrt(n / 9200.0);  // the full tray at C = 0.60 holds 9200
     const Scene s = standard_at(0.18 * scale, 0.09 * scale, static_cast<int>(std::lround(1600 * scale * scale)), 0.6043);
     const ParticleState init = make_initial_state(s);

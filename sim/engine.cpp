@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <numeric>
 #include <sstream>
+#include <type_traits>
 
 #include "collision.hpp"
 #include "event_queue.hpp"
@@ -33,9 +34,33 @@ constexpr std::uint32_t kNoPartner = 0xFFFFFFFFu;
 // Default skin (twice the shell radius) over the smallest radius, and how far ahead of a
 // particle its new shell is centred, in shells; tuned in docs/performance.md.
 constexpr double kDefaultSkinOverRadius = 0.55;
+// In free flight no window bounds a shell's life, and a thicker one pays (elastic disks at
+// area fraction 0.6; docs/performance.md).
+constexpr double kFreeFlightSkinOverRadius = 1.4;
 constexpr double kShellLead = 0.5;
 
-template <class Neighbours, class Queue>
+// Free flight's queue drops, unseen, the events whose particle has been given a newer one.
+struct StillCurrent {
+  const std::vector<std::uint32_t>* counter = nullptr;
+  bool operator()(const Event& e) const { return (*counter)[e.i] == e.ci; }
+};
+using FreeFlightQueue = CalendarQueue<StillCurrent>;
+// The calendar's first day, in update windows (it adapts to the events' rate).
+constexpr double kCalendarDaysPerWindow = 16;
+
+// Scenes without Langevin forces (no damping, no noise) and with still walls change velocities
+// only at collisions: they need no update windows (below).
+bool in_free_flight(const Scene& scene) {
+  for (const SpeciesParams& p : scene.species)
+    if (p.count > 0 && (std::isfinite(p.relaxation_time()) || p.noise_x > 0 || p.noise_y > 0)) return false;
+  return !(scene.tray.end_walls_move && scene.tray.end_wall_amplitude != 0 && scene.tray.angular_frequency() != 0);
+}
+
+// The loop of Sec. II B. kFreeFlight (scenes for which in_free_flight holds) keeps the same
+// collisions, walls and observables but drops the update windows: each particle keeps one
+// pending event, the earliest of its contacts, its wall and its shell exit, as in
+// Smallenburg's EDMD; the windows remain only as the steps of run_until, frames and checks.
+template <class Neighbours, class Queue, bool kFreeFlight>
 class EventLoop final : public EngineImpl {
  public:
   EventLoop(const Scene& scene, ParticleState state, std::int64_t window, std::int64_t next_frame,
@@ -57,10 +82,14 @@ class EventLoop final : public EngineImpl {
     omega_ = scene_.tray.angular_frequency();
     end_amplitude_ = scene_.tray.end_walls_move ? scene_.tray.end_wall_amplitude : 0.0;
     const double r_min = std::min(radius_[0], radius_[1]);
-    shell_base_ = 0.5 * (options.skin > 0 ? options.skin : kDefaultSkinOverRadius * r_min);
+    shell_base_ = 0.5 * (options.skin > 0 ? options.skin : (kFreeFlight ? kFreeFlightSkinOverRadius : kDefaultSkinOverRadius) * r_min);
     max_window_events_ = static_cast<std::uint64_t>(
         scene_.timing.max_events_per_particle_per_window * static_cast<double>(s_.size())) + 1000;
     radius_vec_.assign(radius_.begin(), radius_.end());
+    if constexpr (kFreeFlight) {
+      start_free_flight();
+      return;
+    }
     // The window-start prediction wants every particle at the window start: a no-op for a fresh
     // start (t_pos = 0) or a checkpoint (taken at a window start).
     if constexpr (!Neighbours::kAlwaysValid)
@@ -77,11 +106,18 @@ class EventLoop final : public EngineImpl {
     observer_ = &observer;
     emit_frames(window_start(), true);
     while (window_start() < t_end) {
-      process_window();
-      ++k_;
-      sweep();
-      emit_frames(window_start(), true);
-      predict_all();
+      if constexpr (kFreeFlight) {
+        process_free_flight_window();
+        ++k_;
+        ++obs_.windows;
+        emit_frames(window_start(), true);
+      } else {
+        process_window();
+        ++k_;
+        sweep();
+        emit_frames(window_start(), true);
+        predict_all();
+      }
     }
     observer_ = nullptr;
   }
@@ -109,7 +145,7 @@ class EventLoop final : public EngineImpl {
       if (s_.counter[e.i] != e.ci || (!e.is_wall() && s_.counter[e.j] != e.cj)) continue;  // stale
       emit_frames(e.time, true);
       if (++window_events > max_window_events_) throw collapse_error(e.time, window_events);
-      if (e.is_wall()) process_wall(e); else process_pair(e);
+      if (e.is_wall()) process_wall(e); else process_pair(e.i, e.j, e.time);
     }
     queue_.clear();
     emit_frames(t_end, false);
@@ -246,9 +282,7 @@ class EventLoop final : public EngineImpl {
   }
 
   // ---- steps (3)-(5) for a pair ----
-  void process_pair(const Event& e) {
-    const std::uint32_t i = e.i, j = e.j;
-    const double t = e.time;
+  void process_pair(std::uint32_t i, std::uint32_t j, double t) {
     drift(i, t);
     drift(j, t);
     update_velocity(i, t);
@@ -270,6 +304,11 @@ class EventLoop final : public EngineImpl {
     ++s_.counter[i];
     ++s_.counter[j];
     ++obs_.events;
+    if constexpr (kFreeFlight) {
+      schedule_next(i);
+      schedule_next(j);
+      return;
+    }
     // Every other particle still flies within its shell to the window end, so the events already
     // queued stay complete; only i and j, re-predicted next, may need new shells.
     if (leaves_shell(i)) recentre(i);
@@ -299,6 +338,10 @@ class EventLoop final : public EngineImpl {
     }
     ++s_.counter[i];
     ++obs_.events;
+    if constexpr (kFreeFlight) {
+      schedule_next(i);
+      return;
+    }
     if (leaves_shell(i)) recentre(i);
     repredict(i, kNoPartner);
   }
@@ -345,15 +388,21 @@ class EventLoop final : public EngineImpl {
   }
 
   void push_wall(std::uint32_t i, double t_end) {
+    int wall = 0;
+    const double t = wall_contact_time(i, &wall);
+    if (!(t < t_end)) return;
+    queue_.push({t, i, kWallPartner + static_cast<std::uint32_t>(wall), s_.counter[i], 0});
+  }
+
+  // When i next reaches a wall, and which (kNever if it rests).
+  double wall_contact_time(std::uint32_t i, int* wall) const {
     const double radius = radius_[s_.species[i]];
     int upper_x = 0, upper_y = 0;
     const double tx = time_to_wall(s_.x[i], s_.vx[i], radius, scene_.box.length_x, &upper_x);
     const double ty = time_to_wall(s_.y[i], s_.vy[i], radius, scene_.box.length_y, &upper_y);
     const bool along_x = tx <= ty;
-    const double t = s_.t_pos[i] + (along_x ? tx : ty);
-    if (!(t < t_end)) return;
-    const int wall = along_x ? (upper_x ? kRightWall : kLeftWall) : (upper_y ? kTopWall : kBottomWall);
-    queue_.push({t, i, kWallPartner + static_cast<std::uint32_t>(wall), s_.counter[i], 0});
+    *wall = along_x ? (upper_x ? kRightWall : kLeftWall) : (upper_y ? kTopWall : kBottomWall);
+    return s_.t_pos[i] + (along_x ? tx : ty);
   }
 
   // The reference path predicts plainly; the fast path's shortcuts are checked against it.
@@ -418,6 +467,98 @@ class EventLoop final : public EngineImpl {
     }
     // The reference path predicts plainly, so that the tests check the shortcut against it.
     if (Neighbours::kAlwaysValid || may_reach_wall(i, t_end - s_.t_pos[i])) push_wall(i, t_end);
+  }
+
+  // ---- free flight: one pending event per particle ----
+  // The shells start around every particle's position now (each at its own clock), and every
+  // particle gets its first event.
+  void start_free_flight() {
+    if constexpr (std::is_same_v<Queue, FreeFlightQueue>) queue_ = Queue(h_ / kCalendarDaysPerWindow, StillCurrent{&s_.counter});
+    const std::size_t n = s_.size();
+    centre_x_.resize(n);
+    centre_y_.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      free_flight_shell_centre(i, window_start(), shell_base_, &centre_x_[i], &centre_y_[i]);
+    nb_.build(centre_x_, centre_y_, s_.species, {scene_.box.length_x, scene_.box.length_y, &radius_vec_}, shell_base_);
+    for (std::uint32_t i = 0; i < n; ++i) schedule_next(i);
+  }
+
+  // Runs the events before the window's end. Velocities change only at collisions, so a
+  // particle's prediction holds until it or its partner collides: an event whose partner has
+  // collided since is predicted again for its particle instead of run, and a shell exit moves
+  // the shell and predicts again (the flight goes on unchanged, so no one else is affected).
+  void process_free_flight_window() {
+    const double t_end = window_end();
+    std::uint64_t window_events = 0;
+    counter_at_window_start_ = s_.counter;
+    while (!queue_.empty()) {
+      const Event e = queue_.top();
+      if (e.time >= t_end) break;
+      queue_.pop();
+      if (s_.counter[e.i] != e.ci) continue;  // its particle has a newer event
+      if (e.is_shell_exit()) {
+        move_shell(e.i, e.time);
+        schedule_next(e.i);
+        continue;
+      }
+      if (e.is_pair() && s_.counter[e.j] != e.cj) {
+        schedule_next(e.i);
+        continue;
+      }
+      emit_frames(e.time, true);
+      if (++window_events > max_window_events_) throw collapse_error(e.time, window_events);
+      // Each pair is run in one order, whichever of the two predicted it.
+      if (e.is_wall()) process_wall(e); else process_pair(std::min(e.i, e.j), std::max(e.i, e.j), e.time);
+    }
+    emit_frames(t_end, false);
+  }
+
+  // Queues i's earliest event: the first of its shell exit, its wall contact and its contacts
+  // with the particles listed for it (equal times: the smaller partner code, so contacts first).
+  void schedule_next(std::uint32_t i) {
+    Event next{kNever, i, kShellExitPartner, s_.counter[i], 0};
+    auto consider = [&](double t, std::uint32_t partner) {
+      if (t < next.time || (t == next.time && partner < next.j)) { next.time = t; next.j = partner; }
+    };
+    if constexpr (!Neighbours::kAlwaysValid)
+      next.time = s_.t_pos[i] + nb_.time_to_leave(i, s_.x[i], s_.y[i], s_.vx[i], s_.vy[i]);
+    if (may_reach_wall(i, next.time - s_.t_pos[i])) {
+      int wall = 0;
+      const double t_wall = wall_contact_time(i, &wall);
+      consider(t_wall, kWallPartner + static_cast<std::uint32_t>(wall));
+    }
+    const double limit = next.time;
+    const std::uint32_t candidates = gather_candidates(
+        [&](auto&& f) { nb_.for_each_neighbour(i, f); },
+        [&](std::uint32_t j) {
+          const Relative r = relative(i, j);
+          return may_touch_within(r.dr, r.dv, r.contact, limit - r.t_ref);
+        });
+    for (std::uint32_t k = 0; k < candidates; ++k) {
+      const std::uint32_t j = candidate_[k];
+      consider(predict_pair(std::min(i, j), std::max(i, j), limit), j);
+    }
+    if (next.time == kNever) return;  // at rest with no one approaching: a partner's event will come
+    if (next.is_pair()) next.cj = s_.counter[next.j];
+    queue_.push(next);
+  }
+
+  // The shell goes ahead of i along its flight, so that i crosses most of it before leaving.
+  void free_flight_shell_centre(std::size_t i, double t, double shell, double* cx, double* cy) const {
+    const double dt = t - s_.t_pos[i];
+    const double speed = std::hypot(s_.vx[i], s_.vy[i]);
+    const double along = speed > 0 ? kShellLead * shell / speed : 0.0;
+    *cx = s_.x[i] + s_.vx[i] * (dt + along);
+    *cy = s_.y[i] + s_.vy[i] * (dt + along);
+  }
+
+  void move_shell(std::uint32_t i, double t) {
+    if constexpr (!Neighbours::kAlwaysValid) {
+      double cx, cy;
+      free_flight_shell_centre(i, t, nb_.shell(), &cx, &cy);
+      nb_.recentre(i, cx, cy);
+      ++obs_.rebuilds;
+    }
   }
 
   // ---- neighbour list upkeep ----
@@ -581,8 +722,12 @@ std::unique_ptr<EngineImpl> make_loop(const Scene& scene, ParticleState state, s
     if (rng_state) loop->restore_rng(*rng_state);
     return loop;
   };
-  if (options.reference_path) return make(static_cast<EventLoop<AllPairs, SortedListQueue>*>(nullptr));
-  return make(static_cast<EventLoop<ShellLists, HeapQueue>*>(nullptr));
+  if (in_free_flight(scene) && !options.update_windows) {
+    if (options.reference_path) return make(static_cast<EventLoop<AllPairs, SortedListQueue, true>*>(nullptr));
+    return make(static_cast<EventLoop<ShellLists, FreeFlightQueue, true>*>(nullptr));
+  }
+  if (options.reference_path) return make(static_cast<EventLoop<AllPairs, SortedListQueue, false>*>(nullptr));
+  return make(static_cast<EventLoop<ShellLists, HeapQueue, false>*>(nullptr));
 }
 
 }  // namespace

@@ -17,8 +17,12 @@ struct EngineOptions {
   // same scene, state and seed it produces bit-identical trajectories to the fast path.
   bool reference_path = false;
   // Neighbour skin (twice the radius of each particle's shell), m; 0 picks 0.55 of the smallest
-  // radius (tuned in docs/performance.md). Results do not depend on it.
+  // radius with update windows and 1.4 in free flight (tuned in docs/performance.md). Results
+  // do not depend on it.
   double skin = 0;
+  // Runs a scene without Langevin forces in update windows all the same (it otherwise flies
+  // free, one pending event per particle): to compare the two loops.
+  bool update_windows = false;
 };
 
 // Simulated time stopped advancing (inelastic collapse): names the time and the particles.

@@ -1,8 +1,11 @@
-// Pending events of the current update window. Only events before the window's end are ever
-// queued (all velocities change at the next sweep), so the queue stays small and is cleared at
-// every sweep. Stale events are recognised by the particles' counters when popped.
+// Pending events. With update windows only events before the window's end are ever queued (all
+// velocities change at the next sweep), so the queue stays small and is cleared at every sweep;
+// in free flight each particle keeps one pending event. Stale events are recognised by the
+// particles' counters when popped.
 #pragma once
 #include <algorithm>
+#include <array>
+#include <cmath>
 
 #include <boost/heap/d_ary_heap.hpp>
 #include <cstdint>
@@ -11,12 +14,19 @@
 namespace granseg {
 
 inline constexpr std::uint32_t kWallPartner = 0xFFFFFFF0u;  // partner codes kWallPartner + wall
+// In free flight: the particle leaves its neighbour shell (the largest code, so that a contact
+// at the same time runs first).
+inline constexpr std::uint32_t kShellExitPartner = kWallPartner + 4;
 
 struct Event {
   double time;
-  std::uint32_t i, j;     // i < j for pairs; j = kWallPartner + wall for wall contacts
+  // With update windows i < j for pairs; in free flight i is the particle the event was
+  // predicted for. j = kWallPartner + wall for wall contacts, kShellExitPartner for shell exits.
+  std::uint32_t i, j;
   std::uint32_t ci, cj;   // the particles' counters when predicted
-  bool is_wall() const { return j >= kWallPartner; }
+  bool is_pair() const { return j < kWallPartner; }
+  bool is_wall() const { return j >= kWallPartner && j < kShellExitPartner; }
+  bool is_shell_exit() const { return j == kShellExitPartner; }
   int wall() const { return static_cast<int>(j - kWallPartner); }
 };
 
@@ -62,6 +72,131 @@ class SortedListQueue {
 
  private:
   std::vector<Event> list_;
+};
+
+// Free flight's queue: a calendar queue (days of a fixed length, binned events) with a heap for
+// the days begun. Most events a particle is given lie days ahead and are superseded before they
+// come; binning them keeps the heap small (the cost of a pop grows with its depth) and drops
+// the superseded ones (for which keep(e) is false) unseen when their day begins. The day adapts
+// to hold about kEventsPerDay events. Pops in the same total order as HeapQueue, whatever the day.
+template <class Keep> class CalendarQueue {
+ public:
+  static constexpr std::int64_t kDefaultDays = 256;
+  static constexpr double kEventsPerDay = 64;
+  static constexpr std::uint64_t kPushesPerCheck = 1024;  // the day is checked this often
+  CalendarQueue() = default;
+  // day: the first day's length, s; days: how many days are binned ahead (the tests take few).
+  CalendarQueue(double day, Keep keep, std::int64_t days = kDefaultDays)
+      : day_(day), per_day_(1 / day), keep_(std::move(keep)), days_(static_cast<std::size_t>(days)) {}
+
+  void push(const Event& e) {
+    bin(e);
+    if (++pushed_ == kPushesPerCheck) adapt_day();
+  }
+  const Event& top() { settle(); return heap_.top(); }
+  void pop() {
+    now_ = heap_.top().time;
+    heap_.pop();
+  }
+  bool empty() { settle(); return heap_.empty(); }
+  // Drops every event; the day keeps its length.
+  void clear() {
+    heap_.clear();
+    for (auto& day : days_) day.clear();
+    later_.clear();
+    waiting_ = 0;
+  }
+
+ private:
+  void bin(const Event& e) {
+    const std::int64_t d = day_of(e.time);
+    if (d <= today_) heap_.push(e);
+    else if (d - today_ < ring()) { days_[slot(d)].push_back(e); ++waiting_; }
+    else later_.push_back(e);
+  }
+
+  // Day d holds times t >= d * day as the product rounds, so a heap top earlier than the end of
+  // today is earlier than everything still binned.
+  std::int64_t day_of(double t) const {
+    if (!(t < 1e18 * day_)) return INT64_MAX / 4;
+    std::int64_t d = static_cast<std::int64_t>(t * per_day_);
+    if (t < static_cast<double>(d) * day_) --d;
+    return d;
+  }
+  std::int64_t ring() const { return static_cast<std::int64_t>(days_.size()); }
+  std::size_t slot(std::int64_t d) const { return static_cast<std::size_t>(d % ring()); }
+
+  void settle() {
+    for (;;) {
+      if (!heap_.empty() && heap_.top().time < static_cast<double>(today_ + 1) * day_) return;
+      if (waiting_ == 0) {
+        if (later_.empty()) return;
+        jump_to_later();
+      }
+      begin_day(today_ + 1);
+    }
+  }
+
+  void begin_day(std::int64_t d) {
+    today_ = d;
+    std::vector<Event>& day = days_[slot(d)];
+    waiting_ -= day.size();
+    for (const Event& e : day) if (keep_(e)) heap_.push(e);
+    day.clear();
+    if (d % ring() == 0) rebin_later();
+  }
+
+  // Every kPushesPerCheck pushes: if the events came at a rate that would give a day far more or
+  // far fewer than kEventsPerDay, the day changes length and every event is binned anew.
+  void adapt_day() {
+    pushed_ = 0;
+    const double span = now_ - checked_at_;
+    checked_at_ = now_;
+    // Not before the first pop (the particles' first predictions come all at once), nor if time
+    // has not moved.
+    if (!(span > 0) || !std::isfinite(span)) return;
+    const double length = kEventsPerDay * span / kPushesPerCheck;
+    if (length < 2 * day_ && length > 0.5 * day_) return;
+    std::vector<Event> all;
+    all.swap(later_);
+    for (auto& day : days_) {
+      all.insert(all.end(), day.begin(), day.end());
+      day.clear();
+    }
+    for (; !heap_.empty(); heap_.pop()) all.push_back(heap_.top());
+    waiting_ = 0;
+    day_ = length;
+    per_day_ = 1 / day_;
+    today_ = day_of(now_);
+    for (const Event& e : all) if (keep_(e)) bin(e);
+  }
+
+  // The far events that now lie within the ring go to their days. Done every ring() days, and
+  // an event goes far only if ring() or more days ahead, so none is binned late.
+  void rebin_later() {
+    std::vector<Event> far;
+    far.swap(later_);
+    for (const Event& e : far) if (keep_(e)) bin(e);
+  }
+
+  // Nothing binned in the ring: go to the day before the earliest far event.
+  void jump_to_later() {
+    std::int64_t first = INT64_MAX;
+    for (const Event& e : later_) first = std::min(first, day_of(e.time));
+    today_ = first - 1;
+    rebin_later();
+  }
+
+  double day_ = 1, per_day_ = 1;  // day length and its inverse, s and 1/s
+  double now_ = -INFINITY;         // time of the last event popped
+  double checked_at_ = -INFINITY;  // now_ when the day was last checked
+  std::uint64_t pushed_ = 0;       // since then
+  Keep keep_{};
+  std::int64_t today_ = -1;
+  std::size_t waiting_ = 0;  // events in days_
+  HeapQueue heap_;
+  std::vector<std::vector<Event>> days_ = std::vector<std::vector<Event>>(kDefaultDays);
+  std::vector<Event> later_;
 };
 
 }  // namespace granseg

@@ -1,4 +1,5 @@
-// Who can collide with whom within the current update window.
+// Who can collide with whom: within the current update window, or in free flight until one of
+// the two leaves its shell.
 //  - VerletList: pairs whose gap was below `skin` when the list was built, found with a cell
 //    grid; valid while no particle has moved more than skin/2 from where it was at the build.
 //  - ShellLists: per-particle lists (the engine's fast path). Each particle owns a shell, a
@@ -8,8 +9,11 @@
 //    follows the particles that move, not the fastest one.
 //  - AllPairs: every pair, always valid; the slow reference that tests compare against.
 #pragma once
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace granseg {
@@ -51,6 +55,16 @@ class ShellLists {
   bool outside_shell(std::uint32_t i, double px, double py) const {
     const double dx = px - cx_[i], dy = py - cy_[i];
     return dx * dx + dy * dy > inner2_;
+  }
+  // Time until a particle at (px, py) flying with (vx, vy) leaves i's shell (the same inner
+  // circle as outside_shell); infinite for one at rest.
+  double time_to_leave(std::uint32_t i, double px, double py, double vx, double vy) const {
+    const double a = vx * vx + vy * vy;
+    if (a == 0.0) return std::numeric_limits<double>::infinity();
+    const double dx = px - cx_[i], dy = py - cy_[i];
+    const double b = dx * vx + dy * vy, c = dx * dx + dy * dy - inner2_;
+    // The larger root; inside the shell c < 0, so the discriminant is positive.
+    return std::max(0.0, (-b + std::sqrt(std::max(0.0, b * b - a * c))) / a);
   }
   // Moves i's shell to (cx, cy) and rebuilds i's list and its place in its partners' lists.
   void recentre(std::uint32_t i, double cx, double cy);

@@ -193,3 +193,99 @@ TEST(ShellLists, AfterManyRecentringsTheListsHoldExactlyThePairsInReach) {
   EXPECT_EQ(2 * found, expected);
   EXPECT_GT(expected, 1000u);
 }
+
+// ---- free flight: scenes without Langevin forces run without update windows ----
+namespace {
+
+// The same p's as dense_inelastic_p, without damping, noise, driving or moving walls.
+Scene dense_inelastic_p_in_free_flight(bool tc_model) {
+  Scene s = dense_inelastic_p(tc_model);
+  s.species[kP].damping = 0;
+  s.species[kP].noise_x = s.species[kP].noise_y = 0;
+  s.tray.end_walls_move = false;
+  s.initial.velocity_rms = 0.05;  // m/s, the p's thermal speed in the standard scene
+  return s;
+}
+
+double position_gap(const Engine& a, const Engine& b) {
+  double gap = 0;
+  const ParticleState &sa = a.state(), &sb = b.state();
+  for (std::size_t i = 0; i < sa.size(); ++i)
+    gap = std::max({gap, std::abs(sa.x[i] + sa.vx[i] * (a.time() - sa.t_pos[i]) - (sb.x[i] + sb.vx[i] * (b.time() - sb.t_pos[i]))),
+                    std::abs(sa.y[i] + sa.vy[i] * (a.time() - sa.t_pos[i]) - (sb.y[i] + sb.vy[i] * (b.time() - sb.t_pos[i])))});
+  return gap;
+}
+
+}  // namespace
+
+TEST(FreeFlight, FollowsTheUpdateWindowLoopCollisionForCollision) {
+  // Elastic disks of diameter 1 m: the two loops run the same collisions, and differ only by the
+  // round-off of the windows' drifts (1e-16 m), which the collisions amplify about threefold per
+  // 0.1 s here (measured up to t = 3 s): by t = 1 s (5 collisions per disk) it is ~1e-11 m.
+  const Scene s = elastic_gas(300, 0.5, 1.0);
+  const ParticleState initial = make_initial_state(s);
+  EngineOptions windows;
+  windows.update_windows = true;
+  Engine free(s, initial), windowed(s, initial, windows);
+  NullObserver none;
+  free.run_until(1.0, none);
+  windowed.run_until(1.0, none);
+  EXPECT_EQ(free.observables().collisions, windowed.observables().collisions);
+  EXPECT_GT(free.observables().collisions[kPP], 1000u);
+  EXPECT_LT(position_gap(free, windowed), 1e-9);
+}
+
+TEST(FreeFlight, FollowsTheUpdateWindowLoopWithInelasticDisksAndTheTcModel) {
+  // Dense p's of radius 5.4e-4 m, r_pp = 0.1 with the TC model, over 0.03 s (19000 collisions):
+  // the drifts' round-off grows to ~5e-15 m (measured), and the tolerance is 200 times that.
+  Scene s = dense_inelastic_p_in_free_flight(true);
+  s.timing.duration = 0.03;
+  const ParticleState initial = make_initial_state(s);
+  EngineOptions windows;
+  windows.update_windows = true;
+  Engine free(s, initial), windowed(s, initial, windows);
+  NullObserver none;
+  free.run_until(s.timing.duration, none);
+  windowed.run_until(s.timing.duration, none);
+  EXPECT_EQ(free.observables().collisions, windowed.observables().collisions);
+  EXPECT_LT(position_gap(free, windowed), 1e-12);
+}
+
+TEST(FreeFlight, ReferencePathAgreesBitForBitWithInelasticDisksAndTheTcModel) {
+  Scene s = dense_inelastic_p_in_free_flight(true);
+  s.timing.duration = 0.1;
+  const auto [fast, slow] = run_both_paths(s);
+  EXPECT_TRUE(same_state(fast.state(), slow.state()));
+  EXPECT_EQ(fast.observables().collisions, slow.observables().collisions);
+  EXPECT_GT(fast.observables().collisions[kPP], 1000u);
+}
+
+TEST(FreeFlight, ResumingContinuesBitIdentically) {
+  for (const Scene& s : {elastic_gas(300, 0.5, 2.0), dense_inelastic_p_in_free_flight(true)}) {
+    const ParticleState initial = make_initial_state(s);
+    NullObserver none;
+    Engine whole(s, initial);
+    whole.run_until(0.2, none);
+    Engine first(s, initial);
+    first.run_until(0.1, none);
+    Engine second(s, first.checkpoint());
+    second.run_until(0.2, none);
+    EXPECT_TRUE(same_state(whole.state(), second.state())) << s.source;
+    EXPECT_EQ(whole.observables().collisions, second.observables().collisions) << s.source;
+  }
+}
+
+TEST(FreeFlight, InelasticCollapseStopsWithAnErrorAndTheTcModelRunsThrough) {
+  {
+    const Scene s = dense_inelastic_p_in_free_flight(false);
+    Engine engine(s, make_initial_state(s));
+    NullObserver none;
+    EXPECT_THROW(engine.run_until(s.timing.duration, none), CollapseError);
+  }
+  const Scene s = dense_inelastic_p_in_free_flight(true);
+  Engine engine(s, make_initial_state(s));
+  NullObserver none;
+  EXPECT_NO_THROW(engine.run_until(s.timing.duration, none));
+  EXPECT_LE(engine.max_overlap(), 1e-12);
+}
+

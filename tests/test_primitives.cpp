@@ -185,6 +185,55 @@ TEST(EventQueues, HeapAndSortedListPopTheSameOrder) {
   EXPECT_TRUE(list.empty());
 }
 
+// Free flight's calendar queue must pop what the plain sorted list pops, in the same order, as
+// an event loop uses it: pops advance the time, each pop pushes later events, the rate of events
+// changes by seven decades (so the day adapts both ways), some events lie far beyond the binned
+// days (and once nothing lies near), and superseded events are dropped (the list never holds them).
+TEST(EventQueues, CalendarPopsWhatTheSortedListPops) {
+  struct Kept {
+    bool operator()(const Event& e) const { return e.ci % 5 != 0; }
+  };
+  std::mt19937_64 gen(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  CalendarQueue<Kept> calendar(1e-3, Kept{}, 4);  // few days binned: the far events' rebinning is busy
+  SortedListQueue list;
+  auto push = [&](const Event& e) {
+    calendar.push(e);
+    if (Kept{}(e)) list.push(e);
+  };
+  std::uint32_t serial = 0;
+  for (int k = 0; k < 500; ++k) push({u(gen), serial % 97, 0, serial++, 0});
+  double now = 0;
+  for (int pops = 0; pops < 200000; ++pops) {
+    // The calendar drops superseded events when it can, not always: the loop checks each again.
+    while (!calendar.empty() && !Kept{}(calendar.top())) calendar.pop();
+    ASSERT_EQ(calendar.empty(), list.empty()) << "pop " << pops;
+    if (list.empty()) break;
+    const Event& c = calendar.top();
+    const Event& l = list.top();
+    ASSERT_EQ(c.time, l.time) << "pop " << pops;
+    ASSERT_EQ(c.ci, l.ci) << "pop " << pops;
+    ASSERT_GE(c.time, now);
+    now = c.time;
+    calendar.pop();
+    list.pop();
+    // Mean spacing 1e-5 s at first, 100 s (far beyond 256 days) in the middle, 1e-5 s again.
+    const double spacing = (pops > 10000 && pops < 12000) ? 100.0 : 1e-5;
+    const int children = 1 + static_cast<int>(u(gen) * 1.999);
+    for (int k = 0; k < children && serial < 40000; ++k) {
+      // Coarse times force ties, which must break as in the list.
+      // One in ten lies far ahead: beyond the binned days, to be binned later.
+      const double ahead = u(gen) < 0.1 ? u(gen) * 10.0 : -std::log(1 - u(gen)) * spacing * 500;
+      const double later = now + std::floor(ahead * 1e6) / 1e6;
+      push({later, serial % 97, serial % 13, serial, 0});
+      ++serial;
+    }
+  }
+  EXPECT_TRUE(list.empty());
+  EXPECT_TRUE(calendar.empty());
+  EXPECT_GT(serial, 20000u);
+}
+
 TEST(Neighbours, VerletListHoldsExactlyThePairsWithinTheSkin) {
   std::mt19937_64 gen(3);
   const int n = 1500;
