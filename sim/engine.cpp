@@ -527,17 +527,12 @@ class EventLoop final : public EngineImpl {
       const double t_wall = wall_contact_time(i, &wall);
       consider(t_wall, kWallPartner + static_cast<std::uint32_t>(wall));
     }
-    const double limit = next.time;
-    const std::uint32_t candidates = gather_candidates(
-        [&](auto&& f) { nb_.for_each_neighbour(i, f); },
-        [&](std::uint32_t j) {
-          const Relative r = relative(i, j);
-          return may_touch_within(r.dr, r.dv, r.contact, limit - r.t_ref);
-        });
-    for (std::uint32_t k = 0; k < candidates; ++k) {
-      const std::uint32_t j = candidate_[k];
-      consider(predict_pair(std::min(i, j), std::max(i, j), limit), j);
-    }
+    // A contact time is the same to the bit whichever of the two is i (the separation and the
+    // relative velocity only change sign), and a contact after the shell exit cannot win.
+    nb_.for_each_neighbour(i, [&](std::uint32_t j) {
+      const Relative r = relative(i, j);
+      consider(r.t_ref + time_to_contact_within(r.dr, r.dv, r.contact, next.time - r.t_ref), j);
+    });
     if (next.time == kNever) return;  // at rest with no one approaching: a partner's event will come
     if (next.is_pair()) next.cj = s_.counter[next.j];
     queue_.push(next);

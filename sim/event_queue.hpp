@@ -9,6 +9,7 @@
 
 #include <boost/heap/d_ary_heap.hpp>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 namespace granseg {
@@ -85,9 +86,12 @@ template <class Keep> class CalendarQueue {
   static constexpr double kEventsPerDay = 64;
   static constexpr std::uint64_t kPushesPerCheck = 1024;  // the day is checked this often
   CalendarQueue() = default;
-  // day: the first day's length, s; days: how many days are binned ahead (the tests take few).
+  // day: the first day's length, s; days: how many days are binned ahead, a power of 2 (the
+  // tests take few).
   CalendarQueue(double day, Keep keep, std::int64_t days = kDefaultDays)
-      : day_(day), per_day_(1 / day), keep_(std::move(keep)), days_(static_cast<std::size_t>(days)) {}
+      : day_(day), per_day_(1 / day), keep_(std::move(keep)), days_(static_cast<std::size_t>(days)) {
+    if (days <= 0 || (days & (days - 1)) != 0) throw std::invalid_argument("CalendarQueue: days must be a power of 2");
+  }
 
   void push(const Event& e) {
     bin(e);
@@ -124,7 +128,8 @@ template <class Keep> class CalendarQueue {
     return d;
   }
   std::int64_t ring() const { return static_cast<std::int64_t>(days_.size()); }
-  std::size_t slot(std::int64_t d) const { return static_cast<std::size_t>(d % ring()); }
+  // A mask, not a division: binning is on the hot path.
+  std::size_t slot(std::int64_t d) const { return static_cast<std::size_t>(d & (ring() - 1)); }
 
   void settle() {
     for (;;) {
@@ -143,7 +148,7 @@ template <class Keep> class CalendarQueue {
     waiting_ -= day.size();
     for (const Event& e : day) if (keep_(e)) heap_.push(e);
     day.clear();
-    if (d % ring() == 0) rebin_later();
+    if (slot(d) == 0) rebin_later();
   }
 
   // Every kPushesPerCheck pushes: if the events came at a rate that would give a day far more or
