@@ -214,15 +214,19 @@ class EventLoop final : public EngineImpl {
     const bool exact = scene_.timing.velocity_update == VelocityUpdate::kExact;
     const IntervalFactors& f = exact ? interval_factors(sp, dt) : IntervalFactors{};
     const std::array<double, 2>& response_to = exact ? responses_at(t)[sp] : std::array<double, 2>{};
+    // The response at t_from: remembered at the window start, else from the phase there (one
+    // phase for both components).
+    std::array<double, 2> response_from = response_at_window_start_[sp];
+    if (exact && t_from != window_start()) {
+      const Phase phase_from = phase_near_window_start(t_from);
+      for (int a = 0; a < 2; ++a) response_from[a] = periodic_response(gain_[sp][a], phase_from);
+    }
     double* v[2] = {&s_.vx[i], &s_.vy[i]};
     for (int a = 0; a < 2; ++a) {
       const AxisLangevin& L = axis_[sp][a];
       const double xi = L.noise_over_mass > 0 ? rng_.gaussian() : 0.0;
       if (exact)
-        *v[a] = exact_update(*v[a],
-                             t_from == window_start() ? response_at_window_start_[sp][a]
-                                                      : periodic_response(gain_[sp][a], phase_near_window_start(t_from)),
-                             response_to[a], f.decay[a], f.noise_sd[a], xi);
+        *v[a] = exact_update(*v[a], response_from[a], response_to[a], f.decay[a], f.noise_sd[a], xi);
       else
         *v[a] = first_order_update(L, *v[a], tray_velocity(L, t_from), dt, xi);
     }
@@ -372,9 +376,9 @@ class EventLoop final : public EngineImpl {
   // Gathers into candidate_ the j for which keep(j) holds, without a branch: the slot is always
   // written and kept only if it passes. Returns their number.
   template <class Range, class Keep> std::uint32_t gather_candidates(Range&& for_each, Keep&& keep) {
+    if (candidate_.size() < nb_.row_capacity()) candidate_.resize(nb_.row_capacity());
     std::uint32_t candidates = 0;
     for_each([&](std::uint32_t j) {
-      if (candidates == candidate_.size()) candidate_.resize(2 * candidates);
       candidate_[candidates] = j;
       candidates += static_cast<std::uint32_t>(keep(j));
     });
@@ -444,6 +448,9 @@ class EventLoop final : public EngineImpl {
   // False only if i cannot reach a wall within the horizon. The 1e-9 keeps it a necessary
   // condition whatever the rounding of push_wall's divisions.
   bool may_reach_wall(std::uint32_t i, double horizon) const {
+    // Most particles' shells lie clear of the walls, and the flight to the horizon stays inside.
+    if constexpr (!Neighbours::kAlwaysValid)
+      if (!nb_.shell_near_wall(i)) return false;
     const double radius = radius_[s_.species[i]];
     const double reach_x = std::abs(s_.vx[i]) * horizon * (1 + 1e-9), reach_y = std::abs(s_.vy[i]) * horizon * (1 + 1e-9);
     // One test of the nearer wall per axis instead of four short-circuit branches.

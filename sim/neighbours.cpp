@@ -84,6 +84,11 @@ void ShellLists::build(const std::vector<double>& cx, const std::vector<double>&
   cx_ = cx;
   cy_ = cy;
   species_ = species;
+  length_x_ = geometry.length_x;
+  length_y_ = geometry.length_y;
+  radius_ = {radius[0], radius[1]};
+  near_wall_.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) mark_near_wall(i);
   // Cells at least one reach wide, so the 3x3 block around a centre's cell holds every centre
   // in reach; never smaller than needed to keep their number near N.
   const double r_max = std::max(radius[0], radius[1]);
@@ -118,6 +123,7 @@ void ShellLists::recentre(std::uint32_t i, double cx, double cy) {
   }
   cx_[i] = cx;
   cy_[i] = cy;
+  mark_near_wall(i);
   // The shell moves by less than its radius, so most partners stay in reach: they keep their
   // places in both rows, those now out of reach leave both, and only centres newly in reach
   // join (the same set as clearing the row and listing afresh).
@@ -139,6 +145,13 @@ void ShellLists::recentre(std::uint32_t i, double cx, double cy) {
   for_each_in_reach(i, [&](std::uint32_t j) {
     if (mark_[j] != epoch_) { insert(i, j); insert(j, i); }
   });
+}
+
+void ShellLists::mark_near_wall(std::uint32_t i) {
+  // Inside the shell i's centre stays within `shell` of the shell's centre (the 1e-6 covers the
+  // round-off of both); touching a wall needs the centre within a radius of it.
+  const double gap = std::min({cx_[i], length_x_ - cx_[i], cy_[i], length_y_ - cy_[i]});
+  near_wall_[i] = gap <= radius_[species_[i]] + shell_ * (1 + 1e-6);
 }
 
 std::uint32_t ShellLists::cell_of(double px, double py) const {

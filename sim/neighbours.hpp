@@ -51,6 +51,10 @@ class ShellLists {
   void build(const std::vector<double>& cx, const std::vector<double>& cy,
              const std::vector<std::uint8_t>& species, const DiskGeometry& geometry, double shell);
   double shell() const { return shell_; }
+  // False if no point of i's shell lets i touch a wall: then i cannot reach one while inside.
+  bool shell_near_wall(std::uint32_t i) const { return near_wall_[i] != 0; }
+  // The most partners a row can hold (a bound for buffers of partners).
+  std::uint32_t row_capacity() const { return capacity_; }
   // Whether (px, py) lies outside i's shell, with a margin that absorbs round-off in the list test.
   bool outside_shell(std::uint32_t i, double px, double py) const {
     const double dx = px - cx_[i], dy = py - cy_[i];
@@ -85,6 +89,7 @@ class ShellLists {
     return dx * dx + dy * dy < reach2_[species_[i]][species_[j]];
   }
   template <class F> void for_each_in_reach(std::uint32_t i, F&& f) const;
+  void mark_near_wall(std::uint32_t i);
   void insert(std::uint32_t i, std::uint32_t j);
   void erase(std::uint32_t i, std::uint32_t j);
   void grow();
@@ -92,7 +97,9 @@ class ShellLists {
   double shell_ = 0, inner2_ = 0;
   std::array<std::array<double, 2>, 2> reach2_{};
   std::vector<double> cx_, cy_;
-  std::vector<std::uint8_t> species_;
+  std::vector<std::uint8_t> species_, near_wall_;
+  double length_x_ = 0, length_y_ = 0;
+  std::array<double, 2> radius_{};
   // Row i of list_ (capacity_ slots) holds i's partners below i in [0, lower_[i]), then those
   // above up to count_[i], so for_each_upper_neighbour reads its part without a test per partner.
   std::uint32_t capacity_ = 0;
@@ -114,6 +121,7 @@ class AllPairs {
   template <class F> void for_each_neighbour(std::uint32_t i, F&& f) const {
     for (std::uint32_t j = 0; j < n_; ++j) if (j != i) f(j);
   }
+  std::uint32_t row_capacity() const { return n_; }
   template <class F> void for_each_pair(F&& f) const {
     for (std::uint32_t i = 0; i < n_; ++i) for (std::uint32_t j = i + 1; j < n_; ++j) f(i, j);
   }
