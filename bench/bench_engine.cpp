@@ -172,6 +172,10 @@ int main(int argc, char** argv) {
     const Measure w = median(big, ib, false, 2.0, repeats, 0, true);
     std::printf("  the same in update windows (EngineOptions::update_windows): %.3g collisions per wall s, free flight %.2fx\n",
                 w.collisions / w.wall, (f.collisions / f.wall) / (w.collisions / w.wall));
+    // The windows' speed hangs on their length, which such a scene does not fix; free flight's does not.
+    const Scene long_windows = testing::elastic_gas(10000, 0.6, 2.0, 0.2);
+    const Measure lw = median(long_windows, ib, false, 2.0, repeats, 0, true);
+    std::printf("  in update windows of 0.2 s (4x): %.3g collisions per wall s\n", lw.collisions / lw.wall);
     const Scene small = testing::elastic_gas(1000, 0.6, 1.0, 0.05);
     const ParticleState is = make_initial_state(small);
     const Measure fs = median(small, is, false, 1.0, repeats), rs = median(small, is, true, 1.0, repeats);
