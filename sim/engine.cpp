@@ -135,6 +135,15 @@ class EventLoop final : public EngineImpl {
 
   // ---- one update window: steps (2)-(7) ----
   void process_window() {
+    run_window_events([&](const Event& e) {  // stale events are dropped
+      return s_.counter[e.i] == e.ci && (e.is_wall() || s_.counter[e.j] == e.cj);
+    });
+    queue_.clear();
+  }
+
+  // Pops the events before the window's end and runs those for which runs(e) holds (it does the
+  // loop's own bookkeeping for the others); frames are recorded on the way.
+  template <class Runs> void run_window_events(Runs&& runs) {
     const double t_end = window_end();
     std::uint64_t window_events = 0;
     counter_at_window_start_ = s_.counter;
@@ -142,12 +151,12 @@ class EventLoop final : public EngineImpl {
       const Event e = queue_.top();
       if (e.time >= t_end) break;
       queue_.pop();
-      if (s_.counter[e.i] != e.ci || (!e.is_wall() && s_.counter[e.j] != e.cj)) continue;  // stale
+      if (!runs(e)) continue;
       emit_frames(e.time, true);
       if (++window_events > max_window_events_) throw collapse_error(e.time, window_events);
-      if (e.is_wall()) process_wall(e); else process_pair(e.i, e.j, e.time);
+      // In free flight either of the two may have predicted a pair: each runs in one order.
+      if (e.is_wall()) process_wall(e); else process_pair(std::min(e.i, e.j), std::max(e.i, e.j), e.time);
     }
-    queue_.clear();
     emit_frames(t_end, false);
   }
 
@@ -495,29 +504,19 @@ class EventLoop final : public EngineImpl {
   // collided since is predicted again for its particle instead of run, and a shell exit moves
   // the shell and predicts again (the flight goes on unchanged, so no one else is affected).
   void process_free_flight_window() {
-    const double t_end = window_end();
-    std::uint64_t window_events = 0;
-    counter_at_window_start_ = s_.counter;
-    while (!queue_.empty()) {
-      const Event e = queue_.top();
-      if (e.time >= t_end) break;
-      queue_.pop();
-      if (s_.counter[e.i] != e.ci) continue;  // its particle has a newer event
+    run_window_events([&](const Event& e) {
+      if (s_.counter[e.i] != e.ci) return false;  // its particle has a newer event
       if (e.is_shell_exit()) {
         move_shell(e.i, e.time);
         schedule_next(e.i);
-        continue;
+        return false;
       }
       if (e.is_pair() && s_.counter[e.j] != e.cj) {
         schedule_next(e.i);
-        continue;
+        return false;
       }
-      emit_frames(e.time, true);
-      if (++window_events > max_window_events_) throw collapse_error(e.time, window_events);
-      // Each pair is run in one order, whichever of the two predicted it.
-      if (e.is_wall()) process_wall(e); else process_pair(std::min(e.i, e.j), std::max(e.i, e.j), e.time);
-    }
-    emit_frames(t_end, false);
+      return true;
+    });
   }
 
   // Queues i's earliest event: the first of its shell exit, its wall contact and its contacts

@@ -43,6 +43,21 @@ BothPaths run_both_paths(const Scene& s) {
   return both;
 }
 
+// Runs the scene to t_end in one go, and again stopped at t_split and resumed from a checkpoint.
+struct WholeAndResumed {
+  Engine whole, resumed;
+};
+WholeAndResumed run_whole_and_resumed(const Scene& s, double t_split, double t_end) {
+  const ParticleState initial = make_initial_state(s);
+  NullObserver none;
+  Engine whole(s, initial), first(s, initial);
+  whole.run_until(t_end, none);
+  first.run_until(t_split, none);
+  Engine resumed(s, first.checkpoint());
+  resumed.run_until(t_end, none);
+  return {std::move(whole), std::move(resumed)};
+}
+
 }  // namespace
 
 TEST(Collapse, WithoutTheTcModelTheEngineStopsWithAnErrorNamingTimeAndParticles) {
@@ -102,15 +117,8 @@ TEST(Checkpoint, ResumingContinuesBitIdentically) {
   for (RandomStreamKind stream : {RandomStreamKind::kGslMt19937, RandomStreamKind::kBoostMt19937_64}) {
     Scene s = standard_scene(0.03, 0.015, 40, 250, 0.2);
     s.random_stream = stream;
-    const ParticleState initial = make_initial_state(s);
-    NullObserver none;
-    Engine whole(s, initial);
-    whole.run_until(0.2, none);
-    Engine first(s, initial);
-    first.run_until(0.1, none);
-    Engine second(s, first.checkpoint());
-    second.run_until(0.2, none);
-    EXPECT_TRUE(same_state(whole.state(), second.state())) << "stream " << static_cast<int>(stream);
+    const auto [whole, resumed] = run_whole_and_resumed(s, 0.1, 0.2);
+    EXPECT_TRUE(same_state(whole.state(), resumed.state())) << "stream " << static_cast<int>(stream);
   }
 }
 
@@ -262,16 +270,9 @@ TEST(FreeFlight, ReferencePathAgreesBitForBitWithInelasticDisksAndTheTcModel) {
 
 TEST(FreeFlight, ResumingContinuesBitIdentically) {
   for (const Scene& s : {elastic_gas(300, 0.5, 2.0), dense_inelastic_p_in_free_flight(true)}) {
-    const ParticleState initial = make_initial_state(s);
-    NullObserver none;
-    Engine whole(s, initial);
-    whole.run_until(0.2, none);
-    Engine first(s, initial);
-    first.run_until(0.1, none);
-    Engine second(s, first.checkpoint());
-    second.run_until(0.2, none);
-    EXPECT_TRUE(same_state(whole.state(), second.state())) << s.source;
-    EXPECT_EQ(whole.observables().collisions, second.observables().collisions) << s.source;
+    const auto [whole, resumed] = run_whole_and_resumed(s, 0.1, 0.2);
+    EXPECT_TRUE(same_state(whole.state(), resumed.state())) << s.source;
+    EXPECT_EQ(whole.observables().collisions, resumed.observables().collisions) << s.source;
   }
 }
 
