@@ -298,8 +298,10 @@ class EventLoop final : public EngineImpl {
   void process_pair(std::uint32_t i, std::uint32_t j, double t) {
     drift(i, t);
     drift(j, t);
-    update_velocity(i, t);
-    update_velocity(j, t);
+    if constexpr (!kFreeFlight) {  // in free flight no force acts between collisions
+      update_velocity(i, t);
+      update_velocity(j, t);
+    }
     const Vec2 dr(s_.x[i] - s_.x[j], s_.y[i] - s_.y[j]);
     const Vec2 dv(s_.vx[i] - s_.vx[j], s_.vy[i] - s_.vy[j]);
     bool collided = false;
@@ -336,7 +338,7 @@ class EventLoop final : public EngineImpl {
     const int wall = e.wall();
     const double t = e.time;
     drift(i, t);
-    update_velocity(i, t);
+    if constexpr (!kFreeFlight) update_velocity(i, t);
     double& u = wall <= kRightWall ? s_.vx[i] : s_.vy[i];
     const bool upper = wall == kRightWall || wall == kTopWall;
     if (upper ? u > 0.0 : u < 0.0) {
