@@ -34,10 +34,10 @@ constexpr std::uint32_t kNoPartner = 0xFFFFFFFFu;
 // Default skin (twice the shell radius) over the smallest radius, and how far ahead of a
 // particle its new shell is centred, in shells; tuned in docs/performance.md.
 constexpr double kDefaultSkinOverRadius = 0.55;
+constexpr double kShellLead = 0.5;
 // In free flight no window bounds a shell's life, and a thicker one pays (elastic disks at
 // area fraction 0.6; docs/performance.md).
 constexpr double kFreeFlightSkinOverRadius = 1.4;
-constexpr double kShellLead = 0.5;
 
 // Free flight's queue drops, unseen, the events whose particle has been given a newer one.
 struct StillCurrent {
