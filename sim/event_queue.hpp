@@ -75,7 +75,7 @@ class SortedListQueue {
   std::vector<Event> list_;
 };
 
-// Free flight's queue: a calendar queue (days of a fixed length, binned events) with a heap for
+// Free flight's queue: a calendar queue (days of equal length, binned events) with a heap for
 // the days begun. Most events a particle is given lie days ahead and are superseded before they
 // come; binning them keeps the heap small (the cost of a pop grows with its depth) and drops
 // the superseded ones (for which keep(e) is false) unseen when their day begins. The day adapts
@@ -103,13 +103,6 @@ template <class Keep> class CalendarQueue {
     heap_.pop();
   }
   bool empty() { settle(); return heap_.empty(); }
-  // Drops every event; the day keeps its length.
-  void clear() {
-    heap_.clear();
-    for (auto& day : days_) day.clear();
-    later_.clear();
-    waiting_ = 0;
-  }
 
  private:
   void bin(const Event& e) {
