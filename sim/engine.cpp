@@ -536,7 +536,7 @@ class EventLoop final : public EngineImpl {
       consider(t_wall, kWallPartner + static_cast<std::uint32_t>(wall));
     }
     // A contact time is the same to the bit whichever of the two is i (the separation and the
-    // relative velocity only change sign), and a contact after the shell exit cannot win.
+    // relative velocity only change sign), and a contact after the best event so far cannot win.
     nb_.for_each_neighbour(i, [&](std::uint32_t j) {
       const Relative r = relative(i, j);
       consider(r.t_ref + time_to_contact_within(r.dr, r.dv, r.contact, next.time - r.t_ref), j);
