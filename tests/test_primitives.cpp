@@ -217,13 +217,13 @@ TEST(EventQueues, CalendarPopsWhatTheSortedListPops) {
     now = c.time;
     calendar.pop();
     list.pop();
-    // Mean spacing 1e-5 s at first, 100 s (far beyond 256 days) in the middle, 1e-5 s again.
-    const double spacing = (pops > 10000 && pops < 12000) ? 100.0 : 1e-5;
+    // Children lie a mean 5 ms ahead, except after pops 10000-12000 (14 h: nothing near, the
+    // calendar jumps), and one in ten up to 10 s ahead (beyond the binned days). Times on a
+    // 1 us grid force ties, which must break as in the list.
+    const double mean_ahead = (pops > 10000 && pops < 12000) ? 5e4 : 5e-3;
     const int children = 1 + static_cast<int>(u(gen) * 1.999);
     for (int k = 0; k < children && serial < 40000; ++k) {
-      // Coarse times force ties, which must break as in the list.
-      // One in ten lies far ahead: beyond the binned days, to be binned later.
-      const double ahead = u(gen) < 0.1 ? u(gen) * 10.0 : -std::log(1 - u(gen)) * spacing * 500;
+      const double ahead = u(gen) < 0.1 ? u(gen) * 10.0 : -std::log(1 - u(gen)) * mean_ahead;
       const double later = now + std::floor(ahead * 1e6) / 1e6;
       push({later, serial % 97, serial % 13, serial, 0});
       ++serial;
