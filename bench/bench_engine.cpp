@@ -206,16 +206,17 @@ int main(int argc, char** argv) {
     const Measure tf = median(tiny, it, false, 0.2, repeats), tr = median(tiny, it, true, 0.2, repeats);
     std::printf("standard scene, 1/36 tray (N=%d): fast/reference speed ratio %.1f\n", tiny.particle_count(), tr.wall / tf.wall);
   }
-  if (wanted("scaling")) std::printf("# cost per particle: standard scene at C=0.60, tray scaled to hold N particles, timed after 0.02 s\n");
-  for (int n : {1000, 3000, 10000, 30000, 100000}) {
-    if (!wanted("scaling")) break;
-    const double scale = std::sqrt(n / 9200.0);  // the full tray at C = 0.60 holds 9200
-    const Scene s = standard_at(0.18 * scale, 0.09 * scale, static_cast<int>(std::lround(1600 * scale * scale)), 0.6043);
-    const ParticleState init = make_initial_state(s);
-    const double duration = std::max(0.04, 0.3 * 1000.0 / n);
-    const Measure m = median(s, init, false, duration, n >= 30000 ? 1 : repeats, 0.02);
-    std::printf("N=%6d: %.3g microseconds of wall time per particle per simulated ms\n", s.particle_count(),
-                1e6 * m.wall / (s.particle_count() * m.simulated * 1e3));
+  if (wanted("scaling")) {
+    std::printf("# cost per particle: standard scene at C=0.60, tray scaled to hold N particles, timed after 0.02 s\n");
+    for (int n : {1000, 3000, 10000, 30000, 100000}) {
+      const double scale = std::sqrt(n / 9200.0);  // the full tray at C = 0.60 holds 9200
+      const Scene s = standard_at(0.18 * scale, 0.09 * scale, static_cast<int>(std::lround(1600 * scale * scale)), 0.6043);
+      const ParticleState init = make_initial_state(s);
+      const double duration = std::max(0.04, 0.3 * 1000.0 / n);
+      const Measure m = median(s, init, false, duration, n >= 30000 ? 1 : repeats, 0.02);
+      std::printf("N=%6d: %.3g microseconds of wall time per particle per simulated ms\n", s.particle_count(),
+                  1e6 * m.wall / (s.particle_count() * m.simulated * 1e3));
+    }
   }
   return 0;
 }

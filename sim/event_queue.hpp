@@ -4,7 +4,6 @@
 // particles' counters when popped.
 #pragma once
 #include <algorithm>
-#include <array>
 #include <cmath>
 
 #include <boost/heap/d_ary_heap.hpp>

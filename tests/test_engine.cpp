@@ -28,19 +28,28 @@ bool same_state(const ParticleState& a, const ParticleState& b) {
   return a.x == b.x && a.y == b.y && a.vx == b.vx && a.vy == b.vy && a.t_vel == b.t_vel;
 }
 
-// Runs the scene to its end on the fast and on the reference path from the same start.
-struct BothPaths {
-  Engine fast, slow;
+// Runs the scene to its end twice from the same start, with the default engine and with
+// `other` (the reference path, or update windows for a scene that would fly free).
+struct TwoRuns {
+  Engine usual, other;
 };
-BothPaths run_both_paths(const Scene& s) {
+TwoRuns run_default_and(const Scene& s, const EngineOptions& other) {
   const ParticleState initial = make_initial_state(s);
+  TwoRuns both{Engine(s, initial), Engine(s, initial, other)};
+  NullObserver none;
+  both.usual.run_until(s.timing.duration, none);
+  both.other.run_until(s.timing.duration, none);
+  return both;
+}
+TwoRuns run_both_paths(const Scene& s) {
   EngineOptions reference;
   reference.reference_path = true;
-  BothPaths both{Engine(s, initial), Engine(s, initial, reference)};
-  NullObserver none;
-  both.fast.run_until(s.timing.duration, none);
-  both.slow.run_until(s.timing.duration, none);
-  return both;
+  return run_default_and(s, reference);
+}
+TwoRuns run_both_loops(const Scene& s) {
+  EngineOptions windows;
+  windows.update_windows = true;
+  return run_default_and(s, windows);
 }
 
 // Runs the scene to t_end in one go, and again stopped at t_split and resumed from a checkpoint.
@@ -230,14 +239,7 @@ TEST(FreeFlight, FollowsTheUpdateWindowLoopCollisionForCollision) {
   // Elastic disks of diameter 1 m: the two loops run the same collisions, and differ only by the
   // round-off of the windows' drifts (1e-16 m), which the collisions amplify about threefold per
   // 0.1 s here (measured up to t = 3 s): by t = 1 s (5 collisions per disk) it is ~1e-11 m.
-  const Scene s = elastic_gas(300, 0.5, 1.0);
-  const ParticleState initial = make_initial_state(s);
-  EngineOptions windows;
-  windows.update_windows = true;
-  Engine free(s, initial), windowed(s, initial, windows);
-  NullObserver none;
-  free.run_until(1.0, none);
-  windowed.run_until(1.0, none);
+  const auto [free, windowed] = run_both_loops(elastic_gas(300, 0.5, 1.0));
   EXPECT_EQ(free.observables().collisions, windowed.observables().collisions);
   EXPECT_GT(free.observables().collisions[kPP], 1000u);
   EXPECT_LT(position_gap(free, windowed), 1e-9);
@@ -248,13 +250,7 @@ TEST(FreeFlight, FollowsTheUpdateWindowLoopWithInelasticDisksAndTheTcModel) {
   // the drifts' round-off grows to ~5e-15 m (measured), and the tolerance is 200 times that.
   Scene s = dense_inelastic_p_in_free_flight(true);
   s.timing.duration = 0.03;
-  const ParticleState initial = make_initial_state(s);
-  EngineOptions windows;
-  windows.update_windows = true;
-  Engine free(s, initial), windowed(s, initial, windows);
-  NullObserver none;
-  free.run_until(s.timing.duration, none);
-  windowed.run_until(s.timing.duration, none);
+  const auto [free, windowed] = run_both_loops(s);
   EXPECT_EQ(free.observables().collisions, windowed.observables().collisions);
   EXPECT_LT(position_gap(free, windowed), 1e-12);
 }
