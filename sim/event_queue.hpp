@@ -154,8 +154,7 @@ template <class Keep> class CalendarQueue {
     if (!(span > 0) || !std::isfinite(span)) return;
     const double length = kEventsPerDay * span / kPushesPerCheck;
     if (length < 2 * day_ && length > 0.5 * day_) return;
-    std::vector<Event> all;
-    all.swap(later_);
+    std::vector<Event>& all = take_later();
     for (auto& day : days_) {
       all.insert(all.end(), day.begin(), day.end());
       day.clear();
@@ -171,9 +170,15 @@ template <class Keep> class CalendarQueue {
   // The far events that now lie within the ring go to their days. Done every ring() days, and
   // an event goes far only if ring() or more days ahead, so none is binned late.
   void rebin_later() {
-    std::vector<Event> far;
-    far.swap(later_);
-    for (const Event& e : far) if (keep_(e)) bin(e);
+    for (const Event& e : take_later()) if (keep_(e)) bin(e);
+  }
+
+  // Hands out the far events and leaves later_ empty. The two buffers trade places, so both keep
+  // their capacity: a fresh vector each time had later_ regrow, which cost 5 % of an elastic run.
+  std::vector<Event>& take_later() {
+    spare_.clear();
+    spare_.swap(later_);
+    return spare_;
   }
 
   // Nothing binned in the ring: go to the day before the earliest far event.
@@ -193,7 +198,7 @@ template <class Keep> class CalendarQueue {
   std::size_t waiting_ = 0;  // events in days_
   HeapQueue heap_;
   std::vector<std::vector<Event>> days_ = std::vector<std::vector<Event>>(kDefaultDays);
-  std::vector<Event> later_;
+  std::vector<Event> later_, spare_;
 };
 
 }  // namespace granseg
