@@ -69,15 +69,23 @@ class SortedListQueue {
   bool empty() const { return list_.empty(); }
   void clear() { list_.clear(); }
   std::size_t size() const { return list_.size(); }
+  // Adds the events for which keep(e) holds, all at once (one sort instead of an insertion each).
+  template <class Range, class Keep> void push_all(const Range& events, Keep&& keep) {
+    const std::size_t before = list_.size();
+    for (const Event& e : events) if (keep(e)) list_.push_back(e);
+    if (list_.size() != before) std::sort(list_.begin(), list_.end(), [](const Event& a, const Event& b) { return earlier(b, a); });
+  }
 
  private:
   std::vector<Event> list_;
 };
 
-// Free flight's queue: a calendar queue (days of equal length, binned events) with a heap for
-// the days begun. Most events a particle is given lie days ahead and are superseded before they
-// come; binning them keeps the heap small (the cost of a pop grows with its depth) and drops
-// the superseded ones (for which keep(e) is false) unseen when their day begins. The day adapts
+// Free flight's queue: a calendar queue (days of equal length, binned events) with a sorted list
+// for the days begun. Most events a particle is given lie days ahead and are superseded before
+// they come; binning them keeps the list short and drops the superseded ones (for which keep(e)
+// is false) unseen when their day begins. A day's events are sorted once when it begins, and
+// the few given to a day already begun are inserted: a 4-ary heap in its place spent 12 % of an
+// elastic run comparing events (docs/performance.md). The day adapts
 // to hold about kEventsPerDay events. Pops in the same total order as HeapQueue, whatever the day.
 template <class Keep> class CalendarQueue {
  public:
@@ -96,17 +104,17 @@ template <class Keep> class CalendarQueue {
     bin(e);
     if (++pushed_ == kPushesPerCheck) adapt_day();
   }
-  const Event& top() { settle(); return heap_.top(); }
+  const Event& top() { settle(); return today_list_.top(); }
   void pop() {
-    now_ = heap_.top().time;
-    heap_.pop();
+    now_ = today_list_.top().time;
+    today_list_.pop();
   }
-  bool empty() { settle(); return heap_.empty(); }
+  bool empty() { settle(); return today_list_.empty(); }
 
  private:
   void bin(const Event& e) {
     const std::int64_t d = day_of(e.time);
-    if (d <= today_) heap_.push(e);
+    if (d <= today_) today_list_.push(e);
     else if (d - today_ < ring()) { days_[slot(d)].push_back(e); ++waiting_; }
     else later_.push_back(e);
   }
@@ -125,7 +133,7 @@ template <class Keep> class CalendarQueue {
 
   void settle() {
     for (;;) {
-      if (!heap_.empty() && heap_.top().time < static_cast<double>(today_ + 1) * day_) return;
+      if (!today_list_.empty() && today_list_.top().time < static_cast<double>(today_ + 1) * day_) return;
       if (waiting_ == 0) {
         if (later_.empty()) return;
         jump_to_later();
@@ -138,7 +146,7 @@ template <class Keep> class CalendarQueue {
     today_ = d;
     std::vector<Event>& day = days_[slot(d)];
     waiting_ -= day.size();
-    for (const Event& e : day) if (keep_(e)) heap_.push(e);
+    today_list_.push_all(day, keep_);
     day.clear();
     if (slot(d) == 0) rebin_later();
   }
@@ -159,7 +167,7 @@ template <class Keep> class CalendarQueue {
       all.insert(all.end(), day.begin(), day.end());
       day.clear();
     }
-    for (; !heap_.empty(); heap_.pop()) all.push_back(heap_.top());
+    for (; !today_list_.empty(); today_list_.pop()) all.push_back(today_list_.top());
     waiting_ = 0;
     day_ = length;
     per_day_ = 1 / day_;
@@ -196,7 +204,7 @@ template <class Keep> class CalendarQueue {
   Keep keep_{};
   std::int64_t today_ = -1;
   std::size_t waiting_ = 0;  // events in days_
-  HeapQueue heap_;
+  SortedListQueue today_list_;  // the events of the days begun, earliest last
   std::vector<std::vector<Event>> days_ = std::vector<std::vector<Event>>(kDefaultDays);
   std::vector<Event> later_, spare_;
 };
