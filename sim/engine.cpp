@@ -537,10 +537,22 @@ class EventLoop final : public EngineImpl {
     }
     // A contact time is the same to the bit whichever of the two is i (the separation and the
     // relative velocity only change sign), and a contact after the best event so far cannot win.
-    nb_.for_each_neighbour(i, [&](std::uint32_t j) {
+    // Most partners fail one cheap rejection or the other in no predictable order (a branch on
+    // each was a quarter of the run's mispredictions), so those that pass against the best time
+    // before any contact are gathered without a branch first: a pair rejected against that time
+    // is rejected against any earlier one, so the survivors give the same event.
+    const double bound = next.time;
+    const std::uint32_t candidates = gather_candidates(
+        [&](auto&& f) { nb_.for_each_neighbour(i, f); },
+        [&](std::uint32_t j) {
+          const Relative r = relative(i, j);
+          return may_touch_within(r.dr, r.dv, r.contact, bound - r.t_ref);
+        });
+    for (std::uint32_t k = 0; k < candidates; ++k) {
+      const std::uint32_t j = candidate_[k];
       const Relative r = relative(i, j);
       consider(r.t_ref + time_to_contact_within(r.dr, r.dv, r.contact, next.time - r.t_ref), j);
-    });
+    }
     if (next.time == kNever) return;  // at rest with no one approaching: a partner's event will come
     if (next.is_pair()) next.cj = s_.counter[next.j];
     queue_.push(next);
