@@ -89,8 +89,8 @@ class SortedListQueue {
 // to hold about kEventsPerDay events. Pops in the same total order as HeapQueue, whatever the day.
 template <class Keep> class CalendarQueue {
  public:
-  static constexpr std::int64_t kDefaultDays = 256;
-  static constexpr double kEventsPerDay = 64;
+  static constexpr std::int64_t kDefaultDays = 1024;
+  static constexpr double kEventsPerDay = 16;
   static constexpr std::uint64_t kPushesPerCheck = 1024;  // the day is checked this often
   CalendarQueue() = default;
   // day: the first day's length, s; days: how many days are binned ahead, a power of 2 (the

@@ -160,12 +160,22 @@ std::uint32_t ShellLists::cell_of(double px, double py) const {
   return static_cast<std::uint32_t>(iy * nx_ + ix);
 }
 
-template <class F> void ShellLists::for_each_in_reach(std::uint32_t i, F&& f) const {
+// Whether a centre in the 3 x 3 cells is in reach is a coin toss: the ones that are get gathered
+// without a branch (the slot is always written, and kept if it passes), then handed to f. As a
+// branch per centre it was a fifth of an elastic run's mispredictions.
+template <class F> void ShellLists::for_each_in_reach(std::uint32_t i, F&& f) {
   const int ix = static_cast<int>(cell_[i] % nx_), iy = static_cast<int>(cell_[i] / nx_);
+  std::uint32_t found = 0;
   for (int jy = std::max(0, iy - 1); jy <= std::min(ny_ - 1, iy + 1); ++jy)
-    for (int jx = std::max(0, ix - 1); jx <= std::min(nx_ - 1, ix + 1); ++jx)
-      for (const std::uint32_t j : cells_[std::size_t(jy) * nx_ + jx])
-        if (j != i && within_reach(i, j)) f(j);
+    for (int jx = std::max(0, ix - 1); jx <= std::min(nx_ - 1, ix + 1); ++jx) {
+      const std::vector<std::uint32_t>& cell = cells_[std::size_t(jy) * nx_ + jx];
+      if (in_reach_.size() < found + cell.size()) in_reach_.resize(2 * (found + cell.size()));
+      for (const std::uint32_t j : cell) {
+        in_reach_[found] = j;
+        found += static_cast<std::uint32_t>((j != i) & within_reach(i, j));
+      }
+    }
+  for (std::uint32_t k = 0; k < found; ++k) f(in_reach_[k]);
 }
 
 void ShellLists::insert(std::uint32_t i, std::uint32_t j) {

@@ -88,7 +88,7 @@ class ShellLists {
     const double dx = cx_[i] - cx_[j], dy = cy_[i] - cy_[j];
     return dx * dx + dy * dy < reach2_[species_[i]][species_[j]];
   }
-  template <class F> void for_each_in_reach(std::uint32_t i, F&& f) const;
+  template <class F> void for_each_in_reach(std::uint32_t i, F&& f);
   void mark_near_wall(std::uint32_t i);
   void insert(std::uint32_t i, std::uint32_t j);
   void erase(std::uint32_t i, std::uint32_t j);
@@ -111,6 +111,7 @@ class ShellLists {
   double cell_x_ = 1, cell_y_ = 1;
   std::vector<std::vector<std::uint32_t>> cells_;
   std::vector<std::uint32_t> cell_;
+  std::vector<std::uint32_t> in_reach_;  // for_each_in_reach's gathered partners
 };
 
 class AllPairs {
