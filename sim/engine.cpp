@@ -45,6 +45,15 @@ struct StillCurrent {
   bool operator()(const Event& e) const { return (*counter)[e.i] == e.ci; }
 };
 using FreeFlightQueue = CalendarQueue<StillCurrent>;
+// The update windows' queue drops, unseen, the events of a particle or partner that has had a
+// velocity change since (the check run_window_events makes anyway).
+struct BothCurrent {
+  const std::vector<std::uint32_t>* counter = nullptr;
+  bool operator()(const Event& e) const {
+    return (*counter)[e.i] == e.ci && (e.is_wall() || (*counter)[e.j] == e.cj);
+  }
+};
+using WindowQueue = CalendarQueue<BothCurrent>;
 // The calendar's first day, in update windows (it adapts to the events' rate).
 constexpr double kCalendarDaysPerWindow = 16;
 
@@ -95,6 +104,7 @@ class EventLoop final : public EngineImpl {
     if constexpr (!Neighbours::kAlwaysValid)
       for (std::size_t i = 0; i < s_.size(); ++i) drift(i, window_start());
     remember_response_at_window_start();
+    if constexpr (std::is_same_v<Queue, WindowQueue>) queue_ = Queue(h_ / kCalendarDaysPerWindow, BothCurrent{&s_.counter});
     if constexpr (!Neighbours::kAlwaysValid) rebuild();
     else nb_.build(s_.x, s_.y, s_.species, {scene_.box.length_x, scene_.box.length_y, &radius_vec_}, 0.0);
     predict_all();
@@ -742,7 +752,7 @@ std::unique_ptr<EngineImpl> make_loop(const Scene& scene, ParticleState state, s
     return make(static_cast<EventLoop<ShellLists, FreeFlightQueue, true>*>(nullptr));
   }
   if (options.reference_path) return make(static_cast<EventLoop<AllPairs, SortedListQueue, false>*>(nullptr));
-  return make(static_cast<EventLoop<ShellLists, HeapQueue, false>*>(nullptr));
+  return make(static_cast<EventLoop<ShellLists, WindowQueue, false>*>(nullptr));
 }
 
 }  // namespace

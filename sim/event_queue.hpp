@@ -110,6 +110,13 @@ template <class Keep> class CalendarQueue {
     today_list_.pop();
   }
   bool empty() { settle(); return today_list_.empty(); }
+  // Drops every event; the day's length stays.
+  void clear() {
+    for (auto& day : days_) day.clear();
+    later_.clear();
+    today_list_.clear();
+    waiting_ = 0;
+  }
 
  private:
   void bin(const Event& e) {
