@@ -1,12 +1,11 @@
 // Pending events. With update windows only events before the window's end are ever queued (all
-// velocities change at the next sweep), so the queue stays small and is cleared at every sweep;
-// in free flight each particle keeps one pending event. Stale events are recognised by the
-// particles' counters when popped.
+// velocities change at the next sweep), and the queue is cleared at every sweep; in free flight
+// each particle keeps one pending event. Stale events are recognised by the particles' counters
+// when popped (and by the calendar queue when their day begins).
 #pragma once
 #include <algorithm>
 #include <cmath>
 
-#include <boost/heap/d_ary_heap.hpp>
 #include <cstdint>
 #include <stdexcept>
 #include <vector>
@@ -40,23 +39,6 @@ inline bool earlier(const Event& a, const Event& b) {
   return a.cj < b.cj;
 }
 
-// The fast queue: a 4-ary heap (Boost.Heap), half the depth of a binary one.
-class HeapQueue {
- public:
-  void push(const Event& e) { heap_.push(e); }
-  const Event& top() const { return heap_.top(); }
-  void pop() { heap_.pop(); }
-  bool empty() const { return heap_.empty(); }
-  void clear() { heap_.clear(); }
-  std::size_t size() const { return heap_.size(); }
-
- private:
-  struct Later {
-    bool operator()(const Event& a, const Event& b) const { return earlier(b, a); }
-  };
-  boost::heap::d_ary_heap<Event, boost::heap::arity<4>, boost::heap::compare<Later>> heap_;
-};
-
 // The reference queue: a plainly sorted list, earliest event last.
 class SortedListQueue {
  public:
@@ -80,13 +62,14 @@ class SortedListQueue {
   std::vector<Event> list_;
 };
 
-// Free flight's queue: a calendar queue (days of equal length, binned events) with a sorted list
-// for the days begun. Most events a particle is given lie days ahead and are superseded before
-// they come; binning them keeps the list short and drops the superseded ones (for which keep(e)
-// is false) unseen when their day begins. A day's events are sorted once when it begins, and
-// the few given to a day already begun are inserted: a 4-ary heap in its place spent 12 % of an
-// elastic run comparing events (docs/performance.md). The day adapts
-// to hold about kEventsPerDay events. Pops in the same total order as HeapQueue, whatever the day.
+// The fast queue of both loops: a calendar queue (days of equal length, binned events) with a
+// sorted list for the days begun. Most events a particle is given lie days ahead and are
+// superseded before they come; binning them keeps the list short and drops the superseded ones
+// (for which keep(e) is false) unseen when their day begins. A day's events are sorted once when
+// it begins, and the few given to a day already begun are inserted: a 4-ary heap in its place
+// spent 12 % of an elastic run comparing events, and in the update windows a tenth of the
+// mispredicted branches (docs/performance.md). The day adapts to hold about kEventsPerDay
+// events. Pops in the same total order as SortedListQueue, whatever the day.
 template <class Keep> class CalendarQueue {
  public:
   static constexpr std::int64_t kDefaultDays = 1024;

@@ -162,33 +162,11 @@ TEST(Langevin, PhaseTurnedByASmallAngleMatchesTheDirectPhase) {
     }
 }
 
-TEST(EventQueues, HeapAndSortedListPopTheSameOrder) {
-  std::mt19937_64 gen(7);
-  std::uniform_real_distribution<double> u(0, 1);
-  HeapQueue heap;
-  SortedListQueue list;
-  for (std::uint32_t k = 0; k < 2000; ++k) {
-    // Coarse times force many ties, which must break identically.
-    const Event e{std::floor(u(gen) * 50) / 50, static_cast<std::uint32_t>(u(gen) * 30), static_cast<std::uint32_t>(u(gen) * 30), k % 3, 0};
-    heap.push(e);
-    list.push(e);
-  }
-  while (!heap.empty()) {
-    ASSERT_FALSE(list.empty());
-    EXPECT_EQ(heap.top().time, list.top().time);
-    EXPECT_EQ(heap.top().i, list.top().i);
-    EXPECT_EQ(heap.top().j, list.top().j);
-    EXPECT_EQ(heap.top().ci, list.top().ci);
-    heap.pop();
-    list.pop();
-  }
-  EXPECT_TRUE(list.empty());
-}
-
-// Free flight's calendar queue must pop what the plain sorted list pops, in the same order, as
-// an event loop uses it: pops advance the time, each pop pushes later events, the rate of events
-// changes by seven decades (so the day adapts both ways), some events lie far beyond the binned
-// days (and once nothing lies near), and superseded events are dropped (the list never holds them).
+// The calendar queue must pop what the plain sorted list pops, in the same order, as the event
+// loops use it: pops advance the time, each pop pushes later events, the rate of events changes
+// by seven decades (so the day adapts both ways), some events lie far beyond the binned days (and
+// once nothing lies near), superseded events are dropped (the list never holds them), and once
+// everything is cleared and a fresh batch pushed (as at a window's end). Coarse times force ties.
 TEST(EventQueues, CalendarPopsWhatTheSortedListPops) {
   struct Kept {
     bool operator()(const Event& e) const { return e.ci % 5 != 0; }
@@ -220,6 +198,11 @@ TEST(EventQueues, CalendarPopsWhatTheSortedListPops) {
     // Children lie a mean 5 ms ahead, except after pops 10000-12000 (14 h: nothing near, the
     // calendar jumps), and one in ten up to 10 s ahead (beyond the binned days). Times on a
     // 1 us grid force ties, which must break as in the list.
+    if (pops == 5000) {
+      calendar.clear();
+      list.clear();
+      for (int k = 0; k < 500; ++k) push({now + std::floor(u(gen) * 1e4) / 1e6, serial % 97, 0, serial, 0}), ++serial;
+    }
     const double mean_ahead = (pops > 10000 && pops < 12000) ? 5e4 : 5e-3;
     const int children = 1 + static_cast<int>(u(gen) * 1.999);
     for (int k = 0; k < children && serial < 40000; ++k) {
