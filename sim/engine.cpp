@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <numeric>
@@ -210,8 +209,7 @@ class EventLoop final : public EngineImpl {
       for (int a = 0; a < 2; ++a) noise_[2 * k + a] = w[sp][a].noisy ? rng_.gaussian() : 0.0;
     }
     noise_[2 * updated] = noise_[2 * updated + 1] = 0.0;  // read, unused, by particles not updated
-    leaving_.resize(n + 1);
-    std::uint32_t leaving = 0;
+    leaving_.clear();
     late_.resize(n + 1);
     std::uint32_t late = 0;
     for (std::uint32_t i = 0; i < n; ++i) {
@@ -227,29 +225,22 @@ class EventLoop final : public EngineImpl {
         const AxisWindow& aw = w[sp][a];
         const double updated_v = exact ? exact_update(*v[a], aw.response_from, aw.response_to, aw.decay, aw.noise_sd, xi[a])
                                        : first_order_update(axis_[sp][a], *v[a], aw.tray_from, dt, xi[a]);
-        *v[a] = select(at_prev, updated_v, *v[a]);
+        *v[a] = at_prev ? updated_v : *v[a];
       }
-      s_.t_vel[i] = select(at_prev, t, s_.t_vel[i]);
+      s_.t_vel[i] = at_prev ? t : s_.t_vel[i];
       const bool is_late = update & !at_prev;
       late_[late] = i;
       late += static_cast<std::uint32_t>(is_late);
-      leaving_[leaving] = i;
-      leaving += static_cast<std::uint32_t>(leaves_shell(i) & !is_late);
+      if (leaves_shell(i) & !is_late) leaving_.push_back(i);
     }
     // The late ones' shells are checked once they have their new velocities.
     for (std::uint32_t k = 0; k < late; ++k) {
       const std::uint32_t i = late_[k];
       update_velocity_with(i, t, &noise_[2 * std::size_t(draw_slot_[i])]);
-      if (leaves_shell(i)) leaving_[leaving++] = i;
+      if (leaves_shell(i)) leaving_.push_back(i);
     }
     ++obs_.windows;
-    for (std::uint32_t k = 0; k < leaving; ++k) recentre(leaving_[k]);
-  }
-
-  // a if which, else b, by a mask on the bits: the compiler turned the plain ?: into a branch.
-  static double select(bool which, double a, double b) {
-    const std::uint64_t mask = 0 - static_cast<std::uint64_t>(which);
-    return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & mask) | (std::bit_cast<std::uint64_t>(b) & ~mask));
+    for (const std::uint32_t i : leaving_) recentre(i);
   }
 
   // Most particles were last updated at the window start: the collisions' Langevin updates
