@@ -189,55 +189,28 @@ class EventLoop final : public EngineImpl {
         w[sp][a] = {response_from[sp][a], response_at_window_start_[sp][a], x.decay, x.noise_sd,
                     tray_velocity(L, t_prev), L.noise_over_mass > 0};
       }
-    const std::uint32_t n = static_cast<std::uint32_t>(s_.size());
-    // Which particles are updated (those not updated since t_prev: most were at t_prev, a few
-    // earlier, at a collision), in three passes without a branch on that coin toss per particle:
-    // the updated ones are counted and listed, their Gaussians drawn in one loop in particle
-    // order (the draws of the plain loop, so the same bits), and the velocities updated, those
-    // last updated before t_prev afterwards (as branches these were 7 % of the mispredictions).
-    draw_slot_.resize(n);
-    updated_.resize(n + 1);
-    std::uint32_t updated = 0;
-    for (std::uint32_t i = 0; i < n; ++i) {
-      draw_slot_[i] = updated;
-      updated_[updated] = i;
-      updated += static_cast<std::uint32_t>(active_[s_.species[i]] & (s_.t_vel[i] <= t_prev));
-    }
-    noise_.resize(2 * (std::size_t(updated) + 1));
-    for (std::uint32_t k = 0; k < updated; ++k) {
-      const int sp = s_.species[updated_[k]];
-      for (int a = 0; a < 2; ++a) noise_[2 * k + a] = w[sp][a].noisy ? rng_.gaussian() : 0.0;
-    }
-    noise_[2 * updated] = noise_[2 * updated + 1] = 0.0;  // read, unused, by particles not updated
+    const std::size_t n = s_.size();
     leaving_.clear();
-    late_.resize(n + 1);
-    std::uint32_t late = 0;
-    for (std::uint32_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
       s_.x[i] += s_.vx[i] * (t - s_.t_pos[i]);
       s_.y[i] += s_.vy[i] * (t - s_.t_pos[i]);
       s_.t_pos[i] = t;
       const int sp = s_.species[i];
-      const bool update = active_[sp] & (s_.t_vel[i] <= t_prev);
-      const bool at_prev = update & (s_.t_vel[i] == t_prev);
-      const double* xi = &noise_[2 * std::size_t(draw_slot_[i])];
-      double* v[2] = {&s_.vx[i], &s_.vy[i]};
-      for (int a = 0; a < 2; ++a) {
-        const AxisWindow& aw = w[sp][a];
-        const double updated_v = exact ? exact_update(*v[a], aw.response_from, aw.response_to, aw.decay, aw.noise_sd, xi[a])
-                                       : first_order_update(axis_[sp][a], *v[a], aw.tray_from, dt, xi[a]);
-        *v[a] = at_prev ? updated_v : *v[a];
+      if (active_[sp] && s_.t_vel[i] <= t_prev) {
+        if (s_.t_vel[i] == t_prev) {
+          double* v[2] = {&s_.vx[i], &s_.vy[i]};
+          for (int a = 0; a < 2; ++a) {
+            const AxisWindow& aw = w[sp][a];
+            const double xi = aw.noisy ? rng_.gaussian() : 0.0;
+            *v[a] = exact ? exact_update(*v[a], aw.response_from, aw.response_to, aw.decay, aw.noise_sd, xi)
+                          : first_order_update(axis_[sp][a], *v[a], aw.tray_from, dt, xi);
+          }
+          s_.t_vel[i] = t;
+        } else {
+          update_velocity(i, t);
+        }
       }
-      s_.t_vel[i] = at_prev ? t : s_.t_vel[i];
-      const bool is_late = update & !at_prev;
-      late_[late] = i;
-      late += static_cast<std::uint32_t>(is_late);
-      if (leaves_shell(i) & !is_late) leaving_.push_back(i);
-    }
-    // The late ones' shells are checked once they have their new velocities.
-    for (std::uint32_t k = 0; k < late; ++k) {
-      const std::uint32_t i = late_[k];
-      update_velocity_with(i, t, &noise_[2 * std::size_t(draw_slot_[i])]);
-      if (leaves_shell(i)) leaving_.push_back(i);
+      if (leaves_shell(i)) leaving_.push_back(static_cast<std::uint32_t>(i));
     }
     ++obs_.windows;
     for (const std::uint32_t i : leaving_) recentre(i);
@@ -254,15 +227,8 @@ class EventLoop final : public EngineImpl {
   // Langevin update of one particle from its last update to time t, both components.
   void update_velocity(std::size_t i, double t) {
     const int sp = s_.species[i];
-    if (!active_[sp] || t - s_.t_vel[i] <= 0.0) return;
-    double xi[2];
-    for (int a = 0; a < 2; ++a) xi[a] = axis_[sp][a].noise_over_mass > 0 ? rng_.gaussian() : 0.0;
-    update_velocity_with(i, t, xi);
-  }
-  // The same with its Gaussians xi[0], xi[1] drawn (0 for a component without noise).
-  void update_velocity_with(std::size_t i, double t, const double* xi) {
-    const int sp = s_.species[i];
     const double dt = t - s_.t_vel[i];
+    if (!active_[sp] || dt <= 0.0) return;
     const double t_from = s_.t_vel[i];
     const bool exact = scene_.timing.velocity_update == VelocityUpdate::kExact;
     const IntervalFactors& f = exact ? interval_factors(sp, dt) : IntervalFactors{};
@@ -277,10 +243,11 @@ class EventLoop final : public EngineImpl {
     double* v[2] = {&s_.vx[i], &s_.vy[i]};
     for (int a = 0; a < 2; ++a) {
       const AxisLangevin& L = axis_[sp][a];
+      const double xi = L.noise_over_mass > 0 ? rng_.gaussian() : 0.0;
       if (exact)
-        *v[a] = exact_update(*v[a], response_from[a], response_to[a], f.decay[a], f.noise_sd[a], xi[a]);
+        *v[a] = exact_update(*v[a], response_from[a], response_to[a], f.decay[a], f.noise_sd[a], xi);
       else
-        *v[a] = first_order_update(L, *v[a], tray_velocity(L, t_from), dt, xi[a]);
+        *v[a] = first_order_update(L, *v[a], tray_velocity(L, t_from), dt, xi);
     }
     s_.t_vel[i] = t;
   }
@@ -762,10 +729,6 @@ class EventLoop final : public EngineImpl {
   std::uint64_t max_window_events_ = 0;
   std::vector<double> centre_x_, centre_y_, frame_x_, frame_y_;
   std::vector<std::uint32_t> leaving_;
-  // The sweep's scratch: each particle's place among those updated, the updated ones, those
-  // last updated before the previous window start, and the Gaussians, two per updated particle.
-  std::vector<std::uint32_t> draw_slot_, updated_, late_;
-  std::vector<double> noise_;
   std::vector<std::uint32_t> candidate_ = std::vector<std::uint32_t>(64);
   std::vector<std::uint32_t> counter_at_window_start_;
   Observer* observer_ = nullptr;
