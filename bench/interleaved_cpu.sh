@@ -4,15 +4,19 @@
 #   bench/interleaved_cpu.sh ROUNDS 'LABEL=BINARY SCENE [ARGS...]' ...
 # e.g. bench/interleaved_cpu.sh 6 'old=/tmp/old/granseg paper_params/quarter_c060.toml --duration 2' \
 #                                 'new=build/bin/granseg paper_params/quarter_c060.toml --duration 2'
+# All variants run on one core (taskset; GRANSEG_BENCH_CORE, default 0): this machine's two cores
+# differ in speed by up to 1.4x, so a variant the scheduler put on the other core would win or
+# lose for that alone.
 set -euo pipefail
 rounds=$1; shift
+core=${GRANSEG_BENCH_CORE:-0}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 for ((r = 1; r <= rounds; ++r)); do
   for variant in "$@"; do
     label=${variant%%=*}
     read -r -a cmd <<< "${variant#*=}"
-    /usr/bin/time -f "%U" -o "$out/t" "${cmd[0]}" run "${cmd[@]:1}" -q -o "$out/run.h5" > /dev/null 2>&1
+    taskset -c "$core" /usr/bin/time -f "%U" -o "$out/t" "${cmd[0]}" run "${cmd[@]:1}" -q -o "$out/run.h5" > /dev/null 2>&1
     echo "$label $(cat "$out/t")" >> "$out/times"
   done
 done
