@@ -195,14 +195,14 @@ TEST(EventQueues, CalendarPopsWhatTheSortedListPops) {
     now = c.time;
     calendar.pop();
     list.pop();
+    if (pops == 5000) {  // a window's end: everything goes, a fresh batch comes
+      calendar.clear();
+      list.clear();
+      for (int k = 0; k < 500; ++k, ++serial) push({now + std::floor(u(gen) * 1e4) / 1e6, serial % 97, 0, serial, 0});
+    }
     // Children lie a mean 5 ms ahead, except after pops 10000-12000 (14 h: nothing near, the
     // calendar jumps), and one in ten up to 10 s ahead (beyond the binned days). Times on a
     // 1 us grid force ties, which must break as in the list.
-    if (pops == 5000) {
-      calendar.clear();
-      list.clear();
-      for (int k = 0; k < 500; ++k) push({now + std::floor(u(gen) * 1e4) / 1e6, serial % 97, 0, serial, 0}), ++serial;
-    }
     const double mean_ahead = (pops > 10000 && pops < 12000) ? 5e4 : 5e-3;
     const int children = 1 + static_cast<int>(u(gen) * 1.999);
     for (int k = 0; k < children && serial < 40000; ++k) {
