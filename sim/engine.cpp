@@ -46,7 +46,7 @@ struct StillCurrent {
 };
 using FreeFlightQueue = CalendarQueue<StillCurrent>;
 // The update windows' queue drops, unseen, the events of a particle or partner that has had a
-// velocity change since (the check run_window_events makes anyway).
+// velocity change since; the window loop runs only those that pass it.
 struct BothCurrent {
   const std::vector<std::uint32_t>* counter = nullptr;
   bool operator()(const Event& e) const {
@@ -145,9 +145,7 @@ class EventLoop final : public EngineImpl {
 
   // ---- one update window: steps (2)-(7) ----
   void process_window() {
-    run_window_events([&](const Event& e) {  // stale events are dropped
-      return s_.counter[e.i] == e.ci && (e.is_wall() || s_.counter[e.j] == e.cj);
-    });
+    run_window_events(BothCurrent{&s_.counter});  // stale events are dropped
     queue_.clear();
   }
 
@@ -517,7 +515,7 @@ class EventLoop final : public EngineImpl {
   // the shell and predicts again (the flight goes on unchanged, so no one else is affected).
   void process_free_flight_window() {
     run_window_events([&](const Event& e) {
-      if (s_.counter[e.i] != e.ci) return false;  // its particle has a newer event
+      if (!StillCurrent{&s_.counter}(e)) return false;  // its particle has a newer event
       if (e.is_shell_exit()) {
         move_shell(e.i, e.time);
         schedule_next(e.i);
