@@ -7,8 +7,11 @@
 #   bench/instructions.sh 'LABEL=BINARY SCENE [ARGS...]' ...
 # e.g. bench/instructions.sh 'old=/tmp/old/granseg paper_params/quarter_c060.toml --duration 0.1' \
 #                            'new=build/bin/granseg paper_params/quarter_c060.toml --duration 0.1'
-# Only Engine::run_until is counted (not the initial condition, not the set-up). Needs valgrind
-# (Debian package `valgrind`); about 50x slower than the run itself.
+# Only Engine::run_until is counted, not the set-up. The paper_replicas initial condition
+# equilibrates its reduced system with an Engine, so its run_until counts too (on the quarter
+# tray as much as 0.04 simulated s of the run): for the run alone, subtract the count of the same
+# scene with a short --duration (docs/performance.md, session 6, does 0.21 s minus 0.01 s).
+# Needs valgrind (Debian package `valgrind`); about 50x slower than the run itself.
 set -euo pipefail
 command -v valgrind > /dev/null || { echo "bench/instructions.sh: needs valgrind (apt-get install valgrind)" >&2; exit 2; }
 out=$(mktemp -d)
