@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "always_inline.hpp"
+
 namespace granseg {
 
 using Vec2 = Eigen::Vector2d;
@@ -12,7 +14,7 @@ inline constexpr double kNever = std::numeric_limits<double>::infinity();
 // Time from now until two disks at separation dr = r_i - r_j with relative velocity
 // dv = v_i - v_j first touch at centre distance `contact`, moving in straight lines; kNever if
 // they do not approach. Disks that already overlap by round-off and approach touch now (0).
-inline double time_to_contact(const Vec2& dr, const Vec2& dv, double contact) {
+GRANSEG_ALWAYS_INLINE double time_to_contact(const Vec2& dr, const Vec2& dv, double contact) {
   const double b = dr.dot(dv);
   if (b >= 0.0) return kNever;
   const double c = dr.squaredNorm() - contact * contact;
@@ -27,7 +29,7 @@ inline double time_to_contact(const Vec2& dr, const Vec2& dv, double contact) {
 // As time_to_contact, but kNever for contacts later than `horizon`; most pairs are rejected by
 // a necessary condition (|dr + dv t|^2 >= c + 2 b t must reach 0 by the horizon) before any
 // square root or division.
-inline double time_to_contact_within(const Vec2& dr, const Vec2& dv, double contact, double horizon) {
+GRANSEG_ALWAYS_INLINE double time_to_contact_within(const Vec2& dr, const Vec2& dv, double contact, double horizon) {
   const double b = dr.dot(dv);
   if (b >= 0.0) return kNever;
   const double c = dr.squaredNorm() - contact * contact;

@@ -292,7 +292,7 @@ class EventLoop final : public EngineImpl {
     return phase_after(window_phase_, omega_ * (t - window_start()));
   }
 
-  void drift(std::size_t i, double t) {
+  GRANSEG_ALWAYS_INLINE void drift(std::size_t i, double t) {
     s_.x[i] += s_.vx[i] * (t - s_.t_pos[i]);
     s_.y[i] += s_.vy[i] * (t - s_.t_pos[i]);
     s_.t_pos[i] = t;
@@ -371,14 +371,14 @@ class EventLoop final : public EngineImpl {
 
   // ---- prediction (steps 1 and 6), limited to the current window ----
   // Contact time of i < j if before t_end, else kNever: a pure function of both states.
-  double predict_pair(std::uint32_t i, std::uint32_t j, double t_end) const {
+  GRANSEG_ALWAYS_INLINE double predict_pair(std::uint32_t i, std::uint32_t j, double t_end) const {
     const Relative r = relative(i, j);
     return r.t_ref + time_to_contact_within(r.dr, r.dv, r.contact, t_end - r.t_ref);
   }
 
   // Separation and relative velocity of i and j at the later of their two clocks.
   struct Relative { Vec2 dr, dv; double t_ref, contact; };
-  Relative relative(std::uint32_t i, std::uint32_t j) const {
+  GRANSEG_ALWAYS_INLINE Relative relative(std::uint32_t i, std::uint32_t j) const {
     const double t_ref = std::max(s_.t_pos[i], s_.t_pos[j]);
     const double di = t_ref - s_.t_pos[i], dj = t_ref - s_.t_pos[j];
     return {Vec2(s_.x[i] + s_.vx[i] * di - (s_.x[j] + s_.vx[j] * dj), s_.y[i] + s_.vy[i] * di - (s_.y[j] + s_.vy[j] * dj)),
@@ -387,7 +387,7 @@ class EventLoop final : public EngineImpl {
 
   // time_to_contact_within's two cheap rejections, with the same arithmetic, so that a pair
   // it rejects here predict_pair would reject too.
-  static bool may_touch_within(const Vec2& dr, const Vec2& dv, double contact, double horizon) {
+  GRANSEG_ALWAYS_INLINE static bool may_touch_within(const Vec2& dr, const Vec2& dv, double contact, double horizon) {
     const double b = dr.dot(dv), c = dr.squaredNorm() - contact * contact;
     return (b < 0.0) & !(c > -2.0 * b * horizon);
   }
@@ -587,7 +587,7 @@ class EventLoop final : public EngineImpl {
   // ---- neighbour list upkeep ----
   // Would particle i, flying straight to the window end, leave its shell? Its distance from the
   // centre is convex along the flight and it is inside now, so the end point decides.
-  bool leaves_shell(std::size_t i) const {
+  GRANSEG_ALWAYS_INLINE bool leaves_shell(std::size_t i) const {
     if constexpr (Neighbours::kAlwaysValid) return false;
     else {
       const double dt = window_end() - s_.t_pos[i];

@@ -4,6 +4,8 @@
 #pragma once
 #include <cmath>
 
+#include "always_inline.hpp"
+
 namespace granseg {
 
 // What one velocity component of one species needs for the update.
@@ -53,7 +55,7 @@ inline Phase phase_after(const Phase& at_t0, double angle) {
 
 // 1 - e^(-u) = -expm1(-u) for u >= 0: the series u (1 - u/2 + u^2/6 - ... - u^7/8!) below
 // kSmallArgument, else libm.
-inline double one_minus_exp_minus(double u) {
+GRANSEG_ALWAYS_INLINE double one_minus_exp_minus(double u) {
   if (u >= kSmallArgument) return -std::expm1(-u);
   const double u2 = u * u, u4 = u2 * u2;
   const double low = (1.0 - u * 0.5) + u2 * (1.0 / 6 - u * (1.0 / 24));
@@ -86,7 +88,7 @@ inline double periodic_response(const AxisLangevin& a, double t) {
 //    (sigma/m) sqrt(tau (1 - e^(-2 dt/tau))), with 1 - e^(-2 dt/tau) = m (2 - m); it tends to
 //    (sigma/m) sqrt(2 dt) as tau -> inf (no damping).
 struct ExactFactors { double decay, noise_sd; };
-inline ExactFactors exact_factors(const AxisLangevin& a, double dt) {
+GRANSEG_ALWAYS_INLINE ExactFactors exact_factors(const AxisLangevin& a, double dt) {
   if (!std::isfinite(a.tau)) return {1.0, a.noise_over_mass * std::sqrt(2.0 * dt)};
   const double u = dt / a.tau;
   const double m = one_minus_exp_minus(u);

@@ -16,6 +16,8 @@
 #include <limits>
 #include <vector>
 
+#include "always_inline.hpp"
+
 namespace granseg {
 
 struct DiskGeometry {
@@ -56,13 +58,13 @@ class ShellLists {
   // The most partners a row can hold (a bound for buffers of partners).
   std::uint32_t row_capacity() const { return capacity_; }
   // Whether (px, py) lies outside i's shell, with a margin that absorbs round-off in the list test.
-  bool outside_shell(std::uint32_t i, double px, double py) const {
+  GRANSEG_ALWAYS_INLINE bool outside_shell(std::uint32_t i, double px, double py) const {
     const double dx = px - cx_[i], dy = py - cy_[i];
     return dx * dx + dy * dy > inner2_;
   }
   // Time until a particle at (px, py) flying with (vx, vy) leaves i's shell (the same inner
   // circle as outside_shell); infinite for one at rest.
-  double time_to_leave(std::uint32_t i, double px, double py, double vx, double vy) const {
+  GRANSEG_ALWAYS_INLINE double time_to_leave(std::uint32_t i, double px, double py, double vx, double vy) const {
     const double a = vx * vx + vy * vy;
     if (a == 0.0) return std::numeric_limits<double>::infinity();
     const double dx = px - cx_[i], dy = py - cy_[i];
@@ -84,7 +86,7 @@ class ShellLists {
 
  private:
   std::uint32_t cell_of(double px, double py) const;
-  bool within_reach(std::uint32_t i, std::uint32_t j) const {
+  GRANSEG_ALWAYS_INLINE bool within_reach(std::uint32_t i, std::uint32_t j) const {
     const double dx = cx_[i] - cx_[j], dy = cy_[i] - cy_[j];
     return dx * dx + dy * dy < reach2_[species_[i]][species_[j]];
   }

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "always_inline.hpp"
 #include "scene.hpp"
 
 namespace granseg {
@@ -34,7 +35,7 @@ class RandomStream {
     if (boost_) engine_.seed(seed);
     else gsl_rng_set(gsl_.get(), static_cast<unsigned long>(seed));
   }
-  double gaussian() { return boost_ ? gaussian_(engine_) : gsl_ran_gaussian_ziggurat(gsl_.get(), 1.0); }
+  GRANSEG_ALWAYS_INLINE double gaussian() { return boost_ ? gaussian_(engine_) : gsl_ran_gaussian_ziggurat(gsl_.get(), 1.0); }
   double uniform() { return boost_ ? uniform_(engine_) : gsl_rng_uniform(gsl_.get()); }  // [0, 1)
   std::vector<unsigned char> save() const {
     if (boost_) {  // Boost's text form of the engine's state
