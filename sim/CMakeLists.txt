@@ -1,7 +1,7 @@
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/granseg_version.hpp @ONLY)
 
-add_library(granseg_sim STATIC
-  engine.cpp neighbours.cpp scene_io.cpp initial.cpp h5md_writer.cpp)
+set(granseg_sim_sources engine.cpp neighbours.cpp scene_io.cpp initial.cpp h5md_writer.cpp)
+add_library(granseg_sim STATIC ${granseg_sim_sources})
 target_include_directories(granseg_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(granseg_sim
   PUBLIC Eigen3::Eigen GSL::gsl Boost::headers tomlplusplus::tomlplusplus hdf5::hdf5
@@ -10,3 +10,26 @@ target_link_libraries(granseg_sim
 add_executable(granseg main.cpp)
 # The command also carries `analyze`, `fit` and `run --measure`; the engine library does not.
 target_link_libraries(granseg PRIVATE granseg_sim granseg_analysis CLI11::CLI11 granseg_warnings)
+
+# Profile-guided optimisation: the engine is compiled once instrumented, run on a training set of
+# scenes (training/), and compiled again with the counts, which lay out its hot loops and
+# inline by what they do: 1.08-1.10x on the update windows, the same bits (docs/performance.md).
+# GCC only; Release builds by default.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_BUILD_TYPE STREQUAL "Release")
+  set(pgo_default ON)
+else()
+  set(pgo_default OFF)
+endif()
+option(GRANSEG_PGO "Profile-guided build of the engine (GCC)" ${pgo_default})
+if(GRANSEG_PGO)
+  set(GRANSEG_PGO_STAMP ${CMAKE_CURRENT_BINARY_DIR}/pgo_profile.stamp)
+  set(GRANSEG_PGO_OBJECT_DIR ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/granseg_sim.dir)
+  add_subdirectory(training)
+  add_dependencies(granseg_sim granseg_pgo_profile)
+  # Only the event loop and the neighbour lists, where the time goes, are compiled with the
+  # counts (new counts recompile them). Partial training: what the training never ran is
+  # optimised as without a profile.
+  set_source_files_properties(engine.cpp neighbours.cpp PROPERTIES
+    OBJECT_DEPENDS ${GRANSEG_PGO_STAMP}
+    COMPILE_OPTIONS "-fprofile-use;-fprofile-partial-training;-Wno-missing-profile")
+endif()

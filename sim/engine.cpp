@@ -28,7 +28,10 @@ class EngineImpl {
   virtual const Scene& scene() const = 0;
 };
 
-namespace {
+// A named namespace, not an anonymous one, although nothing outside this file uses it: GCC
+// matches the profile of the profile-guided build (GRANSEG_PGO) to functions with internal
+// linkage by the object file's path too, and the training build's objects lie elsewhere.
+namespace engine_detail {
 
 constexpr std::uint32_t kNoPartner = 0xFFFFFFFFu;
 // Default skin (twice the shell radius) over the smallest radius, and how far ahead of a
@@ -732,6 +735,15 @@ class EventLoop final : public EngineImpl {
   Observer* observer_ = nullptr;
 };
 
+template <class Loop>
+std::unique_ptr<EngineImpl> make_loop_of(const Scene& scene, ParticleState state, std::int64_t window,
+                                         std::int64_t next_frame, const Observables& obs,
+                                         const std::vector<unsigned char>* rng_state, const EngineOptions& options) {
+  auto loop = std::make_unique<Loop>(scene, std::move(state), window, next_frame, obs, options);
+  if (rng_state) loop->restore_rng(*rng_state);
+  return loop;
+}
+
 std::unique_ptr<EngineImpl> make_loop(const Scene& scene, ParticleState state, std::int64_t window,
                                       std::int64_t next_frame, const Observables& obs,
                                       const std::vector<unsigned char>* rng_state, const EngineOptions& options) {
@@ -739,21 +751,17 @@ std::unique_ptr<EngineImpl> make_loop(const Scene& scene, ParticleState state, s
   if (state.size() != static_cast<std::size_t>(scene.particle_count()))
     throw std::invalid_argument("engine: the state holds " + std::to_string(state.size()) +
                                 " particles but the scene asks for " + std::to_string(scene.particle_count()));
-  auto make = [&](auto* tag) -> std::unique_ptr<EngineImpl> {
-    using Loop = std::remove_pointer_t<decltype(tag)>;
-    auto loop = std::make_unique<Loop>(scene, std::move(state), window, next_frame, obs, options);
-    if (rng_state) loop->restore_rng(*rng_state);
-    return loop;
-  };
-  if (in_free_flight(scene) && !options.update_windows) {
-    if (options.reference_path) return make(static_cast<EventLoop<AllPairs, SortedListQueue, true>*>(nullptr));
-    return make(static_cast<EventLoop<ShellLists, FreeFlightQueue, true>*>(nullptr));
-  }
-  if (options.reference_path) return make(static_cast<EventLoop<AllPairs, SortedListQueue, false>*>(nullptr));
-  return make(static_cast<EventLoop<ShellLists, WindowQueue, false>*>(nullptr));
+  const bool free_flight = in_free_flight(scene) && !options.update_windows;
+  auto* make = free_flight ? (options.reference_path ? &make_loop_of<EventLoop<AllPairs, SortedListQueue, true>>
+                                                     : &make_loop_of<EventLoop<ShellLists, FreeFlightQueue, true>>)
+                           : (options.reference_path ? &make_loop_of<EventLoop<AllPairs, SortedListQueue, false>>
+                                                     : &make_loop_of<EventLoop<ShellLists, WindowQueue, false>>);
+  return make(scene, std::move(state), window, next_frame, obs, rng_state, options);
 }
 
-}  // namespace
+}  // namespace engine_detail
+
+using engine_detail::make_loop;
 
 Engine::Engine(const Scene& scene, ParticleState initial, EngineOptions options) {
   initial.t_pos.assign(initial.size(), 0.0);

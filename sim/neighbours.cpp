@@ -18,15 +18,15 @@ void VerletList::build(const std::vector<double>& x, const std::vector<double>& 
   const int ny = std::max(1, static_cast<int>(geometry.length_y / range));
   const double cx = geometry.length_x / nx, cy = geometry.length_y / ny;
 
-  auto cell_index = [&](double px, double py) {
-    const int ix = std::clamp(static_cast<int>(px / cx), 0, nx - 1);
-    const int iy = std::clamp(static_cast<int>(py / cy), 0, ny - 1);
-    return static_cast<std::uint32_t>(iy * nx + ix);
-  };
   // Counting sort of particles into cells.
   cell_start_.assign(std::size_t(nx) * ny + 1, 0);
   cell_of_.resize(n);
-  for (std::uint32_t i = 0; i < n; ++i) { cell_of_[i] = cell_index(x[i], y[i]); ++cell_start_[cell_of_[i] + 1]; }
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const int ix = std::clamp(static_cast<int>(x[i] / cx), 0, nx - 1);
+    const int iy = std::clamp(static_cast<int>(y[i] / cy), 0, ny - 1);
+    cell_of_[i] = static_cast<std::uint32_t>(iy * nx + ix);
+    ++cell_start_[cell_of_[i] + 1];
+  }
   for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
   cell_members_.resize(n);
   {
@@ -109,7 +109,10 @@ void ShellLists::build(const std::vector<double>& cx, const std::vector<double>&
   count_.assign(n, 0);
   mark_.assign(n, 0);
   epoch_ = 0;
-  for (std::uint32_t i = 0; i < n; ++i) for_each_in_reach(i, [&](std::uint32_t j) { insert(i, j); });
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t found = gather_in_reach(i);
+    for (std::uint32_t k = 0; k < found; ++k) insert(i, in_reach_[k]);
+  }
 }
 
 void ShellLists::recentre(std::uint32_t i, double cx, double cy) {
@@ -142,9 +145,11 @@ void ShellLists::recentre(std::uint32_t i, double cx, double cy) {
       erase(i, j);
     }
   }
-  for_each_in_reach(i, [&](std::uint32_t j) {
+  const std::uint32_t found = gather_in_reach(i);
+  for (std::uint32_t k = 0; k < found; ++k) {
+    const std::uint32_t j = in_reach_[k];
     if (mark_[j] != epoch_) { insert(i, j); insert(j, i); }
-  });
+  }
 }
 
 void ShellLists::mark_near_wall(std::uint32_t i) {
@@ -161,9 +166,9 @@ std::uint32_t ShellLists::cell_of(double px, double py) const {
 }
 
 // Whether a centre in the 3 x 3 cells is in reach is a coin toss: the ones that are get gathered
-// without a branch (the slot is always written, and kept if it passes), then handed to f. As a
+// without a branch (the slot is always written, and kept if it passes) into in_reach_. As a
 // branch per centre it was a fifth of an elastic run's mispredictions.
-template <class F> void ShellLists::for_each_in_reach(std::uint32_t i, F&& f) {
+std::uint32_t ShellLists::gather_in_reach(std::uint32_t i) {
   const int ix = static_cast<int>(cell_[i] % nx_), iy = static_cast<int>(cell_[i] / nx_);
   std::uint32_t found = 0;
   for (int jy = std::max(0, iy - 1); jy <= std::min(ny_ - 1, iy + 1); ++jy)
@@ -175,7 +180,7 @@ template <class F> void ShellLists::for_each_in_reach(std::uint32_t i, F&& f) {
         found += static_cast<std::uint32_t>((j != i) & within_reach(i, j));
       }
     }
-  for (std::uint32_t k = 0; k < found; ++k) f(in_reach_[k]);
+  return found;
 }
 
 void ShellLists::insert(std::uint32_t i, std::uint32_t j) {

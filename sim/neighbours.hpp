@@ -90,7 +90,8 @@ class ShellLists {
     const double dx = cx_[i] - cx_[j], dy = cy_[i] - cy_[j];
     return dx * dx + dy * dy < reach2_[species_[i]][species_[j]];
   }
-  template <class F> void for_each_in_reach(std::uint32_t i, F&& f);
+  // Gathers the centres in reach of i's into in_reach_ and returns their number.
+  std::uint32_t gather_in_reach(std::uint32_t i);
   void mark_near_wall(std::uint32_t i);
   void insert(std::uint32_t i, std::uint32_t j);
   void erase(std::uint32_t i, std::uint32_t j);
@@ -113,7 +114,7 @@ class ShellLists {
   double cell_x_ = 1, cell_y_ = 1;
   std::vector<std::vector<std::uint32_t>> cells_;
   std::vector<std::uint32_t> cell_;
-  std::vector<std::uint32_t> in_reach_;  // for_each_in_reach's gathered partners
+  std::vector<std::uint32_t> in_reach_;  // gather_in_reach's partners
 };
 
 class AllPairs {

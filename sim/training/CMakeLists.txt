@@ -1,0 +1,31 @@
+# The instrumented twin of granseg_sim and its training run, for the profile-guided build
+# (GRANSEG_PGO, set up in ../CMakeLists.txt). A directory of its own, because source file
+# properties are per directory: here the engine's sources must not depend on the profile that
+# their instrumented objects produce.
+list(TRANSFORM granseg_sim_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/../ OUTPUT_VARIABLE training_sources)
+add_library(granseg_sim_instrumented STATIC ${training_sources})
+target_include_directories(granseg_sim_instrumented PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. ${CMAKE_CURRENT_BINARY_DIR}/..)
+target_link_libraries(granseg_sim_instrumented
+  PUBLIC Eigen3::Eigen GSL::gsl Boost::headers tomlplusplus::tomlplusplus hdf5::hdf5)
+# One thread, so plain counters are exact and cheap.
+target_compile_options(granseg_sim_instrumented PRIVATE -fprofile-generate -fprofile-update=single)
+
+add_executable(granseg_pgo_training pgo_training.cpp)
+target_include_directories(granseg_pgo_training PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(granseg_pgo_training PRIVATE granseg_sim_instrumented granseg_warnings)
+target_link_options(granseg_pgo_training PRIVATE -fprofile-generate)
+# Not in bin/: it is a build step, not a tool.
+set_target_properties(granseg_pgo_training PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# Runs the training (old counts first removed: GCC would add to them) and hands each profile
+# to the object of granseg_sim that GCC will look for it beside.
+add_custom_command(
+  OUTPUT ${GRANSEG_PGO_STAMP}
+  COMMAND ${CMAKE_COMMAND} -D PROFILES=${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/granseg_sim_instrumented.dir
+          -D OBJECTS=${GRANSEG_PGO_OBJECT_DIR} -D TRAINING=$<TARGET_FILE:granseg_pgo_training>
+          -D SCENE=${PROJECT_SOURCE_DIR}/paper_params/quarter_c060.toml -D STAMP=${GRANSEG_PGO_STAMP}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/train.cmake
+  DEPENDS granseg_pgo_training ${CMAKE_CURRENT_SOURCE_DIR}/train.cmake ${PROJECT_SOURCE_DIR}/paper_params/quarter_c060.toml
+  COMMENT "Training run of the profile-guided engine build"
+  VERBATIM)
+add_custom_target(granseg_pgo_profile DEPENDS ${GRANSEG_PGO_STAMP})
