@@ -572,7 +572,7 @@ class EventLoop final : public EngineImpl {
   // The shell goes ahead of i along its flight, so that i crosses most of it before leaving.
   void free_flight_shell_centre(std::size_t i, double t, double shell, double* cx, double* cy) const {
     const double dt = t - s_.t_pos[i];
-    const double speed = std::hypot(s_.vx[i], s_.vy[i]);
+    const double speed = std::sqrt(s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i]);  // hypot is a libm call
     const double along = speed > 0 ? kShellLead * shell / speed : 0.0;
     *cx = s_.x[i] + s_.vx[i] * (dt + along);
     *cy = s_.y[i] + s_.vy[i] * (dt + along);
@@ -603,7 +603,7 @@ class EventLoop final : public EngineImpl {
   // position and the one at the window end inside: lead in [flight - shell, shell] (with 1 %
   // to spare). False if the flight to the window end is longer than the shell's diameter.
   bool shell_centre(std::size_t i, double shell, double* cx, double* cy) const {
-    const double speed = std::hypot(s_.vx[i], s_.vy[i]);
+    const double speed = std::sqrt(s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i]);  // hypot is a libm call
     const double flight = speed * (window_end() - s_.t_pos[i]);
     if (flight - 0.99 * shell > 0.99 * shell) return false;
     const double lead = std::clamp(kShellLead * shell, flight - 0.99 * shell, 0.99 * shell);
