@@ -191,7 +191,6 @@ class EventLoop final : public EngineImpl {
                     tray_velocity(L, t_prev), L.noise_over_mass > 0};
       }
     const std::size_t n = s_.size();
-    leaving_.clear();
     for (std::size_t i = 0; i < n; ++i) {
       s_.x[i] += s_.vx[i] * (t - s_.t_pos[i]);
       s_.y[i] += s_.vy[i] * (t - s_.t_pos[i]);
@@ -211,10 +210,24 @@ class EventLoop final : public EngineImpl {
           update_velocity(i, t);
         }
       }
-      if (leaves_shell(i)) leaving_.push_back(static_cast<std::uint32_t>(i));
     }
     ++obs_.windows;
+    gather_leaving_shells();
     for (const std::uint32_t i : leaving_) recentre(i);
+  }
+
+  // Lists in leaving_, in order, the particles whose flight to the window end leaves their shell:
+  // a pass of its own after the sweep's updates, short and without a branch (the slot is always
+  // written and kept if the particle leaves), instead of a test at the end of each update.
+  void gather_leaving_shells() {
+    const std::size_t n = s_.size();
+    leaving_.resize(n);
+    std::size_t leaving = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      leaving_[leaving] = static_cast<std::uint32_t>(i);
+      leaving += static_cast<std::size_t>(leaves_shell(i));
+    }
+    leaving_.resize(leaving);
   }
 
   // Most particles were last updated at the window start: the collisions' Langevin updates
