@@ -461,23 +461,31 @@ class EventLoop final : public EngineImpl {
   void predict_all_at_window_start() {
     const double t0 = window_start(), t_end = window_end(), horizon = t_end - t0;
     const std::uint32_t n = static_cast<std::uint32_t>(s_.size());
+    // Three passes, each a short loop: the pairs that pass the cheap rejections, their exact
+    // prediction, the walls. The queue orders events totally, so the order of pushes is free.
+    std::size_t pairs = 0;
     for (std::uint32_t i = 0; i < n; ++i) {
+      if (pair_i_.size() < pairs + nb_.row_capacity()) {
+        pair_i_.resize(2 * (pairs + nb_.row_capacity()));
+        pair_j_.resize(pair_i_.size());
+      }
       const Vec2 ri(s_.x[i], s_.y[i]), vi(s_.vx[i], s_.vy[i]);
       const double radius_i = radius_[s_.species[i]];
-      const std::uint32_t candidates = gather_candidates(
-          [&](auto&& f) { nb_.for_each_upper_neighbour(i, f); },
-          [&](std::uint32_t j) {
-            return may_touch_within(ri - Vec2(s_.x[j], s_.y[j]), vi - Vec2(s_.vx[j], s_.vy[j]),
-                                    radius_i + radius_[s_.species[j]], horizon);
-          });
-      for (std::uint32_t k = 0; k < candidates; ++k) {
-        const std::uint32_t j = candidate_[k];
-        const Vec2 dr = ri - Vec2(s_.x[j], s_.y[j]), dv = vi - Vec2(s_.vx[j], s_.vy[j]);
-        const double t = t0 + time_to_contact_within(dr, dv, radius_i + radius_[s_.species[j]], horizon);
-        if (t < t_end) queue_.push({t, i, j, s_.counter[i], s_.counter[j]});
-      }
-      if (may_reach_wall(i, horizon)) push_wall(i, t_end);
+      nb_.for_each_upper_neighbour(i, [&](std::uint32_t j) {
+        pair_i_[pairs] = i;
+        pair_j_[pairs] = j;
+        pairs += static_cast<std::size_t>(may_touch_within(ri - Vec2(s_.x[j], s_.y[j]), vi - Vec2(s_.vx[j], s_.vy[j]),
+                                                           radius_i + radius_[s_.species[j]], horizon));
+      });
     }
+    for (std::size_t k = 0; k < pairs; ++k) {
+      const std::uint32_t i = pair_i_[k], j = pair_j_[k];
+      const Vec2 dr = Vec2(s_.x[i], s_.y[i]) - Vec2(s_.x[j], s_.y[j]), dv = Vec2(s_.vx[i], s_.vy[i]) - Vec2(s_.vx[j], s_.vy[j]);
+      const double t = t0 + time_to_contact_within(dr, dv, radius_[s_.species[i]] + radius_[s_.species[j]], horizon);
+      if (t < t_end) queue_.push({t, i, j, s_.counter[i], s_.counter[j]});
+    }
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (may_reach_wall(i, horizon)) push_wall(i, t_end);
   }
 
   // False only if i cannot reach a wall within the horizon. The 1e-9 keeps it a necessary
@@ -744,6 +752,7 @@ class EventLoop final : public EngineImpl {
   std::vector<double> centre_x_, centre_y_, frame_x_, frame_y_;
   std::vector<std::uint32_t> leaving_;
   std::vector<std::uint32_t> candidate_ = std::vector<std::uint32_t>(64);
+  std::vector<std::uint32_t> pair_i_, pair_j_;  // the window-start prediction's candidate pairs
   std::vector<std::uint32_t> counter_at_window_start_;
   Observer* observer_ = nullptr;
 };
