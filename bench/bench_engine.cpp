@@ -54,15 +54,6 @@ Measure median(const Scene& s, const ParticleState& initial, bool reference, dou
   return m[m.size() / 2];
 }
 
-// The standard scene on a tray of lx x ly, started as the figure runs are (the paper's replicas).
-Scene standard_at(double lx, double ly, int n_c, double compacity) {
-  Scene s = testing::standard_scene(lx, ly, n_c, 0, 1.0);
-  s.initial.generator = InitialGenerator::kPaperReplicas;
-  const double area_c = n_c * M_PI * 7.5e-4 * 7.5e-4;
-  s.species[kP].count = static_cast<int>(std::lround((compacity * lx * ly - area_c) / (M_PI * 5.4e-4 * 5.4e-4)));
-  return s;
-}
-
 // Plain-double twins of collision.hpp's time_to_contact_within and collide_pair, written as the
 // hot loop would be without Eigen, to check that Vec2 costs nothing there (issue 2).
 double plain_time_to_contact_within(double dx, double dy, double dvx, double dvy, double contact, double horizon) {
@@ -183,7 +174,7 @@ int main(int argc, char** argv) {
                 fs.collisions / fs.wall, rs.collisions / rs.wall, (fs.collisions / fs.wall) / (rs.collisions / rs.wall));
   }
   if (wanted("standard")) {  // The standard scene at C = 0.60.
-    const Scene quarter = standard_at(0.09, 0.045, 400, 0.6043);
+    const Scene quarter = testing::standard_scene_at(0.09, 0.045, 400, 0.6043);
     const ParticleState iq = make_initial_state(quarter);
     const Measure q = median(quarter, iq, false, 1.0, repeats, 0.02);
     std::printf("standard scene, quarter tray, C=0.60 (N_c=400, N_p=%d): %.3g simulated s per wall s\n",
@@ -195,13 +186,13 @@ int main(int argc, char** argv) {
       std::printf("  the same with random_stream = gsl_mt19937 (the default up to model version 3): %.3g simulated s per wall s\n", m.simulated / m.wall);
     };
     with_gsl_stream(quarter, 1.0);
-    const Scene full = standard_at(0.18, 0.09, 1600, 0.6043);
+    const Scene full = testing::standard_scene_at(0.18, 0.09, 1600, 0.6043);
     const ParticleState iff = make_initial_state(full);
     const Measure fu = median(full, iff, false, 0.5, repeats, 0.02);
     std::printf("standard scene, full tray, C=0.60 (N_c=1600, N_p=%d): %.3g simulated s per wall s\n",
                 full.species[kP].count, fu.simulated / fu.wall);
     with_gsl_stream(full, 0.5);
-    const Scene tiny = standard_at(0.03, 0.015, 44, 0.6043);
+    const Scene tiny = testing::standard_scene_at(0.03, 0.015, 44, 0.6043);
     const ParticleState it = make_initial_state(tiny);
     const Measure tf = median(tiny, it, false, 0.2, repeats), tr = median(tiny, it, true, 0.2, repeats);
     std::printf("standard scene, 1/36 tray (N=%d): fast/reference speed ratio %.1f\n", tiny.particle_count(), tr.wall / tf.wall);
@@ -210,7 +201,7 @@ int main(int argc, char** argv) {
     std::printf("# cost per particle: standard scene at C=0.60, tray scaled to hold N particles, timed after 0.02 s\n");
     for (int n : {1000, 3000, 10000, 30000, 100000}) {
       const double scale = std::sqrt(n / 9200.0);  // the full tray at C = 0.60 holds 9200
-      const Scene s = standard_at(0.18 * scale, 0.09 * scale, static_cast<int>(std::lround(1600 * scale * scale)), 0.6043);
+      const Scene s = testing::standard_scene_at(0.18 * scale, 0.09 * scale, static_cast<int>(std::lround(1600 * scale * scale)), 0.6043);
       const ParticleState init = make_initial_state(s);
       const double duration = std::max(0.04, 0.3 * 1000.0 / n);
       const Measure m = median(s, init, false, duration, n >= 30000 ? 1 : repeats, 0.02);

@@ -25,13 +25,17 @@ frames=$(h5dump -H -d /particles/all/position/value "$work/whole.h5" | grep -o '
 
 # A killed run (SIGKILL part-way) leaves only a .part file; --resume finishes it with the
 # same bits as an uninterrupted run.
+# The kill comes half-way through, timed by the uninterrupted run: a fixed delay went stale as
+# the engine got faster.
+started=$(date +%s.%N)
 "$granseg" run "$data/small_long.toml" -o "$work/long.h5" -q --checkpoint-every 0.25
+half_way=$(awk -v a="$started" -v b="$(date +%s.%N)" 'BEGIN { print (b - a) / 2 }')
 "$granseg" run "$data/small_long.toml" -o "$work/resumed.h5" -q --checkpoint-every 0.25 &
 pid=$!
-sleep 0.8
+sleep "$half_way"
 kill -9 $pid 2>/dev/null || true
 wait $pid 2>/dev/null || true
-[ ! -e "$work/resumed.h5" ] || fail "the run finished before it was killed: lengthen tests/data/small_long.toml"
+[ ! -e "$work/resumed.h5" ] || fail "the run finished before it was killed ${half_way} s in (half the uninterrupted run's time)"
 [ -e "$work/resumed.h5.part" ] || fail "killed run left no .part"
 "$granseg" run "$data/small_long.toml" -o "$work/resumed.h5" -q --checkpoint-every 0.25 --resume
 h5diff "$work/long.h5" "$work/resumed.h5" /particles/all/position/value || fail "resumed positions differ"

@@ -1,5 +1,7 @@
 // Scenes built in code for the tests: each states the physics it isolates.
 #pragma once
+#include <cmath>
+
 #include "scene.hpp"
 
 namespace granseg::testing {
@@ -17,6 +19,16 @@ inline Scene standard_scene(double lx, double ly, int n_c, int n_p, double durat
   s.timing.t_takedata = 0.0209;
   // The engine tests want a cheap, protocol-free start; test_initial covers the paper's.
   s.initial.generator = InitialGenerator::kRandomRelaxed;
+  return s;
+}
+
+// The standard scene on a tray of lx x ly at compacity C, started as the figure runs are (the
+// paper's replicas): the benchmarks' scenes.
+inline Scene standard_scene_at(double lx, double ly, int n_c, double compacity) {
+  Scene s = standard_scene(lx, ly, n_c, 0, 1.0);
+  s.initial.generator = InitialGenerator::kPaperReplicas;
+  const double area_c = n_c * M_PI * s.species[kC].radius * s.species[kC].radius;
+  s.species[kP].count = static_cast<int>(std::lround((compacity * lx * ly - area_c) / (M_PI * s.species[kP].radius * s.species[kP].radius)));
   return s;
 }
 
