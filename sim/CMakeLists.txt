@@ -2,10 +2,11 @@ configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/granseg_version.hpp @O
 
 set(granseg_sim_sources engine.cpp neighbours.cpp scene_io.cpp initial.cpp h5md_writer.cpp)
 add_library(granseg_sim STATIC ${granseg_sim_sources})
-target_include_directories(granseg_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(granseg_sim
-  PUBLIC Eigen3::Eigen GSL::gsl Boost::headers tomlplusplus::tomlplusplus hdf5::hdf5
-  PRIVATE granseg_warnings)
+# What the engine library's sources need, shared with its instrumented twin (training/).
+set(granseg_sim_includes ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+set(granseg_sim_dependencies Eigen3::Eigen GSL::gsl Boost::headers tomlplusplus::tomlplusplus hdf5::hdf5)
+target_include_directories(granseg_sim PUBLIC ${granseg_sim_includes})
+target_link_libraries(granseg_sim PUBLIC ${granseg_sim_dependencies} PRIVATE granseg_warnings)
 
 add_executable(granseg main.cpp)
 # The command also carries `analyze`, `fit` and `run --measure`; the engine library does not.

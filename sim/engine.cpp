@@ -212,22 +212,23 @@ class EventLoop final : public EngineImpl {
       }
     }
     ++obs_.windows;
-    gather_leaving_shells();
-    for (const std::uint32_t i : leaving_) recentre(i);
+    const std::size_t leaving = gather_leaving_shells();
+    for (std::size_t k = 0; k < leaving; ++k) recentre(leaving_[k]);
   }
 
-  // Lists in leaving_, in order, the particles whose flight to the window end leaves their shell:
-  // a pass of its own after the sweep's updates, short and without a branch (the slot is always
-  // written and kept if the particle leaves), instead of a test at the end of each update.
-  void gather_leaving_shells() {
+  // Gathers into leaving_, in order, the particles whose flight to the window end leaves their
+  // shell, and returns their number: a pass of its own after the sweep's updates, short and
+  // without a branch (the slot is always written and kept if the particle leaves), instead of a
+  // test at the end of each update.
+  std::size_t gather_leaving_shells() {
     const std::size_t n = s_.size();
-    leaving_.resize(n);
+    if (leaving_.size() < n) leaving_.resize(n);
     std::size_t leaving = 0;
     for (std::size_t i = 0; i < n; ++i) {
       leaving_[leaving] = static_cast<std::uint32_t>(i);
       leaving += static_cast<std::size_t>(leaves_shell(i));
     }
-    leaving_.resize(leaving);
+    return leaving;
   }
 
   // Most particles were last updated at the window start: the collisions' Langevin updates

@@ -4,9 +4,8 @@
 # their instrumented objects produce.
 list(TRANSFORM granseg_sim_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/../ OUTPUT_VARIABLE training_sources)
 add_library(granseg_sim_instrumented STATIC ${training_sources})
-target_include_directories(granseg_sim_instrumented PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. ${CMAKE_CURRENT_BINARY_DIR}/..)
-target_link_libraries(granseg_sim_instrumented
-  PUBLIC Eigen3::Eigen GSL::gsl Boost::headers tomlplusplus::tomlplusplus hdf5::hdf5)
+target_include_directories(granseg_sim_instrumented PUBLIC ${granseg_sim_includes})
+target_link_libraries(granseg_sim_instrumented PUBLIC ${granseg_sim_dependencies})
 # One thread, so plain counters are exact and cheap.
 target_compile_options(granseg_sim_instrumented PRIVATE -fprofile-generate -fprofile-update=single)
 
@@ -26,6 +25,7 @@ add_custom_command(
           -D SCENE=${PROJECT_SOURCE_DIR}/paper_params/quarter_c060.toml -D STAMP=${GRANSEG_PGO_STAMP}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/train.cmake
   DEPENDS granseg_pgo_training ${CMAKE_CURRENT_SOURCE_DIR}/train.cmake ${PROJECT_SOURCE_DIR}/paper_params/quarter_c060.toml
+          ${PROJECT_SOURCE_DIR}/paper_params/table1.toml
   COMMENT "Training run of the profile-guided engine build"
   VERBATIM)
 add_custom_target(granseg_pgo_profile DEPENDS ${GRANSEG_PGO_STAMP})
