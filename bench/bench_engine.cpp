@@ -155,17 +155,20 @@ int main(int argc, char** argv) {
     gaussian_cost(std::max(3, repeats));
   }
   if (wanted("elastic")) {  // Elastic hard disks, area fraction 0.6.
-    const Scene big = testing::elastic_gas(10000, 0.6, 2.0, 0.05);
+    // 20 simulated s, about 1.5 million collisions and 0.7 s of wall time: long enough that a
+    // burst of the machine's load is averaged over, not caught or missed whole.
+    const double elastic_duration = 20.0;
+    const Scene big = testing::elastic_gas(10000, 0.6, elastic_duration, 0.05);
     const ParticleState ib = make_initial_state(big);
-    const Measure f = median(big, ib, false, 2.0, repeats);
+    const Measure f = median(big, ib, false, elastic_duration, repeats);
     std::printf("elastic disks N=10000 phi=0.6, fast path (free flight): %.3g collisions per wall s\n", f.collisions / f.wall);
     // The same in update windows of 0.05 s (about 0.3 collisions per disk per window).
-    const Measure w = median(big, ib, false, 2.0, repeats, 0, true);
+    const Measure w = median(big, ib, false, elastic_duration, repeats, 0, true);
     std::printf("  the same in update windows (EngineOptions::update_windows): %.3g collisions per wall s, free flight %.2fx\n",
                 w.collisions / w.wall, (f.collisions / f.wall) / (w.collisions / w.wall));
     // The windows' speed hangs on their length, which such a scene does not fix; free flight's does not.
-    const Scene long_windows = testing::elastic_gas(10000, 0.6, 2.0, 0.2);
-    const Measure lw = median(long_windows, ib, false, 2.0, repeats, 0, true);
+    const Scene long_windows = testing::elastic_gas(10000, 0.6, elastic_duration, 0.2);
+    const Measure lw = median(long_windows, ib, false, elastic_duration, repeats, 0, true);
     std::printf("  in update windows of 0.2 s (4x): %.3g collisions per wall s\n", lw.collisions / lw.wall);
     const Scene small = testing::elastic_gas(1000, 0.6, 1.0, 0.05);
     const ParticleState is = make_initial_state(small);
