@@ -11,9 +11,17 @@ build=${1:-build}
 rounds=${2:-4}
 bench=$build/bin/bench_engine
 [ -x "$bench" ] || { echo "$0: $bench not found (run 'make build' first)" >&2; exit 2; }
+if awk '{ exit !($1 > 0.5) }' /proc/loadavg; then
+  echo "$0: warning: load average $(cut -d' ' -f1 /proc/loadavg) before the start; the runs are meant to be alone" >&2
+fi
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 figure() { sed -n -E "s/$1/\\1/p" "$out/run"; }
+# median_of CORE FIELD: the median of one figure over the runs on one core.
+median_of() {
+  awk -v c="$1" -v f="$2" '$1 == c { print $f }' "$out/figures" | sort -g |
+    awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'
+}
 for ((r = 1; r <= rounds; ++r)); do
   for core in 0 1; do
     taskset -c "$core" "$bench" 1 standard elastic > "$out/run"
@@ -25,7 +33,5 @@ for ((r = 1; r <= rounds; ++r)); do
   done
 done
 for core in 0 1; do
-  awk -v c="$core" '$1 == c' "$out/figures" > "$out/core"
-  median() { cut -d' ' -f"$1" "$out/core" | sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
-  echo "core $core, median of $rounds: quarter tray $(median 2) (target 2), full tray $(median 3) (target 0.4) simulated s per wall s; elastic disks N = 10^4 $(median 4) collisions per wall s (target 3.2e6)"
+  echo "core $core, median of $rounds: quarter tray $(median_of "$core" 2) (target 2), full tray $(median_of "$core" 3) (target 0.4) simulated s per wall s; elastic disks N = 10^4 $(median_of "$core" 4) collisions per wall s (target 3.2e6)"
 done
