@@ -203,8 +203,7 @@ int main(int argc, char** argv) {
   if (wanted("scaling")) {
     std::printf("# cost per particle: standard scene at C=0.60, tray scaled to hold N particles, timed after 0.02 s\n");
     for (int n : {1000, 3000, 10000, 30000, 100000}) {
-      const double scale = std::sqrt(n / 9200.0);  // the full tray at C = 0.60 holds 9200
-      const Scene s = testing::standard_scene_at(0.18 * scale, 0.09 * scale, static_cast<int>(std::lround(1600 * scale * scale)), 0.6043);
+      const Scene s = testing::standard_scene_holding(n);
       const ParticleState init = make_initial_state(s);
       const double duration = std::max(0.04, 0.3 * 1000.0 / n);
       const Measure m = median(s, init, false, duration, n >= 30000 ? 1 : repeats, 0.02);

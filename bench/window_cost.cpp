@@ -4,7 +4,6 @@
 // cores (the set-up is not timed).
 //   bench_window_cost N WINDOWS     e.g. bench_window_cost 2300 3000 (the quarter tray)
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -25,10 +24,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: N must be at least 100 and WINDOWS at least 1\n", argv[0]);
     return 2;
   }
-  // The full tray (N = 9200) scaled in both directions to hold about N particles.
-  const double scale = std::sqrt(n / 9200.0);
-  const Scene scene = testing::standard_scene_at(0.18 * scale, 0.09 * scale,
-                                                 static_cast<int>(std::lround(1600 * scale * scale)), 0.6043);
+  const Scene scene = testing::standard_scene_holding(n);
   Engine engine(scene, make_initial_state(scene));
   NullObserver none;
   engine.run_until(0.02, none);

@@ -88,6 +88,9 @@ struct Scene {
   std::uint64_t seed = 1;
   RandomStreamKind random_stream = RandomStreamKind::kBoostMt19937_64;
   double compacity() const;  // C = (N_c pi R_c^2 + N_p pi R_p^2) / (Lx Ly)
+  // The number of p's, before rounding, that gives the c's compacity C (negative if the c's
+  // alone cover more).
+  double p_count_for_compacity(double compacity) const;
   int particle_count() const { return species[kC].count + species[kP].count; }
 };
 

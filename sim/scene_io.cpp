@@ -154,9 +154,9 @@ Scene scene_from_table(const toml::table& root, const std::string& source) {
     if (s.species[kP].count >= 0)
       throw SceneError(r.place("composition.compacity") +
                        ": give either 'composition.compacity' or 'species.p.count', not both");
-    const double area_c = s.species[kC].count * M_PI * s.species[kC].radius * s.species[kC].radius;
-    const double np = (c * s.box.area() - area_c) / (M_PI * s.species[kP].radius * s.species[kP].radius);
+    const double np = s.p_count_for_compacity(c);
     if (np < -0.5) {
+      const double area_c = s.species[kC].count * M_PI * s.species[kC].radius * s.species[kC].radius;
       std::ostringstream m;
       m << r.place("composition.compacity") << ": key 'composition.compacity' = " << c
         << " is out of range: the c's alone already cover C = " << area_c / s.box.area();
@@ -228,6 +228,11 @@ double Scene::compacity() const {
   double covered = 0;
   for (const auto& q : species) covered += q.count * M_PI * q.radius * q.radius;
   return covered / box.area();
+}
+
+double Scene::p_count_for_compacity(double c) const {
+  const double area_c = species[kC].count * M_PI * species[kC].radius * species[kC].radius;
+  return (c * box.area() - area_c) / (M_PI * species[kP].radius * species[kP].radius);
 }
 
 

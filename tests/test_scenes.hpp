@@ -27,9 +27,15 @@ inline Scene standard_scene(double lx, double ly, int n_c, int n_p, double durat
 inline Scene standard_scene_at(double lx, double ly, int n_c, double compacity) {
   Scene s = standard_scene(lx, ly, n_c, 0, 1.0);
   s.initial.generator = InitialGenerator::kPaperReplicas;
-  const double area_c = n_c * M_PI * s.species[kC].radius * s.species[kC].radius;
-  s.species[kP].count = static_cast<int>(std::lround((compacity * lx * ly - area_c) / (M_PI * s.species[kP].radius * s.species[kP].radius)));
+  s.species[kP].count = static_cast<int>(std::lround(s.p_count_for_compacity(compacity)));
   return s;
+}
+
+// The full tray at C = 0.60 (N_c = 1600, 9200 particles) scaled in both directions to hold
+// about n particles: the benchmarks' scenes of growing size.
+inline Scene standard_scene_holding(int n) {
+  const double scale = std::sqrt(n / 9200.0);
+  return standard_scene_at(0.18 * scale, 0.09 * scale, static_cast<int>(std::lround(1600 * scale * scale)), 0.6043);
 }
 
 // Elastic hard disks of diameter 1 and mass 1 (all in SI units: m, kg) at area fraction phi
