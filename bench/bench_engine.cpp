@@ -27,11 +27,7 @@ struct Measure { double wall, simulated, collisions; };
 
 // Times `duration` simulated seconds after an untimed `warm_up`, which takes the start's
 // transient (and the first list build) out of the figure.
-Measure run_once(const Scene& s, const ParticleState& initial, bool reference, double duration, double warm_up,
-                 bool update_windows = false) {
-  EngineOptions o;
-  o.reference_path = reference;
-  o.update_windows = update_windows;
+Measure run_once(const Scene& s, const ParticleState& initial, const EngineOptions& o, double duration, double warm_up) {
   Engine e(s, initial, o);
   NullObserver none;
   e.run_until(warm_up, none);
@@ -46,12 +42,34 @@ Measure run_once(const Scene& s, const ParticleState& initial, bool reference, d
   return {wall, e.time() - t_start, c - c0};
 }
 
-Measure median(const Scene& s, const ParticleState& initial, bool reference, double duration, int repeats,
-               double warm_up = 0, bool update_windows = false) {
-  std::vector<Measure> m;
-  for (int r = 0; r < repeats; ++r) m.push_back(run_once(s, initial, reference, duration, warm_up, update_windows));
+Measure median_of(std::vector<Measure> m) {
   std::sort(m.begin(), m.end(), [](auto& a, auto& b) { return a.wall < b.wall; });
   return m[m.size() / 2];
+}
+
+Measure median(const Scene& s, const ParticleState& initial, const EngineOptions& o, double duration, int repeats,
+               double warm_up = 0) {
+  std::vector<Measure> m;
+  for (int r = 0; r < repeats; ++r) m.push_back(run_once(s, initial, o, duration, warm_up));
+  return median_of(m);
+}
+
+// The engine's variants that the benchmark compares with its default.
+EngineOptions fast_path() { return {}; }
+EngineOptions reference_path() {
+  EngineOptions o;
+  o.reference_path = true;
+  return o;
+}
+EngineOptions in_update_windows() {
+  EngineOptions o;
+  o.update_windows = true;
+  return o;
+}
+EngineOptions scalar_scan() {
+  EngineOptions o;
+  o.vector_scan = false;
+  return o;
 }
 
 // Plain-double twins of collision.hpp's time_to_contact_within and collide_pair, written as the
@@ -160,44 +178,56 @@ int main(int argc, char** argv) {
     const double elastic_duration = 20.0;
     const Scene big = testing::elastic_gas(10000, 0.6, elastic_duration, 0.05);
     const ParticleState ib = make_initial_state(big);
-    const Measure f = median(big, ib, false, elastic_duration, repeats);
+    const Measure f = median(big, ib, fast_path(), elastic_duration, repeats);
     std::printf("elastic disks N=10000 phi=0.6, fast path (free flight): %.3g collisions per wall s\n", f.collisions / f.wall);
+    if (vector_scan_available()) {  // the AVX-512 partner scan against the scalar one, interleaved
+      std::vector<Measure> vector, scalar;
+      for (int r = 0; r < std::max(3, repeats); ++r) {
+        vector.push_back(run_once(big, ib, fast_path(), elastic_duration, 0));
+        scalar.push_back(run_once(big, ib, scalar_scan(), elastic_duration, 0));
+      }
+      const Measure v = median_of(vector), sc = median_of(scalar);
+      std::printf("  AVX-512 partner scan %.3g, scalar scan %.3g collisions per wall s (interleaved): %.3fx\n",
+                  v.collisions / v.wall, sc.collisions / sc.wall, (v.collisions / v.wall) / (sc.collisions / sc.wall));
+    } else {
+      std::printf("  (no AVX-512 partner scan on this CPU or build: the scalar scan above)\n");
+    }
     // The same in update windows of 0.05 s (about 0.3 collisions per disk per window).
-    const Measure w = median(big, ib, false, elastic_duration, repeats, 0, true);
+    const Measure w = median(big, ib, in_update_windows(), elastic_duration, repeats);
     std::printf("  the same in update windows (EngineOptions::update_windows): %.3g collisions per wall s, free flight %.2fx\n",
                 w.collisions / w.wall, (f.collisions / f.wall) / (w.collisions / w.wall));
     // The windows' speed hangs on their length, which such a scene does not fix; free flight's does not.
     const Scene long_windows = testing::elastic_gas(10000, 0.6, elastic_duration, 0.2);
-    const Measure lw = median(long_windows, ib, false, elastic_duration, repeats, 0, true);
+    const Measure lw = median(long_windows, ib, in_update_windows(), elastic_duration, repeats);
     std::printf("  in update windows of 0.2 s (4x): %.3g collisions per wall s\n", lw.collisions / lw.wall);
     const Scene small = testing::elastic_gas(1000, 0.6, 1.0, 0.05);
     const ParticleState is = make_initial_state(small);
-    const Measure fs = median(small, is, false, 1.0, repeats), rs = median(small, is, true, 1.0, repeats);
+    const Measure fs = median(small, is, fast_path(), 1.0, repeats), rs = median(small, is, reference_path(), 1.0, repeats);
     std::printf("elastic disks N=1000 phi=0.6: fast %.3g, reference %.3g collisions per wall s, ratio %.1f\n",
                 fs.collisions / fs.wall, rs.collisions / rs.wall, (fs.collisions / fs.wall) / (rs.collisions / rs.wall));
   }
   if (wanted("standard")) {  // The standard scene at C = 0.60.
     const Scene quarter = testing::standard_scene_at(0.09, 0.045, 400, 0.6043);
     const ParticleState iq = make_initial_state(quarter);
-    const Measure q = median(quarter, iq, false, 1.0, repeats, 0.02);
+    const Measure q = median(quarter, iq, fast_path(), 1.0, repeats, 0.02);
     std::printf("standard scene, quarter tray, C=0.60 (N_c=400, N_p=%d): %.3g simulated s per wall s\n",
                 quarter.species[kP].count, q.simulated / q.wall);
     // The same scene with the slower GSL stream (another realisation, so its own start).
     auto with_gsl_stream = [&](Scene s, double duration) {
       s.random_stream = RandomStreamKind::kGslMt19937;
-      const Measure m = median(s, make_initial_state(s), false, duration, repeats, 0.02);
+      const Measure m = median(s, make_initial_state(s), fast_path(), duration, repeats, 0.02);
       std::printf("  the same with random_stream = gsl_mt19937 (the default up to model version 3): %.3g simulated s per wall s\n", m.simulated / m.wall);
     };
     with_gsl_stream(quarter, 1.0);
     const Scene full = testing::standard_scene_at(0.18, 0.09, 1600, 0.6043);
     const ParticleState iff = make_initial_state(full);
-    const Measure fu = median(full, iff, false, 0.5, repeats, 0.02);
+    const Measure fu = median(full, iff, fast_path(), 0.5, repeats, 0.02);
     std::printf("standard scene, full tray, C=0.60 (N_c=1600, N_p=%d): %.3g simulated s per wall s\n",
                 full.species[kP].count, fu.simulated / fu.wall);
     with_gsl_stream(full, 0.5);
     const Scene tiny = testing::standard_scene_at(0.03, 0.015, 44, 0.6043);
     const ParticleState it = make_initial_state(tiny);
-    const Measure tf = median(tiny, it, false, 0.2, repeats), tr = median(tiny, it, true, 0.2, repeats);
+    const Measure tf = median(tiny, it, fast_path(), 0.2, repeats), tr = median(tiny, it, reference_path(), 0.2, repeats);
     std::printf("standard scene, 1/36 tray (N=%d): fast/reference speed ratio %.1f\n", tiny.particle_count(), tr.wall / tf.wall);
   }
   if (wanted("scaling")) {
@@ -206,7 +236,7 @@ int main(int argc, char** argv) {
       const Scene s = testing::standard_scene_holding(n);
       const ParticleState init = make_initial_state(s);
       const double duration = std::max(0.04, 0.3 * 1000.0 / n);
-      const Measure m = median(s, init, false, duration, n >= 30000 ? 1 : repeats, 0.02);
+      const Measure m = median(s, init, fast_path(), duration, n >= 30000 ? 1 : repeats, 0.02);
       std::printf("N=%6d: %.3g microseconds of wall time per particle per simulated ms\n", s.particle_count(),
                   1e6 * m.wall / (s.particle_count() * m.simulated * 1e3));
     }

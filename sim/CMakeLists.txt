@@ -1,7 +1,22 @@
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/granseg_version.hpp @ONLY)
 
 set(granseg_sim_sources engine.cpp neighbours.cpp scene_io.cpp initial.cpp h5md_writer.cpp)
-add_library(granseg_sim STATIC ${granseg_sim_sources})
+# The AVX-512 partner scan (vector_scan.cpp), x86-64 only: compiled for AVX-512 and without
+# floating-point contraction, so that each lane rounds as the scalar loop does; the engine asks
+# the CPU before calling it (vector_scan_available).
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-mavx512vl GRANSEG_COMPILER_HAS_AVX512)
+set(granseg_sim_definitions "")
+set(granseg_vector_scan_objects "")
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND GRANSEG_COMPILER_HAS_AVX512)
+  add_library(granseg_vector_scan OBJECT vector_scan.cpp)
+  target_compile_options(granseg_vector_scan PRIVATE -mavx512f -mavx512vl -ffp-contract=off)
+  target_link_libraries(granseg_vector_scan PRIVATE granseg_warnings)
+  set(granseg_sim_definitions GRANSEG_VECTOR_SCAN)
+  set(granseg_vector_scan_objects $<TARGET_OBJECTS:granseg_vector_scan>)
+endif()
+add_library(granseg_sim STATIC ${granseg_sim_sources} ${granseg_vector_scan_objects})
+target_compile_definitions(granseg_sim PRIVATE ${granseg_sim_definitions})
 # What the engine library's sources need, shared with its instrumented twin (training/).
 set(granseg_sim_includes ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 set(granseg_sim_dependencies Eigen3::Eigen GSL::gsl Boost::headers tomlplusplus::tomlplusplus hdf5::hdf5)

@@ -1,6 +1,9 @@
 // Hard-disk contact prediction and collision rules: pure functions of the two bodies' states.
 #pragma once
 #include <Eigen/Core>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <cmath>
 #include <limits>
 
@@ -9,6 +12,16 @@
 namespace granseg {
 
 using Vec2 = Eigen::Vector2d;
+
+// The larger of two numbers as one max instruction: std::max returns a reference, and GCC then
+// picks the address with a branch, which for two particles' clocks goes either way at random.
+GRANSEG_ALWAYS_INLINE double larger(double a, double b) {
+#if defined(__SSE2__)
+  return _mm_cvtsd_f64(_mm_max_sd(_mm_set_sd(a), _mm_set_sd(b)));
+#else
+  return a > b ? a : b;
+#endif
+}
 inline constexpr double kNever = std::numeric_limits<double>::infinity();
 
 // Time from now until two disks at separation dr = r_i - r_j with relative velocity

@@ -13,6 +13,7 @@
 #include "langevin.hpp"
 #include "neighbours.hpp"
 #include "rng.hpp"
+#include "vector_scan.hpp"
 
 namespace granseg {
 
@@ -42,18 +43,21 @@ constexpr double kShellLead = 0.5;
 // area fraction 0.6; docs/performance.md).
 constexpr double kFreeFlightSkinOverRadius = 1.4;
 
+using Particle = ParticleRecord;
+using Particles = std::vector<Particle>;
+
 // Free flight's queue drops, unseen, the events whose particle has been given a newer one.
 struct StillCurrent {
-  const std::vector<std::uint32_t>* counter = nullptr;
-  bool operator()(const Event& e) const { return (*counter)[e.i] == e.ci; }
+  const Particles* p = nullptr;
+  bool operator()(const Event& e) const { return (*p)[e.i].counter == e.ci; }
 };
 using FreeFlightQueue = CalendarQueue<StillCurrent>;
 // The update windows' queue drops, unseen, the events of a particle or partner that has had a
 // velocity change since; the window loop runs only those that pass it.
 struct BothCurrent {
-  const std::vector<std::uint32_t>* counter = nullptr;
+  const Particles* p = nullptr;
   bool operator()(const Event& e) const {
-    return (*counter)[e.i] == e.ci && (e.is_wall() || (*counter)[e.j] == e.cj);
+    return (*p)[e.i].counter == e.ci && (e.is_wall() || (*p)[e.j].counter == e.cj);
   }
 };
 using WindowQueue = CalendarQueue<BothCurrent>;
@@ -78,6 +82,11 @@ class EventLoop final : public EngineImpl {
   EventLoop(const Scene& scene, ParticleState state, std::int64_t window, std::int64_t next_frame,
             const Observables& obs, const EngineOptions& options)
       : scene_(scene), s_(std::move(state)), rng_(scene.random_stream, scene.seed), k_(window), next_frame_(next_frame), obs_(obs) {
+    p_.resize(s_.size());
+    for (std::size_t i = 0; i < s_.size(); ++i)
+      p_[i] = {s_.x[i], s_.y[i], s_.vx[i], s_.vy[i], s_.t_pos[i], s_.t_vel[i], s_.t_coll[i], s_.counter[i], s_.species[i]};
+    species_ = s_.species;
+    vector_scan_ = options.vector_scan && vector_scan_available();
     for (int sp = 0; sp < kSpeciesCount; ++sp) {
       const SpeciesParams& p = scene_.species[sp];
       radius_[sp] = p.radius;
@@ -96,7 +105,7 @@ class EventLoop final : public EngineImpl {
     const double r_min = std::min(radius_[0], radius_[1]);
     shell_base_ = 0.5 * (options.skin > 0 ? options.skin : (kFreeFlight ? kFreeFlightSkinOverRadius : kDefaultSkinOverRadius) * r_min);
     max_window_events_ = static_cast<std::uint64_t>(
-        scene_.timing.max_events_per_particle_per_window * static_cast<double>(s_.size())) + 1000;
+        scene_.timing.max_events_per_particle_per_window * static_cast<double>(p_.size())) + 1000;
     radius_vec_.assign(radius_.begin(), radius_.end());
     if constexpr (kFreeFlight) {
       start_free_flight();
@@ -105,11 +114,11 @@ class EventLoop final : public EngineImpl {
     // The window-start prediction wants every particle at the window start: a no-op for a fresh
     // start (t_pos = 0) or a checkpoint (taken at a window start).
     if constexpr (!Neighbours::kAlwaysValid)
-      for (std::size_t i = 0; i < s_.size(); ++i) drift(i, window_start());
+      for (std::size_t i = 0; i < p_.size(); ++i) drift(i, window_start());
     remember_response_at_window_start();
-    if constexpr (std::is_same_v<Queue, WindowQueue>) queue_ = Queue(h_ / kCalendarDaysPerWindow, BothCurrent{&s_.counter});
+    if constexpr (std::is_same_v<Queue, WindowQueue>) queue_ = Queue(h_ / kCalendarDaysPerWindow, BothCurrent{&p_});
     if constexpr (!Neighbours::kAlwaysValid) rebuild();
-    else nb_.build(s_.x, s_.y, s_.species, {scene_.box.length_x, scene_.box.length_y, &radius_vec_}, 0.0);
+    else nb_.build(s_.x, s_.y, species_, {scene_.box.length_x, scene_.box.length_y, &radius_vec_}, 0.0);
     predict_all();
   }
 
@@ -137,18 +146,26 @@ class EventLoop final : public EngineImpl {
 
   double time() const override { return window_start(); }
   double update_window() const override { return h_; }
-  const ParticleState& state() const override { return s_; }
+  const ParticleState& state() const override { refresh_view(); return s_; }
   const Observables& observables() const override { return obs_; }
   const Scene& scene() const override { return scene_; }
-  Checkpoint checkpoint() const override { return {s_, k_, next_frame_, obs_, rng_.save()}; }
+  Checkpoint checkpoint() const override { return {state(), k_, next_frame_, obs_, rng_.save()}; }
 
  private:
   double window_start() const { return static_cast<double>(k_) * h_; }
+
+  void refresh_view() const {
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      const Particle& q = p_[i];
+      s_.x[i] = q.x; s_.y[i] = q.y; s_.vx[i] = q.vx; s_.vy[i] = q.vy;
+      s_.t_pos[i] = q.t_pos; s_.t_vel[i] = q.t_vel; s_.t_coll[i] = q.t_coll; s_.counter[i] = q.counter;
+    }
+  }
   double window_end() const { return static_cast<double>(k_ + 1) * h_; }
 
   // ---- one update window: steps (2)-(7) ----
   void process_window() {
-    run_window_events(BothCurrent{&s_.counter});  // stale events are dropped
+    run_window_events(BothCurrent{&p_});  // stale events are dropped
     queue_.clear();
   }
 
@@ -157,14 +174,16 @@ class EventLoop final : public EngineImpl {
   template <class Runs> void run_window_events(Runs&& runs) {
     const double t_end = window_end();
     std::uint64_t window_events = 0;
-    counter_at_window_start_ = s_.counter;
     while (!queue_.empty()) {
       const Event e = queue_.top();
       if (e.time >= t_end) break;
       queue_.pop();
       if (!runs(e)) continue;
       emit_frames(e.time, true);
-      if (++window_events > max_window_events_) throw collapse_error(e.time, window_events);
+      // Halfway to the limit the counters are noted, so that a collapse can name the particles
+      // busiest since: a copy at every window start would cost a pass over the state.
+      if (++window_events == collapse_watch_from()) counter_at_watch_ = counters();
+      if (window_events > max_window_events_) throw collapse_error(e.time, window_events);
       // In free flight either of the two may have predicted a pair: each runs in one order.
       if (e.is_wall()) process_wall(e); else process_pair(std::min(e.i, e.j), std::max(e.i, e.j), e.time);
     }
@@ -190,22 +209,22 @@ class EventLoop final : public EngineImpl {
         w[sp][a] = {response_from[sp][a], response_at_window_start_[sp][a], x.decay, x.noise_sd,
                     tray_velocity(L, t_prev), L.noise_over_mass > 0};
       }
-    const std::size_t n = s_.size();
+    const std::size_t n = p_.size();
     for (std::size_t i = 0; i < n; ++i) {
-      s_.x[i] += s_.vx[i] * (t - s_.t_pos[i]);
-      s_.y[i] += s_.vy[i] * (t - s_.t_pos[i]);
-      s_.t_pos[i] = t;
-      const int sp = s_.species[i];
-      if (active_[sp] && s_.t_vel[i] <= t_prev) {
-        if (s_.t_vel[i] == t_prev) {
-          double* v[2] = {&s_.vx[i], &s_.vy[i]};
+      p_[i].x += p_[i].vx * (t - p_[i].t_pos);
+      p_[i].y += p_[i].vy * (t - p_[i].t_pos);
+      p_[i].t_pos = t;
+      const int sp = p_[i].species;
+      if (active_[sp] && p_[i].t_vel <= t_prev) {
+        if (p_[i].t_vel == t_prev) {
+          double* v[2] = {&p_[i].vx, &p_[i].vy};
           for (int a = 0; a < 2; ++a) {
             const AxisWindow& aw = w[sp][a];
             const double xi = aw.noisy ? rng_.gaussian() : 0.0;
             *v[a] = exact ? exact_update(*v[a], aw.response_from, aw.response_to, aw.decay, aw.noise_sd, xi)
                           : first_order_update(axis_[sp][a], *v[a], aw.tray_from, dt, xi);
           }
-          s_.t_vel[i] = t;
+          p_[i].t_vel = t;
         } else {
           update_velocity(i, t);
         }
@@ -221,7 +240,7 @@ class EventLoop final : public EngineImpl {
   // without a branch (the slot is always written and kept if the particle leaves), instead of a
   // test at the end of each update.
   std::size_t gather_leaving_shells() {
-    const std::size_t n = s_.size();
+    const std::size_t n = p_.size();
     if (leaving_.size() < n) leaving_.resize(n);
     std::size_t leaving = 0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -241,10 +260,10 @@ class EventLoop final : public EngineImpl {
 
   // Langevin update of one particle from its last update to time t, both components.
   void update_velocity(std::size_t i, double t) {
-    const int sp = s_.species[i];
-    const double dt = t - s_.t_vel[i];
+    const int sp = p_[i].species;
+    const double dt = t - p_[i].t_vel;
     if (!active_[sp] || dt <= 0.0) return;
-    const double t_from = s_.t_vel[i];
+    const double t_from = p_[i].t_vel;
     const bool exact = scene_.timing.velocity_update == VelocityUpdate::kExact;
     const IntervalFactors& f = exact ? interval_factors(sp, dt) : IntervalFactors{};
     const std::array<double, 2>& response_to = exact ? responses_at(t)[sp] : std::array<double, 2>{};
@@ -255,7 +274,7 @@ class EventLoop final : public EngineImpl {
       const Phase phase_from = phase_near_window_start(t_from);
       for (int a = 0; a < 2; ++a) response_from[a] = periodic_response(gain_[sp][a], phase_from);
     }
-    double* v[2] = {&s_.vx[i], &s_.vy[i]};
+    double* v[2] = {&p_[i].vx, &p_[i].vy};
     for (int a = 0; a < 2; ++a) {
       const AxisLangevin& L = axis_[sp][a];
       const double xi = L.noise_over_mass > 0 ? rng_.gaussian() : 0.0;
@@ -264,7 +283,7 @@ class EventLoop final : public EngineImpl {
       else
         *v[a] = first_order_update(L, *v[a], tray_velocity(L, t_from), dt, xi);
     }
-    s_.t_vel[i] = t;
+    p_[i].t_vel = t;
   }
 
   // Both partners of a collision are updated to the same time, often from the same window
@@ -310,13 +329,13 @@ class EventLoop final : public EngineImpl {
   }
 
   GRANSEG_ALWAYS_INLINE void drift(std::size_t i, double t) {
-    s_.x[i] += s_.vx[i] * (t - s_.t_pos[i]);
-    s_.y[i] += s_.vy[i] * (t - s_.t_pos[i]);
-    s_.t_pos[i] = t;
+    p_[i].x += p_[i].vx * (t - p_[i].t_pos);
+    p_[i].y += p_[i].vy * (t - p_[i].t_pos);
+    p_[i].t_pos = t;
   }
 
   bool tc_applies(std::size_t i, double t) const {
-    return scene_.timing.tc_model && t - s_.t_coll[i] < scene_.timing.t_icolmin;
+    return scene_.timing.tc_model && t - p_[i].t_coll < scene_.timing.t_icolmin;
   }
 
   // ---- steps (3)-(5) for a pair ----
@@ -327,22 +346,22 @@ class EventLoop final : public EngineImpl {
       update_velocity(i, t);
       update_velocity(j, t);
     }
-    const Vec2 dr(s_.x[i] - s_.x[j], s_.y[i] - s_.y[j]);
-    const Vec2 dv(s_.vx[i] - s_.vx[j], s_.vy[i] - s_.vy[j]);
+    const Vec2 dr(p_[i].x - p_[j].x, p_[i].y - p_[j].y);
+    const Vec2 dv(p_[i].vx - p_[j].vx, p_[i].vy - p_[j].vy);
     bool collided = false;
     if (dr.dot(dv) < 0.0) {  // note [17]: after the update they may no longer approach
-      const int si = s_.species[i], sj = s_.species[j];
+      const int si = p_[i].species, sj = p_[j].species;
       const double r = (tc_applies(i, t) || tc_applies(j, t)) ? 1.0 : scene_.restitution.pair(si, sj);
       const PairImpulse imp = collide_pair(dr, dv, mass_[si], mass_[sj], r);
-      s_.vx[i] += imp.dv_i.x(); s_.vy[i] += imp.dv_i.y();
-      s_.vx[j] += imp.dv_j.x(); s_.vy[j] += imp.dv_j.y();
+      p_[i].vx += imp.dv_i.x(); p_[i].vy += imp.dv_i.y();
+      p_[j].vx += imp.dv_j.x(); p_[j].vy += imp.dv_j.y();
       obs_.virial += dr.norm() * imp.normal_impulse;
-      s_.t_coll[i] = s_.t_coll[j] = t;
+      p_[i].t_coll = p_[j].t_coll = t;
       ++obs_.collisions[si != sj ? kCP : (si == kC ? kCC : kPP)];
       collided = true;
     }
-    ++s_.counter[i];
-    ++s_.counter[j];
+    ++p_[i].counter;
+    ++p_[j].counter;
     ++obs_.events;
     if constexpr (kFreeFlight) {
       schedule_next(i);
@@ -364,19 +383,19 @@ class EventLoop final : public EngineImpl {
     const double t = e.time;
     drift(i, t);
     if constexpr (!kFreeFlight) update_velocity(i, t);
-    double& u = wall <= kRightWall ? s_.vx[i] : s_.vy[i];
+    double& u = wall <= kRightWall ? p_[i].vx : p_[i].vy;
     const bool upper = wall == kRightWall || wall == kTopWall;
     if (upper ? u > 0.0 : u < 0.0) {
-      const int sp = s_.species[i];
+      const int sp = p_[i].species;
       const double r = tc_applies(i, t) ? 1.0 : scene_.restitution.wall(sp);
       const double sin_wt = end_wall_moves(wall, end_amplitude_) ? phase_at(t).sin : 0.0;
       const double u_new = bounce_off_wall(u, wall_velocity_at_phase(wall, omega_, end_amplitude_, sin_wt), r);
       obs_.wall_impulse[wall] += mass_[sp] * std::abs(u_new - u);
       u = u_new;
-      s_.t_coll[i] = t;
+      p_[i].t_coll = t;
       ++obs_.collisions[sp == kC ? kCW : kPW];
     }
-    ++s_.counter[i];
+    ++p_[i].counter;
     ++obs_.events;
     if constexpr (kFreeFlight) {
       schedule_next(i);
@@ -396,10 +415,10 @@ class EventLoop final : public EngineImpl {
   // Separation and relative velocity of i and j at the later of their two clocks.
   struct Relative { Vec2 dr, dv; double t_ref, contact; };
   GRANSEG_ALWAYS_INLINE Relative relative(std::uint32_t i, std::uint32_t j) const {
-    const double t_ref = std::max(s_.t_pos[i], s_.t_pos[j]);
-    const double di = t_ref - s_.t_pos[i], dj = t_ref - s_.t_pos[j];
-    return {Vec2(s_.x[i] + s_.vx[i] * di - (s_.x[j] + s_.vx[j] * dj), s_.y[i] + s_.vy[i] * di - (s_.y[j] + s_.vy[j] * dj)),
-            Vec2(s_.vx[i] - s_.vx[j], s_.vy[i] - s_.vy[j]), t_ref, radius_[s_.species[i]] + radius_[s_.species[j]]};
+    const double t_ref = larger(p_[i].t_pos, p_[j].t_pos);
+    const double di = t_ref - p_[i].t_pos, dj = t_ref - p_[j].t_pos;
+    return {Vec2(p_[i].x + p_[i].vx * di - (p_[j].x + p_[j].vx * dj), p_[i].y + p_[i].vy * di - (p_[j].y + p_[j].vy * dj)),
+            Vec2(p_[i].vx - p_[j].vx, p_[i].vy - p_[j].vy), t_ref, radius_[p_[i].species] + radius_[p_[j].species]};
   }
 
   // time_to_contact_within's two cheap rejections, with the same arithmetic, so that a pair
@@ -421,28 +440,48 @@ class EventLoop final : public EngineImpl {
     return candidates;
   }
 
+  // Gathers into candidate_ i's listed partners other than skip that pass the cheap rejections
+  // against `bound`, and returns their number: eight at a time where the CPU allows
+  // (vector_scan.hpp), else one by one; the same partners in the same order either way.
+  std::uint32_t scan_approaching(std::uint32_t i, double bound, std::uint32_t skip) {
+#if defined(GRANSEG_VECTOR_SCAN)
+    if constexpr (std::is_same_v<Neighbours, ShellLists>) {
+      if (vector_scan_) {
+        if (candidate_.size() < nb_.row_capacity()) candidate_.resize(nb_.row_capacity());
+        return scan_approaching_avx512(p_.data(), nb_.row(i), nb_.row_size(i), p_[i], radius_, bound, skip, candidate_.data());
+      }
+    }
+#endif
+    return gather_candidates(
+        [&](auto&& f) { nb_.for_each_neighbour(i, f); },
+        [&](std::uint32_t j) {
+          const Relative r = relative(i, j);
+          return (j != skip) & may_touch_within(r.dr, r.dv, r.contact, bound - r.t_ref);
+        });
+  }
+
   void push_pair(std::uint32_t a, std::uint32_t b, double t_end) {
     if (a > b) std::swap(a, b);
     const double t = predict_pair(a, b, t_end);
-    if (t < t_end) queue_.push({t, a, b, s_.counter[a], s_.counter[b]});
+    if (t < t_end) queue_.push({t, a, b, p_[a].counter, p_[b].counter});
   }
 
   void push_wall(std::uint32_t i, double t_end) {
     int wall = 0;
     const double t = wall_contact_time(i, &wall);
     if (!(t < t_end)) return;
-    queue_.push({t, i, kWallPartner + static_cast<std::uint32_t>(wall), s_.counter[i], 0});
+    queue_.push({t, i, kWallPartner + static_cast<std::uint32_t>(wall), p_[i].counter, 0});
   }
 
   // When i next reaches a wall, and which (kNever if it rests).
   double wall_contact_time(std::uint32_t i, int* wall) const {
-    const double radius = radius_[s_.species[i]];
+    const double radius = radius_[p_[i].species];
     int upper_x = 0, upper_y = 0;
-    const double tx = time_to_wall(s_.x[i], s_.vx[i], radius, scene_.box.length_x, &upper_x);
-    const double ty = time_to_wall(s_.y[i], s_.vy[i], radius, scene_.box.length_y, &upper_y);
+    const double tx = time_to_wall(p_[i].x, p_[i].vx, radius, scene_.box.length_x, &upper_x);
+    const double ty = time_to_wall(p_[i].y, p_[i].vy, radius, scene_.box.length_y, &upper_y);
     const bool along_x = tx <= ty;
     *wall = along_x ? (upper_x ? kRightWall : kLeftWall) : (upper_y ? kTopWall : kBottomWall);
-    return s_.t_pos[i] + (along_x ? tx : ty);
+    return p_[i].t_pos + (along_x ? tx : ty);
   }
 
   // The reference path predicts plainly; the fast path's shortcuts are checked against it.
@@ -450,7 +489,7 @@ class EventLoop final : public EngineImpl {
     if constexpr (Neighbours::kAlwaysValid) {
       const double t_end = window_end();
       nb_.for_each_pair([&](std::uint32_t i, std::uint32_t j) { push_pair(i, j, t_end); });
-      for (std::uint32_t i = 0; i < s_.size(); ++i) push_wall(i, t_end);
+      for (std::uint32_t i = 0; i < p_.size(); ++i) push_wall(i, t_end);
     } else {
       predict_all_at_window_start();
     }
@@ -461,7 +500,7 @@ class EventLoop final : public EngineImpl {
   // order and only a few pass both, so the survivors are gathered without a branch first.
   void predict_all_at_window_start() {
     const double t0 = window_start(), t_end = window_end(), horizon = t_end - t0;
-    const std::uint32_t n = static_cast<std::uint32_t>(s_.size());
+    const std::uint32_t n = static_cast<std::uint32_t>(p_.size());
     // Three passes, each a short loop: the pairs that pass the cheap rejections, their exact
     // prediction, the walls. The queue orders events totally, so the order of pushes is free.
     std::size_t pairs = 0;
@@ -470,20 +509,20 @@ class EventLoop final : public EngineImpl {
         pair_i_.resize(2 * (pairs + nb_.row_capacity()));
         pair_j_.resize(pair_i_.size());
       }
-      const Vec2 ri(s_.x[i], s_.y[i]), vi(s_.vx[i], s_.vy[i]);
-      const double radius_i = radius_[s_.species[i]];
+      const Vec2 ri(p_[i].x, p_[i].y), vi(p_[i].vx, p_[i].vy);
+      const double radius_i = radius_[p_[i].species];
       nb_.for_each_upper_neighbour(i, [&](std::uint32_t j) {
         pair_i_[pairs] = i;
         pair_j_[pairs] = j;
-        pairs += static_cast<std::size_t>(may_touch_within(ri - Vec2(s_.x[j], s_.y[j]), vi - Vec2(s_.vx[j], s_.vy[j]),
-                                                           radius_i + radius_[s_.species[j]], horizon));
+        pairs += static_cast<std::size_t>(may_touch_within(ri - Vec2(p_[j].x, p_[j].y), vi - Vec2(p_[j].vx, p_[j].vy),
+                                                           radius_i + radius_[p_[j].species], horizon));
       });
     }
     for (std::size_t k = 0; k < pairs; ++k) {
       const std::uint32_t i = pair_i_[k], j = pair_j_[k];
-      const Vec2 dr = Vec2(s_.x[i], s_.y[i]) - Vec2(s_.x[j], s_.y[j]), dv = Vec2(s_.vx[i], s_.vy[i]) - Vec2(s_.vx[j], s_.vy[j]);
-      const double t = t0 + time_to_contact_within(dr, dv, radius_[s_.species[i]] + radius_[s_.species[j]], horizon);
-      if (t < t_end) queue_.push({t, i, j, s_.counter[i], s_.counter[j]});
+      const Vec2 dr = Vec2(p_[i].x, p_[i].y) - Vec2(p_[j].x, p_[j].y), dv = Vec2(p_[i].vx, p_[i].vy) - Vec2(p_[j].vx, p_[j].vy);
+      const double t = t0 + time_to_contact_within(dr, dv, radius_[p_[i].species] + radius_[p_[j].species], horizon);
+      if (t < t_end) queue_.push({t, i, j, p_[i].counter, p_[j].counter});
     }
     for (std::uint32_t i = 0; i < n; ++i)
       if (may_reach_wall(i, horizon)) push_wall(i, t_end);
@@ -495,11 +534,11 @@ class EventLoop final : public EngineImpl {
     // Most particles' shells lie clear of the walls, and the flight to the horizon stays inside.
     if constexpr (!Neighbours::kAlwaysValid)
       if (!nb_.shell_near_wall(i)) return false;
-    const double radius = radius_[s_.species[i]];
-    const double reach_x = std::abs(s_.vx[i]) * horizon * (1 + 1e-9), reach_y = std::abs(s_.vy[i]) * horizon * (1 + 1e-9);
+    const double radius = radius_[p_[i].species];
+    const double reach_x = std::abs(p_[i].vx) * horizon * (1 + 1e-9), reach_y = std::abs(p_[i].vy) * horizon * (1 + 1e-9);
     // One test of the nearer wall per axis instead of four short-circuit branches.
-    const double gap_x = std::min(s_.x[i], scene_.box.length_x - s_.x[i]) - radius;
-    const double gap_y = std::min(s_.y[i], scene_.box.length_y - s_.y[i]) - radius;
+    const double gap_x = std::min(p_[i].x, scene_.box.length_x - p_[i].x) - radius;
+    const double gap_y = std::min(p_[i].y, scene_.box.length_y - p_[i].y) - radius;
     return (gap_x <= reach_x) | (gap_y <= reach_y);
   }
 
@@ -508,29 +547,24 @@ class EventLoop final : public EngineImpl {
     if constexpr (Neighbours::kAlwaysValid) {
       nb_.for_each_neighbour(i, [&](std::uint32_t j) { if (j != skip) push_pair(i, j, t_end); });
     } else {
-      const std::uint32_t candidates = gather_candidates(
-          [&](auto&& f) { nb_.for_each_neighbour(i, f); },
-          [&](std::uint32_t j) {
-            const Relative r = relative(i, j);
-            return (j != skip) & may_touch_within(r.dr, r.dv, r.contact, t_end - r.t_ref);
-          });
+      const std::uint32_t candidates = scan_approaching(i, t_end, skip);
       for (std::uint32_t k = 0; k < candidates; ++k) push_pair(i, candidate_[k], t_end);
     }
     // The reference path predicts plainly, so that the tests check the shortcut against it.
-    if (Neighbours::kAlwaysValid || may_reach_wall(i, t_end - s_.t_pos[i])) push_wall(i, t_end);
+    if (Neighbours::kAlwaysValid || may_reach_wall(i, t_end - p_[i].t_pos)) push_wall(i, t_end);
   }
 
   // ---- free flight: one pending event per particle ----
   // The shells start around every particle's position now (each at its own clock), and every
   // particle gets its first event.
   void start_free_flight() {
-    if constexpr (std::is_same_v<Queue, FreeFlightQueue>) queue_ = Queue(h_ / kCalendarDaysPerWindow, StillCurrent{&s_.counter});
-    const std::size_t n = s_.size();
+    if constexpr (std::is_same_v<Queue, FreeFlightQueue>) queue_ = Queue(h_ / kCalendarDaysPerWindow, StillCurrent{&p_});
+    const std::size_t n = p_.size();
     centre_x_.resize(n);
     centre_y_.resize(n);
     for (std::size_t i = 0; i < n; ++i)
       free_flight_shell_centre(i, window_start(), shell_base_, &centre_x_[i], &centre_y_[i]);
-    nb_.build(centre_x_, centre_y_, s_.species, {scene_.box.length_x, scene_.box.length_y, &radius_vec_}, shell_base_);
+    nb_.build(centre_x_, centre_y_, species_, {scene_.box.length_x, scene_.box.length_y, &radius_vec_}, shell_base_);
     for (std::uint32_t i = 0; i < n; ++i) schedule_next(i);
   }
 
@@ -540,13 +574,13 @@ class EventLoop final : public EngineImpl {
   // the shell and predicts again (the flight goes on unchanged, so no one else is affected).
   void process_free_flight_window() {
     run_window_events([&](const Event& e) {
-      if (!StillCurrent{&s_.counter}(e)) return false;  // its particle has a newer event
+      if (!StillCurrent{&p_}(e)) return false;  // its particle has a newer event
       if (e.is_shell_exit()) {
         move_shell(e.i, e.time);
         schedule_next(e.i);
         return false;
       }
-      if (e.is_pair() && s_.counter[e.j] != e.cj) {
+      if (e.is_pair() && p_[e.j].counter != e.cj) {
         schedule_next(e.i);
         return false;
       }
@@ -557,13 +591,13 @@ class EventLoop final : public EngineImpl {
   // Queues i's earliest event: the first of its shell exit, its wall contact and its contacts
   // with the particles listed for it (equal times: the smaller partner code, so contacts first).
   void schedule_next(std::uint32_t i) {
-    Event next{kNever, i, kShellExitPartner, s_.counter[i], 0};
+    Event next{kNever, i, kShellExitPartner, p_[i].counter, 0};
     auto consider = [&](double t, std::uint32_t partner) {
       if (t < next.time || (t == next.time && partner < next.j)) { next.time = t; next.j = partner; }
     };
     if constexpr (!Neighbours::kAlwaysValid)
-      next.time = s_.t_pos[i] + nb_.time_to_leave(i, s_.x[i], s_.y[i], s_.vx[i], s_.vy[i]);
-    if (may_reach_wall(i, next.time - s_.t_pos[i])) {
+      next.time = p_[i].t_pos + nb_.time_to_leave(i, p_[i].x, p_[i].y, p_[i].vx, p_[i].vy);
+    if (may_reach_wall(i, next.time - p_[i].t_pos)) {
       int wall = 0;
       const double t_wall = wall_contact_time(i, &wall);
       consider(t_wall, kWallPartner + static_cast<std::uint32_t>(wall));
@@ -574,30 +608,24 @@ class EventLoop final : public EngineImpl {
     // each was a quarter of the run's mispredictions), so those that pass against the best time
     // before any contact are gathered without a branch first: a pair rejected against that time
     // is rejected against any earlier one, so the survivors give the same event.
-    const double bound = next.time;
-    const std::uint32_t candidates = gather_candidates(
-        [&](auto&& f) { nb_.for_each_neighbour(i, f); },
-        [&](std::uint32_t j) {
-          const Relative r = relative(i, j);
-          return may_touch_within(r.dr, r.dv, r.contact, bound - r.t_ref);
-        });
+    const std::uint32_t candidates = scan_approaching(i, next.time, kNoPartner);
     for (std::uint32_t k = 0; k < candidates; ++k) {
       const std::uint32_t j = candidate_[k];
       const Relative r = relative(i, j);
       consider(r.t_ref + time_to_contact_within(r.dr, r.dv, r.contact, next.time - r.t_ref), j);
     }
     if (next.time == kNever) return;  // at rest with no one approaching: a partner's event will come
-    if (next.is_pair()) next.cj = s_.counter[next.j];
+    if (next.is_pair()) next.cj = p_[next.j].counter;
     queue_.push(next);
   }
 
   // The shell goes ahead of i along its flight, so that i crosses most of it before leaving.
   void free_flight_shell_centre(std::size_t i, double t, double shell, double* cx, double* cy) const {
-    const double dt = t - s_.t_pos[i];
-    const double speed = std::sqrt(s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i]);  // hypot is a libm call
+    const double dt = t - p_[i].t_pos;
+    const double speed = std::sqrt(p_[i].vx * p_[i].vx + p_[i].vy * p_[i].vy);  // hypot is a libm call
     const double along = speed > 0 ? kShellLead * shell / speed : 0.0;
-    *cx = s_.x[i] + s_.vx[i] * (dt + along);
-    *cy = s_.y[i] + s_.vy[i] * (dt + along);
+    *cx = p_[i].x + p_[i].vx * (dt + along);
+    *cy = p_[i].y + p_[i].vy * (dt + along);
   }
 
   void move_shell(std::uint32_t i, double t) {
@@ -615,8 +643,8 @@ class EventLoop final : public EngineImpl {
   GRANSEG_ALWAYS_INLINE bool leaves_shell(std::size_t i) const {
     if constexpr (Neighbours::kAlwaysValid) return false;
     else {
-      const double dt = window_end() - s_.t_pos[i];
-      return nb_.outside_shell(static_cast<std::uint32_t>(i), s_.x[i] + s_.vx[i] * dt, s_.y[i] + s_.vy[i] * dt);
+      const double dt = window_end() - p_[i].t_pos;
+      return nb_.outside_shell(static_cast<std::uint32_t>(i), p_[i].x + p_[i].vx * dt, p_[i].y + p_[i].vy * dt);
     }
   }
 
@@ -625,13 +653,13 @@ class EventLoop final : public EngineImpl {
   // position and the one at the window end inside: lead in [flight - shell, shell] (with 1 %
   // to spare). False if the flight to the window end is longer than the shell's diameter.
   bool shell_centre(std::size_t i, double shell, double* cx, double* cy) const {
-    const double speed = std::sqrt(s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i]);  // hypot is a libm call
-    const double flight = speed * (window_end() - s_.t_pos[i]);
+    const double speed = std::sqrt(p_[i].vx * p_[i].vx + p_[i].vy * p_[i].vy);  // hypot is a libm call
+    const double flight = speed * (window_end() - p_[i].t_pos);
     if (flight - 0.99 * shell > 0.99 * shell) return false;
     const double lead = std::clamp(kShellLead * shell, flight - 0.99 * shell, 0.99 * shell);
     const double along = speed > 0 ? lead / speed : 0.0;
-    *cx = s_.x[i] + s_.vx[i] * along;
-    *cy = s_.y[i] + s_.vy[i] * along;
+    *cx = p_[i].x + p_[i].vx * along;
+    *cy = p_[i].y + p_[i].vy * along;
     return true;
   }
 
@@ -647,17 +675,17 @@ class EventLoop final : public EngineImpl {
   // All shells anew, each particle as stored (t_pos may differ between particles); the shell
   // widens if the longest flight to the window end needs it.
   void rebuild() {
-    const std::size_t n = s_.size();
+    const std::size_t n = p_.size();
     double flight2 = 0;
     for (std::size_t i = 0; i < n; ++i)
-      flight2 = std::max(flight2, (s_.vx[i] * s_.vx[i] + s_.vy[i] * s_.vy[i]) * (window_end() - s_.t_pos[i]) *
-                                      (window_end() - s_.t_pos[i]));
+      flight2 = std::max(flight2, (p_[i].vx * p_[i].vx + p_[i].vy * p_[i].vy) * (window_end() - p_[i].t_pos) *
+                                      (window_end() - p_[i].t_pos));
     // 0.75: every flight then stays below the 1.98 shells that shell_centre can place.
     const double shell = std::max(shell_base_, 0.75 * std::sqrt(flight2));
     centre_x_.resize(n);
     centre_y_.resize(n);
     for (std::size_t i = 0; i < n; ++i) shell_centre(i, shell, &centre_x_[i], &centre_y_[i]);
-    nb_.build(centre_x_, centre_y_, s_.species, {scene_.box.length_x, scene_.box.length_y, &radius_vec_}, shell);
+    nb_.build(centre_x_, centre_y_, species_, {scene_.box.length_x, scene_.box.length_y, &radius_vec_}, shell);
   }
 
   // ---- data taking (steps 9-10) ----
@@ -673,18 +701,18 @@ class EventLoop final : public EngineImpl {
   }
 
   void record_frame(double t) {
-    const std::size_t n = s_.size();
+    const std::size_t n = p_.size();
     frame_x_.resize(n);
     frame_y_.resize(n);
     Frame f;
     f.time = t;
     f.index = next_frame_;
     for (std::size_t i = 0; i < n; ++i) {
-      frame_x_[i] = s_.x[i] + s_.vx[i] * (t - s_.t_pos[i]);
-      frame_y_[i] = s_.y[i] + s_.vy[i] * (t - s_.t_pos[i]);
-      const int sp = s_.species[i];
-      f.kinetic_energy[sp][0] += 0.5 * mass_[sp] * s_.vx[i] * s_.vx[i];
-      f.kinetic_energy[sp][1] += 0.5 * mass_[sp] * s_.vy[i] * s_.vy[i];
+      frame_x_[i] = p_[i].x + p_[i].vx * (t - p_[i].t_pos);
+      frame_y_[i] = p_[i].y + p_[i].vy * (t - p_[i].t_pos);
+      const int sp = p_[i].species;
+      f.kinetic_energy[sp][0] += 0.5 * mass_[sp] * p_[i].vx * p_[i].vx;
+      f.kinetic_energy[sp][1] += 0.5 * mass_[sp] * p_[i].vy * p_[i].vy;
       ++f.count[sp];
     }
     f.interval = t - obs_.since;
@@ -700,7 +728,8 @@ class EventLoop final : public EngineImpl {
       const double lengths[4] = {ly - 2 * r_mean, ly - 2 * r_mean, lx - 2 * r_mean, lx - 2 * r_mean};
       for (int w = 0; w < 4; ++w) f.wall_pressure[w] = obs_.wall_impulse[w] / (f.interval * lengths[w]);
     }
-    f.x = &frame_x_; f.y = &frame_y_; f.vx = &s_.vx; f.vy = &s_.vy; f.species = &s_.species;
+    const ParticleState& view = state();
+    f.x = &frame_x_; f.y = &frame_y_; f.vx = &view.vx; f.vy = &view.vy; f.species = &view.species;
     f.totals = &obs_;
     observer_->on_frame(f);
     obs_.virial = 0;
@@ -708,10 +737,17 @@ class EventLoop final : public EngineImpl {
     obs_.since = t;
   }
 
+  std::uint64_t collapse_watch_from() const { return max_window_events_ / 2; }
+  std::vector<std::uint32_t> counters() const {
+    std::vector<std::uint32_t> c(p_.size());
+    for (std::size_t i = 0; i < p_.size(); ++i) c[i] = p_[i].counter;
+    return c;
+  }
+
   CollapseError collapse_error(double t, std::uint64_t events) const {
-    std::vector<std::uint32_t> order(s_.size());
+    std::vector<std::uint32_t> order(p_.size());
     std::iota(order.begin(), order.end(), 0u);
-    auto busy = [&](std::uint32_t i) { return s_.counter[i] - counter_at_window_start_[i]; };
+    auto busy = [&](std::uint32_t i) { return p_[i].counter - counter_at_watch_[i]; };
     const std::size_t shown = std::min<std::size_t>(5, order.size());
     std::partial_sort(order.begin(), order.begin() + shown, order.end(),
                       [&](auto a, auto b) { return busy(a) > busy(b); });
@@ -722,14 +758,19 @@ class EventLoop final : public EngineImpl {
         << "timing.max_events_per_particle_per_window = " << scene_.timing.max_events_per_particle_per_window
         << " per particle). Most active particles:";
     for (std::size_t k = 0; k < shown; ++k)
-      msg << " #" << order[k] << " (" << species_name(s_.species[order[k]]) << ", " << busy(order[k])
-          << " events, at x = " << s_.x[order[k]] << " m, y = " << s_.y[order[k]] << " m)";
+      msg << " #" << order[k] << " (" << species_name(p_[order[k]].species) << ", in " << busy(order[k])
+          << " of the window's last " << events - collapse_watch_from() << " events, at x = " << p_[order[k]].x << " m, y = " << p_[order[k]].y << " m)";
     msg << ". Enable the TC model (timing.tc_model = true) or raise restitution.";
     return CollapseError(msg.str());
   }
 
   Scene scene_;
-  ParticleState s_;
+  // The state in the interface's layout: as given at the start, then brought up to date from
+  // p_ whenever someone asks for it (frames, checkpoints, state()).
+  mutable ParticleState s_;
+  Particles p_;
+  std::vector<std::uint8_t> species_;  // p_'s species as an array, for the neighbour lists
+  bool vector_scan_ = false;  // scan_approaching uses AVX-512
   RandomStream rng_;
   Neighbours nb_;
   Queue queue_;
@@ -754,7 +795,7 @@ class EventLoop final : public EngineImpl {
   std::vector<std::uint32_t> leaving_;
   std::vector<std::uint32_t> candidate_ = std::vector<std::uint32_t>(64);
   std::vector<std::uint32_t> pair_i_, pair_j_;  // the window-start prediction's candidate pairs
-  std::vector<std::uint32_t> counter_at_window_start_;
+  std::vector<std::uint32_t> counter_at_watch_;  // the counters halfway to the collapse limit
   Observer* observer_ = nullptr;
 };
 
@@ -785,6 +826,15 @@ std::unique_ptr<EngineImpl> make_loop(const Scene& scene, ParticleState state, s
 }  // namespace engine_detail
 
 using engine_detail::make_loop;
+
+bool vector_scan_available() {
+#if defined(GRANSEG_VECTOR_SCAN) && (defined(__x86_64__) || defined(_M_X64))
+  static const bool available = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
+  return available;
+#else
+  return false;
+#endif
+}
 
 Engine::Engine(const Scene& scene, ParticleState initial, EngineOptions options) {
   initial.t_pos.assign(initial.size(), 0.0);

@@ -23,7 +23,13 @@ struct EngineOptions {
   // Runs a scene without Langevin forces in update windows all the same (it otherwise flies
   // free, one pending event per particle): to compare the two loops.
   bool update_windows = false;
+  // Scans the neighbour rows eight partners at a time where the CPU has AVX-512 (see
+  // vector_scan_available); false keeps the scalar loop. The same bits either way.
+  bool vector_scan = true;
 };
+
+// Whether this build has the AVX-512 partner scan and the CPU runs it.
+bool vector_scan_available();
 
 // Simulated time stopped advancing (inelastic collapse): names the time and the particles.
 struct CollapseError : std::runtime_error {

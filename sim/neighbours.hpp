@@ -78,6 +78,9 @@ class ShellLists {
     const std::uint32_t* row = &list_[std::size_t(i) * capacity_];
     for (std::uint32_t k = 0; k < count_[i]; ++k) f(row[k]);
   }
+  // Row i as an array (what for_each_neighbour walks), for the vector scan.
+  const std::uint32_t* row(std::uint32_t i) const { return &list_[std::size_t(i) * capacity_]; }
+  std::uint32_t row_size(std::uint32_t i) const { return count_[i]; }
   // The partners j > i: over all i, each pair once.
   template <class F> void for_each_upper_neighbour(std::uint32_t i, F&& f) const {
     const std::uint32_t* row = &list_[std::size_t(i) * capacity_];

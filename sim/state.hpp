@@ -1,6 +1,7 @@
-// Particle state as a structure of arrays: the update sweep streams through x, y, vx, vy and
-// the two clocks, and the prediction loop through positions and velocities only, so each
-// loop touches contiguous doubles and nothing else.
+// Particle state as the interface hands it around (initial conditions, frames, checkpoints,
+// output): a structure of arrays, one array per field, as H5MD stores them. The event loop
+// works on its own copy, one record per particle (particle_record.hpp), and writes it back here
+// when asked.
 #pragma once
 #include <cstdint>
 #include <vector>

@@ -122,6 +122,21 @@ TEST(ReferencePath, ElasticGasAgreesBitForBit) {
   EXPECT_TRUE(same_state(fast.state(), slow.state()));
 }
 
+// The AVX-512 scan of the neighbour rows must keep exactly the partners the scalar loop keeps:
+// both species, rows longer and shorter than eight, the collision partner skipped (windows) and
+// free flight.
+TEST(VectorScan, GivesTheSameBitsAsTheScalarScan) {
+  if (!vector_scan_available()) GTEST_SKIP() << "no AVX-512 F and VL on this CPU (or in this build)";
+  EngineOptions scalar;
+  scalar.vector_scan = false;
+  for (const Scene& s : {standard_scene(0.03, 0.015, 40, 250, 0.2), elastic_gas(300, 0.6, 5.0)}) {
+    const auto [vector, plain] = run_default_and(s, scalar);
+    EXPECT_TRUE(same_state(vector.state(), plain.state())) << s.source;
+    EXPECT_EQ(vector.observables().collisions, plain.observables().collisions) << s.source;
+    EXPECT_GT(vector.observables().events, 1000u) << s.source;
+  }
+}
+
 TEST(Checkpoint, ResumingContinuesBitIdentically) {
   for (RandomStreamKind stream : {RandomStreamKind::kGslMt19937, RandomStreamKind::kBoostMt19937_64}) {
     Scene s = standard_scene(0.03, 0.015, 40, 250, 0.2);

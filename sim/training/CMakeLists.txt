@@ -3,7 +3,8 @@
 # properties are per directory: here the engine's sources must not depend on the profile that
 # their instrumented objects produce.
 list(TRANSFORM granseg_sim_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/../ OUTPUT_VARIABLE training_sources)
-add_library(granseg_sim_instrumented STATIC ${training_sources})
+add_library(granseg_sim_instrumented STATIC ${training_sources} ${granseg_vector_scan_objects})
+target_compile_definitions(granseg_sim_instrumented PRIVATE ${granseg_sim_definitions})
 target_include_directories(granseg_sim_instrumented PUBLIC ${granseg_sim_includes})
 target_link_libraries(granseg_sim_instrumented PUBLIC ${granseg_sim_dependencies})
 # One thread, so plain counters are exact and cheap.
