@@ -2,7 +2,8 @@ cmake_minimum_required(VERSION 3.25)
 project(granseg VERSION 0.1.0 LANGUAGES C CXX)
 
 # The physics model version enters the run cache key (issue 5): bump it whenever a change
-# alters trajectories for the same scene and seed.
+# alters trajectories for the same scene and seed. (Scenes without Langevin forces, which no
+# figure runs, also carry their loop in the key: figures/pipeline/plan.cpp.)
 set(GRANSEG_MODEL_VERSION 4)  # 2: the paper's replica initial conditions; 3: compression relaxes up to 10 000 sweeps a step; 4: Boost random stream by default, series for sin, cos, exp within a window
 
 set(CMAKE_CXX_STANDARD 20)

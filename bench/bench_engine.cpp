@@ -61,9 +61,9 @@ EngineOptions reference_path() {
   o.reference_path = true;
   return o;
 }
-EngineOptions in_update_windows() {
+EngineOptions with_loop(EngineOptions::ForceFreeLoop loop) {
   EngineOptions o;
-  o.update_windows = true;
+  o.force_free_loop = loop;
   return o;
 }
 EngineOptions scalar_scan() {
@@ -179,27 +179,22 @@ int main(int argc, char** argv) {
     const Scene big = testing::elastic_gas(10000, 0.6, elastic_duration, 0.05);
     const ParticleState ib = make_initial_state(big);
     const Measure f = median(big, ib, fast_path(), elastic_duration, repeats);
-    std::printf("elastic disks N=10000 phi=0.6, fast path (free flight): %.3g collisions per wall s\n", f.collisions / f.wall);
-    if (vector_scan_available()) {  // the AVX-512 partner scan against the scalar one, interleaved
-      std::vector<Measure> vector, scalar;
-      for (int r = 0; r < std::max(3, repeats); ++r) {
-        vector.push_back(run_once(big, ib, fast_path(), elastic_duration, 0));
-        scalar.push_back(run_once(big, ib, scalar_scan(), elastic_duration, 0));
-      }
-      const Measure v = median_of(vector), sc = median_of(scalar);
-      std::printf("  AVX-512 partner scan %.3g, scalar scan %.3g collisions per wall s (interleaved): %.3fx\n",
-                  v.collisions / v.wall, sc.collisions / sc.wall, (v.collisions / v.wall) / (sc.collisions / sc.wall));
-    } else {
-      std::printf("  (no AVX-512 partner scan on this CPU or build: the scalar scan above)\n");
+    std::printf("elastic disks N=10000 phi=0.6, fast path (adaptive windows): %.3g collisions per wall s\n", f.collisions / f.wall);
+    // The engine's three loops for a scene without forces, and the scalar partner scan,
+    // interleaved run by run so that the machine's load falls on all alike.
+    struct Variant { const char* name; EngineOptions options; std::vector<Measure> runs; };
+    std::vector<Variant> variants = {{"adaptive windows", fast_path(), {}},
+                                     {"free flight", with_loop(EngineOptions::ForceFreeLoop::kFreeFlight), {}},
+                                     {"windows of t_minupdate/2 = 0.05 s", with_loop(EngineOptions::ForceFreeLoop::kSceneWindows), {}}};
+    if (vector_scan_available()) variants.push_back({"adaptive windows, scalar partner scan", scalar_scan(), {}});
+    for (int r = 0; r < std::max(3, repeats); ++r)
+      for (Variant& v : variants) v.runs.push_back(run_once(big, ib, v.options, elastic_duration, 0));
+    const Measure base = median_of(variants[0].runs);
+    for (const Variant& v : variants) {
+      const Measure m = median_of(v.runs);
+      std::printf("  %s: %.3g collisions per wall s, adaptive windows %.2fx (interleaved)\n", v.name,
+                  m.collisions / m.wall, (base.collisions / base.wall) / (m.collisions / m.wall));
     }
-    // The same in update windows of 0.05 s (about 0.3 collisions per disk per window).
-    const Measure w = median(big, ib, in_update_windows(), elastic_duration, repeats);
-    std::printf("  the same in update windows (EngineOptions::update_windows): %.3g collisions per wall s, free flight %.2fx\n",
-                w.collisions / w.wall, (f.collisions / f.wall) / (w.collisions / w.wall));
-    // The windows' speed hangs on their length, which such a scene does not fix; free flight's does not.
-    const Scene long_windows = testing::elastic_gas(10000, 0.6, elastic_duration, 0.2);
-    const Measure lw = median(long_windows, ib, in_update_windows(), elastic_duration, repeats);
-    std::printf("  in update windows of 0.2 s (4x): %.3g collisions per wall s\n", lw.collisions / lw.wall);
     const Scene small = testing::elastic_gas(1000, 0.6, 1.0, 0.05);
     const ParticleState is = make_initial_state(small);
     const Measure fs = median(small, is, fast_path(), 1.0, repeats), rs = median(small, is, reference_path(), 1.0, repeats);

@@ -27,7 +27,7 @@ for ((r = 1; r <= rounds; ++r)); do
     taskset -c "$core" "$bench" 1 standard elastic > "$out/run"
     quarter=$(figure '^standard scene, quarter tray.*: ([0-9.e+]+) simulated.*')
     full=$(figure '^standard scene, full tray.*: ([0-9.e+]+) simulated.*')
-    elastic=$(figure '^elastic disks N=10000.*free flight\): ([0-9.e+]+) collisions.*')
+    elastic=$(figure '^elastic disks N=10000.*fast path[^:]*: ([0-9.e+]+) collisions.*')
     echo "$core $quarter $full $elastic" >> "$out/figures"
     echo "round $r, core $core: quarter tray $quarter, full tray $full simulated s per wall s; elastic disks N = 10^4 $elastic collisions per wall s"
   done

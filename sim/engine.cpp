@@ -23,6 +23,7 @@ class EngineImpl {
   virtual void run_until(double t_end, Observer& observer) = 0;
   virtual double time() const = 0;
   virtual double update_window() const = 0;
+  virtual double window_length() const = 0;
   virtual const ParticleState& state() const = 0;
   virtual const Observables& observables() const = 0;
   virtual Checkpoint checkpoint() const = 0;
@@ -63,23 +64,31 @@ struct BothCurrent {
 using WindowQueue = CalendarQueue<BothCurrent>;
 // The calendar's first day, in update windows (it adapts to the events' rate).
 constexpr double kCalendarDaysPerWindow = 16;
+// Adaptive windows (scenes without Langevin forces): a window is halved after holding more than
+// kMostEventsPerParticle events per particle or an rms flight longer than the smallest radius,
+// and doubled after fewer than kFewestEventsPerParticle if the flight allows, up to
+// kLongestSpan update intervals (elastic disks at area fractions 0.2-0.6; docs/performance.md).
+constexpr double kFewestEventsPerParticle = 0.35;
+constexpr double kMostEventsPerParticle = 1.0;
+constexpr std::int64_t kLongestSpan = 64;
 
 // Scenes without Langevin forces (no damping, no noise) and with still walls change velocities
-// only at collisions: they need no update windows (below).
+// only at collisions: nothing fixes their windows (adaptive windows, or free flight, below).
 bool in_free_flight(const Scene& scene) {
   for (const SpeciesParams& p : scene.species)
     if (p.count > 0 && (std::isfinite(p.relaxation_time()) || p.noise_x > 0 || p.noise_y > 0)) return false;
   return !(scene.tray.end_walls_move && scene.tray.end_wall_amplitude != 0 && scene.tray.angular_frequency() != 0);
 }
 
-// The loop of Sec. II B. kFreeFlight (scenes for which in_free_flight holds) keeps the same
+// The loop of Sec. II B; for scenes for which in_free_flight holds, in adaptive windows
+// (adapt_span). kFreeFlight (EngineOptions::ForceFreeLoop::kFreeFlight) keeps the same
 // collisions, walls and observables but drops the update windows: each particle keeps one
 // pending event, the earliest of its contacts, its wall and its shell exit, as in
 // Smallenburg's EDMD; the windows remain only as the steps of run_until, frames and checks.
 template <class Neighbours, class Queue, bool kFreeFlight>
 class EventLoop final : public EngineImpl {
  public:
-  EventLoop(const Scene& scene, ParticleState state, std::int64_t window, std::int64_t next_frame,
+  EventLoop(const Scene& scene, ParticleState state, std::int64_t window, std::int64_t span, std::int64_t next_frame,
             const Observables& obs, const EngineOptions& options)
       : scene_(scene), s_(std::move(state)), rng_(scene.random_stream, scene.seed), k_(window), next_frame_(next_frame), obs_(obs) {
     p_.resize(s_.size());
@@ -100,6 +109,12 @@ class EventLoop final : public EngineImpl {
       driven_ = driven_ || drive != 0.0;
     }
     h_ = 0.5 * scene_.timing.t_minupdate;
+    adaptive_ = !kFreeFlight && in_free_flight(scene_) &&
+                options.force_free_loop == EngineOptions::ForceFreeLoop::kAdaptiveWindows;
+    span_ = adaptive_ ? std::max<std::int64_t>(1, span) : 1;
+    smallest_radius_ = INFINITY;
+    for (int sp = 0; sp < kSpeciesCount; ++sp)
+      if (scene_.species[sp].count > 0) smallest_radius_ = std::min(smallest_radius_, scene_.species[sp].radius);
     omega_ = scene_.tray.angular_frequency();
     end_amplitude_ = scene_.tray.end_walls_move ? scene_.tray.end_wall_amplitude : 0.0;
     const double r_min = std::min(radius_[0], radius_[1]);
@@ -134,8 +149,11 @@ class EventLoop final : public EngineImpl {
         ++obs_.windows;
         emit_frames(window_start(), true);
       } else {
+        const std::uint64_t events_before = obs_.events;
         process_window();
-        ++k_;
+        k_ += span_;
+        last_span_ = span_;
+        if (adaptive_) adapt_span(obs_.events - events_before);
         sweep();
         emit_frames(window_start(), true);
         predict_all();
@@ -146,10 +164,11 @@ class EventLoop final : public EngineImpl {
 
   double time() const override { return window_start(); }
   double update_window() const override { return h_; }
+  double window_length() const override { return static_cast<double>(span_) * h_; }
   const ParticleState& state() const override { refresh_view(); return s_; }
   const Observables& observables() const override { return obs_; }
   const Scene& scene() const override { return scene_; }
-  Checkpoint checkpoint() const override { return {state(), k_, next_frame_, obs_, rng_.save()}; }
+  Checkpoint checkpoint() const override { return {state(), k_, span_, next_frame_, obs_, rng_.save()}; }
 
  private:
   double window_start() const { return static_cast<double>(k_) * h_; }
@@ -161,7 +180,24 @@ class EventLoop final : public EngineImpl {
       s_.t_pos[i] = q.t_pos; s_.t_vel[i] = q.t_vel; s_.t_coll[i] = q.t_coll; s_.counter[i] = q.counter;
     }
   }
-  double window_end() const { return static_cast<double>(k_ + 1) * h_; }
+  double window_end() const { return static_cast<double>(k_ + span_) * h_; }
+
+  // After each window of a scene without Langevin forces: the next one spans twice or half as
+  // many update intervals (kFewestEventsPerParticle and the others above), never past the
+  // scene's end. Velocities change only at collisions, so those now are those at the next
+  // window start, and a run resumed there decides the same.
+  void adapt_span(std::uint64_t window_events) {
+    const double n = static_cast<double>(p_.size());
+    double speed2 = 0;
+    for (const Particle& q : p_) speed2 += q.vx * q.vx + q.vy * q.vy;
+    const double flight = std::sqrt(speed2 / n) * window_length();
+    const double per_particle = static_cast<double>(window_events) / n;
+    if ((per_particle > kMostEventsPerParticle || flight > smallest_radius_) && span_ > 1)
+      span_ /= 2;
+    else if (per_particle < kFewestEventsPerParticle && 2 * flight <= smallest_radius_ && span_ < kLongestSpan)
+      span_ *= 2;
+    while (span_ > 1 && static_cast<double>(k_ + span_) * h_ > scene_.timing.duration * (1 + 1e-12)) span_ /= 2;
+  }
 
   // ---- one update window: steps (2)-(7) ----
   void process_window() {
@@ -183,7 +219,7 @@ class EventLoop final : public EngineImpl {
       // Halfway to the limit the counters are noted, so that a collapse can name the particles
       // busiest since: a copy at every window start would cost a pass over the state.
       if (++window_events == collapse_watch_from()) counter_at_watch_ = counters();
-      if (window_events > max_window_events_) throw collapse_error(e.time, window_events);
+      if (window_events > max_window_events_ * static_cast<std::uint64_t>(span_)) throw collapse_error(e.time, window_events);
       // In free flight either of the two may have predicted a pair: each runs in one order.
       if (e.is_wall()) process_wall(e); else process_pair(std::min(e.i, e.j), std::max(e.i, e.j), e.time);
     }
@@ -193,7 +229,7 @@ class EventLoop final : public EngineImpl {
   // ---- step (8): bring every particle to the window start and update the stale ones ----
   void sweep() {
     const double t = window_start();
-    const double t_prev = static_cast<double>(k_ - 1) * h_;
+    const double t_prev = static_cast<double>(k_ - last_span_) * h_;
     const double dt = t - t_prev;
     const bool exact = scene_.timing.velocity_update == VelocityUpdate::kExact;
     // The responses remembered at the previous window start are those at t_prev.
@@ -737,7 +773,7 @@ class EventLoop final : public EngineImpl {
     obs_.since = t;
   }
 
-  std::uint64_t collapse_watch_from() const { return max_window_events_ / 2; }
+  std::uint64_t collapse_watch_from() const { return max_window_events_ * static_cast<std::uint64_t>(span_) / 2; }
   std::vector<std::uint32_t> counters() const {
     std::vector<std::uint32_t> c(p_.size());
     for (std::size_t i = 0; i < p_.size(); ++i) c[i] = p_[i].counter;
@@ -788,6 +824,10 @@ class EventLoop final : public EngineImpl {
   bool driven_ = false;  // some component feels the tray (else no phase is ever needed)
   double h_ = 0, omega_ = 0, end_amplitude_ = 0;
   std::int64_t k_ = 0, next_frame_ = 0;
+  // Adaptive windows: the current window spans span_ update intervals, the last one last_span_.
+  bool adaptive_ = false;
+  std::int64_t span_ = 1, last_span_ = 1;
+  double smallest_radius_ = 0;  // of the species present, m
   Observables obs_;
   double shell_base_ = 0;
   std::uint64_t max_window_events_ = 0;
@@ -800,32 +840,34 @@ class EventLoop final : public EngineImpl {
 };
 
 template <class Loop>
-std::unique_ptr<EngineImpl> make_loop_of(const Scene& scene, ParticleState state, std::int64_t window,
+std::unique_ptr<EngineImpl> make_loop_of(const Scene& scene, ParticleState state, std::int64_t window, std::int64_t span,
                                          std::int64_t next_frame, const Observables& obs,
                                          const std::vector<unsigned char>* rng_state, const EngineOptions& options) {
-  auto loop = std::make_unique<Loop>(scene, std::move(state), window, next_frame, obs, options);
+  auto loop = std::make_unique<Loop>(scene, std::move(state), window, span, next_frame, obs, options);
   if (rng_state) loop->restore_rng(*rng_state);
   return loop;
 }
 
-std::unique_ptr<EngineImpl> make_loop(const Scene& scene, ParticleState state, std::int64_t window,
+std::unique_ptr<EngineImpl> make_loop(const Scene& scene, ParticleState state, std::int64_t window, std::int64_t span,
                                       std::int64_t next_frame, const Observables& obs,
                                       const std::vector<unsigned char>* rng_state, const EngineOptions& options) {
   validate_scene(scene);
   if (state.size() != static_cast<std::size_t>(scene.particle_count()))
     throw std::invalid_argument("engine: the state holds " + std::to_string(state.size()) +
                                 " particles but the scene asks for " + std::to_string(scene.particle_count()));
-  const bool free_flight = in_free_flight(scene) && !options.update_windows;
+  const bool free_flight = in_free_flight(scene) && options.force_free_loop == EngineOptions::ForceFreeLoop::kFreeFlight;
   auto* make = free_flight ? (options.reference_path ? &make_loop_of<EventLoop<AllPairs, SortedListQueue, true>>
                                                      : &make_loop_of<EventLoop<ShellLists, FreeFlightQueue, true>>)
                            : (options.reference_path ? &make_loop_of<EventLoop<AllPairs, SortedListQueue, false>>
                                                      : &make_loop_of<EventLoop<ShellLists, WindowQueue, false>>);
-  return make(scene, std::move(state), window, next_frame, obs, rng_state, options);
+  return make(scene, std::move(state), window, span, next_frame, obs, rng_state, options);
 }
 
 }  // namespace engine_detail
 
 using engine_detail::make_loop;
+
+bool is_force_free(const Scene& scene) { return engine_detail::in_free_flight(scene); }
 
 bool vector_scan_available() {
 #if defined(GRANSEG_VECTOR_SCAN) && (defined(__x86_64__) || defined(_M_X64))
@@ -841,11 +883,11 @@ Engine::Engine(const Scene& scene, ParticleState initial, EngineOptions options)
   initial.t_vel.assign(initial.size(), 0.0);
   initial.t_coll.assign(initial.size(), -1e300);
   initial.counter.assign(initial.size(), 0);
-  impl_ = make_loop(scene, std::move(initial), 0, 0, Observables{}, nullptr, options);
+  impl_ = make_loop(scene, std::move(initial), 0, 1, 0, Observables{}, nullptr, options);
 }
 
 Engine::Engine(const Scene& scene, const Checkpoint& cp, EngineOptions options)
-    : impl_(make_loop(scene, cp.state, cp.window, cp.next_frame, cp.observables, &cp.rng_state, options)) {}
+    : impl_(make_loop(scene, cp.state, cp.window, cp.window_span, cp.next_frame, cp.observables, &cp.rng_state, options)) {}
 
 Engine::~Engine() = default;
 Engine::Engine(Engine&&) noexcept = default;
@@ -854,6 +896,7 @@ Engine& Engine::operator=(Engine&&) noexcept = default;
 void Engine::run_until(double t_end, Observer& observer) { impl_->run_until(t_end, observer); }
 double Engine::time() const { return impl_->time(); }
 double Engine::update_window() const { return impl_->update_window(); }
+double Engine::window_length() const { return impl_->window_length(); }
 const ParticleState& Engine::state() const { return impl_->state(); }
 const Observables& Engine::observables() const { return impl_->observables(); }
 Checkpoint Engine::checkpoint() const { return impl_->checkpoint(); }

@@ -20,13 +20,23 @@ struct EngineOptions {
   // radius with update windows and 1.4 in free flight (tuned in docs/performance.md). Results
   // do not depend on it.
   double skin = 0;
-  // Runs a scene without Langevin forces in update windows all the same (it otherwise flies
-  // free, one pending event per particle): to compare the two loops.
-  bool update_windows = false;
+  // How a scene without Langevin forces (no damping or noise, still walls: velocities change
+  // only at collisions) is run. kAdaptiveWindows: update windows whose length follows the
+  // collision rate (a power of two times t_minupdate/2, chosen after every window; see
+  // docs/model.md); kFreeFlight: one pending event per particle, no windows (EDMD's design);
+  // kSceneWindows: windows of t_minupdate/2, as a scene with forces. Scenes with forces always
+  // run in windows of t_minupdate/2.
+  enum class ForceFreeLoop { kAdaptiveWindows, kFreeFlight, kSceneWindows };
+  ForceFreeLoop force_free_loop = ForceFreeLoop::kAdaptiveWindows;
   // Scans the neighbour rows eight partners at a time where the CPU has AVX-512 (see
   // vector_scan_available); false keeps the scalar loop. The same bits either way.
   bool vector_scan = true;
 };
+
+// Whether the scene has no Langevin forces (no damping or noise for any species present) and
+// still walls: its velocities change only at collisions, and EngineOptions::force_free_loop
+// chooses how it runs.
+bool is_force_free(const Scene& scene);
 
 // Whether this build has the AVX-512 partner scan and the CPU runs it.
 bool vector_scan_available();
@@ -40,6 +50,7 @@ struct CollapseError : std::runtime_error {
 struct Checkpoint {
   ParticleState state;
   std::int64_t window = 0;        // index k of the current window start, T_k = k * h
+  std::int64_t window_span = 1;   // the current window's length in h (adaptive windows; else 1)
   std::int64_t next_frame = 0;    // index of the next frame to record
   Observables observables;
   std::vector<unsigned char> rng_state;
@@ -61,6 +72,7 @@ class Engine {
   void run_until(double t_end, Observer& observer);
   double time() const;              // start of the current window, s
   double update_window() const;     // t_minupdate / 2, s
+  double window_length() const;     // the current window's length, s (update_window() unless adaptive)
   const ParticleState& state() const;
   const Observables& observables() const;
   Checkpoint checkpoint() const;

@@ -213,6 +213,7 @@ void H5mdWriter::write_checkpoint(const Checkpoint& cp) {
   std::vector<double> sums = {o.virial, o.wall_impulse[0], o.wall_impulse[1], o.wall_impulse[2], o.wall_impulse[3], o.since};
   dataset<double>(g, "accumulators", H5T_NATIVE_DOUBLE, sums);
   attr_array<long long>(g, "window", H5T_NATIVE_LLONG, {static_cast<long long>(cp.window)});
+  attr_array<long long>(g, "window_span", H5T_NATIVE_LLONG, {static_cast<long long>(cp.window_span)});
   attr_array<long long>(g, "next_frame", H5T_NATIVE_LLONG, {static_cast<long long>(cp.next_frame)});
   H5Gclose(g);
   H5Fflush(file_, H5F_SCOPE_GLOBAL);
@@ -250,8 +251,13 @@ H5mdWriter H5mdWriter::resume(const std::string& path, const Scene& scene, Check
   long long window = 0, next_frame = 0;
   hid_t a = H5Aopen(g, "window", H5P_DEFAULT); H5Aread(a, H5T_NATIVE_LLONG, &window); H5Aclose(a);
   a = H5Aopen(g, "next_frame", H5P_DEFAULT); H5Aread(a, H5T_NATIVE_LLONG, &next_frame); H5Aclose(a);
+  long long window_span = 1;
+  if (H5Aexists(g, "window_span") > 0) {
+    a = H5Aopen(g, "window_span", H5P_DEFAULT); H5Aread(a, H5T_NATIVE_LLONG, &window_span); H5Aclose(a);
+  }
   H5Gclose(g);
   cp->window = window;
+  cp->window_span = window_span;
   cp->next_frame = next_frame;
   w.n_ = s.size();
   // Drop frames recorded after the checkpoint: the resumed run records them again.

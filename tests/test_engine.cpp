@@ -28,41 +28,48 @@ bool same_state(const ParticleState& a, const ParticleState& b) {
   return a.x == b.x && a.y == b.y && a.vx == b.vx && a.vy == b.vy && a.t_vel == b.t_vel;
 }
 
-// Runs the scene to its end twice from the same start, with the default engine and with
-// `other` (the reference path, or update windows for a scene that would fly free).
+using Loop = EngineOptions::ForceFreeLoop;
+EngineOptions options_for(Loop loop, bool reference_path = false) {
+  EngineOptions o;
+  o.force_free_loop = loop;
+  o.reference_path = reference_path;
+  return o;
+}
+
+// Runs the scene to its end twice from the same start, with `one` and `other` (the default
+// engine unless given).
 struct TwoRuns {
   Engine usual, other;
 };
-TwoRuns run_default_and(const Scene& s, const EngineOptions& other) {
+TwoRuns run_with(const Scene& s, const EngineOptions& one, const EngineOptions& other) {
   const ParticleState initial = make_initial_state(s);
-  TwoRuns both{Engine(s, initial), Engine(s, initial, other)};
+  TwoRuns both{Engine(s, initial, one), Engine(s, initial, other)};
   NullObserver none;
   both.usual.run_until(s.timing.duration, none);
   both.other.run_until(s.timing.duration, none);
   return both;
 }
-TwoRuns run_both_paths(const Scene& s) {
-  EngineOptions reference;
-  reference.reference_path = true;
-  return run_default_and(s, reference);
+TwoRuns run_default_and(const Scene& s, const EngineOptions& other) { return run_with(s, EngineOptions{}, other); }
+// The fast path and the reference path, both in the given loop for a scene without forces.
+TwoRuns run_both_paths(const Scene& s, Loop loop = Loop::kAdaptiveWindows) {
+  return run_with(s, options_for(loop), options_for(loop, true));
 }
-TwoRuns run_both_loops(const Scene& s) {
-  EngineOptions windows;
-  windows.update_windows = true;
-  return run_default_and(s, windows);
+// A scene without forces in `loop` and in windows of t_minupdate/2.
+TwoRuns run_against_scene_windows(const Scene& s, Loop loop) {
+  return run_with(s, options_for(loop), options_for(Loop::kSceneWindows));
 }
 
 // Runs the scene to t_end in one go, and again stopped at t_split and resumed from a checkpoint.
 struct WholeAndResumed {
   Engine whole, resumed;
 };
-WholeAndResumed run_whole_and_resumed(const Scene& s, double t_split, double t_end) {
+WholeAndResumed run_whole_and_resumed(const Scene& s, double t_split, double t_end, const EngineOptions& o = {}) {
   const ParticleState initial = make_initial_state(s);
   NullObserver none;
-  Engine whole(s, initial), first(s, initial);
+  Engine whole(s, initial, o), first(s, initial, o);
   whole.run_until(t_end, none);
   first.run_until(t_split, none);
-  Engine resumed(s, first.checkpoint());
+  Engine resumed(s, first.checkpoint(), o);
   resumed.run_until(t_end, none);
   return {std::move(whole), std::move(resumed)};
 }
@@ -226,7 +233,7 @@ TEST(ShellLists, AfterManyRecentringsTheListsHoldExactlyThePairsInReach) {
   EXPECT_GT(expected, 1000u);
 }
 
-// ---- free flight: scenes without Langevin forces run without update windows ----
+// ---- scenes without Langevin forces: adaptive windows (the default) and free flight ----
 namespace {
 
 // The same p's as dense_inelastic_p, without damping, noise, driving or moving walls.
@@ -250,49 +257,73 @@ double position_gap(const Engine& a, const Engine& b) {
 
 }  // namespace
 
-TEST(FreeFlight, FollowsTheUpdateWindowLoopCollisionForCollision) {
-  // Elastic disks of diameter 1 m: the two loops run the same collisions, and differ only by the
+TEST(ForceFree, EachLoopFollowsTheSceneWindowsCollisionForCollision) {
+  // Elastic disks of diameter 1 m: the loops run the same collisions, and differ only by the
   // round-off of the windows' drifts (1e-16 m), which the collisions amplify about threefold per
   // 0.1 s here (measured up to t = 3 s): by t = 1 s (5 collisions per disk) it is ~1e-11 m.
-  const auto [free, windowed] = run_both_loops(elastic_gas(300, 0.5, 1.0));
-  EXPECT_EQ(free.observables().collisions, windowed.observables().collisions);
-  EXPECT_GT(free.observables().collisions[kPP], 1000u);
-  EXPECT_LT(position_gap(free, windowed), 1e-9);
+  for (Loop loop : {Loop::kFreeFlight, Loop::kAdaptiveWindows}) {
+    const auto [one, windowed] = run_against_scene_windows(elastic_gas(300, 0.5, 1.0), loop);
+    EXPECT_EQ(one.observables().collisions, windowed.observables().collisions) << static_cast<int>(loop);
+    EXPECT_GT(one.observables().collisions[kPP], 1000u);
+    EXPECT_LT(position_gap(one, windowed), 1e-9) << static_cast<int>(loop);
+  }
 }
 
-TEST(FreeFlight, FollowsTheUpdateWindowLoopWithInelasticDisksAndTheTcModel) {
+TEST(ForceFree, EachLoopFollowsTheSceneWindowsWithInelasticDisksAndTheTcModel) {
   // Dense p's of radius 5.4e-4 m, r_pp = 0.1 with the TC model, over 0.03 s (19000 collisions):
   // the drifts' round-off grows to ~5e-15 m (measured), and the tolerance is 200 times that.
   Scene s = dense_inelastic_p_in_free_flight(true);
   s.timing.duration = 0.03;
-  const auto [free, windowed] = run_both_loops(s);
-  EXPECT_EQ(free.observables().collisions, windowed.observables().collisions);
-  EXPECT_LT(position_gap(free, windowed), 1e-12);
-}
-
-TEST(FreeFlight, ReferencePathAgreesBitForBitWithInelasticDisksAndTheTcModel) {
-  Scene s = dense_inelastic_p_in_free_flight(true);
-  s.timing.duration = 0.1;
-  const auto [fast, slow] = run_both_paths(s);
-  EXPECT_TRUE(same_state(fast.state(), slow.state()));
-  EXPECT_EQ(fast.observables().collisions, slow.observables().collisions);
-  EXPECT_GT(fast.observables().collisions[kPP], 1000u);
-}
-
-TEST(FreeFlight, ResumingContinuesBitIdentically) {
-  for (const Scene& s : {elastic_gas(300, 0.5, 2.0), dense_inelastic_p_in_free_flight(true)}) {
-    const auto [whole, resumed] = run_whole_and_resumed(s, 0.1, 0.2);
-    EXPECT_TRUE(same_state(whole.state(), resumed.state())) << s.source;
-    EXPECT_EQ(whole.observables().collisions, resumed.observables().collisions) << s.source;
+  for (Loop loop : {Loop::kFreeFlight, Loop::kAdaptiveWindows}) {
+    const auto [one, windowed] = run_against_scene_windows(s, loop);
+    EXPECT_EQ(one.observables().collisions, windowed.observables().collisions) << static_cast<int>(loop);
+    EXPECT_LT(position_gap(one, windowed), 1e-12) << static_cast<int>(loop);
   }
 }
 
-TEST(FreeFlight, InelasticCollapseStopsWithAnErrorAndTheTcModelRunsThrough) {
-  {
+TEST(ForceFree, ReferencePathAgreesBitForBitWithInelasticDisksAndTheTcModel) {
+  Scene s = dense_inelastic_p_in_free_flight(true);
+  s.timing.duration = 0.1;
+  for (Loop loop : {Loop::kFreeFlight, Loop::kAdaptiveWindows}) {
+    const auto [fast, slow] = run_both_paths(s, loop);
+    EXPECT_TRUE(same_state(fast.state(), slow.state())) << static_cast<int>(loop);
+    EXPECT_EQ(fast.observables().collisions, slow.observables().collisions) << static_cast<int>(loop);
+    EXPECT_GT(fast.observables().collisions[kPP], 1000u);
+  }
+}
+
+TEST(ForceFree, ResumingContinuesBitIdentically) {
+  for (Loop loop : {Loop::kFreeFlight, Loop::kAdaptiveWindows})
+    for (const Scene& s : {elastic_gas(300, 0.5, 2.0), elastic_gas(300, 0.1, 2.0), dense_inelastic_p_in_free_flight(true)}) {
+      const auto [whole, resumed] = run_whole_and_resumed(s, 0.1, 0.2, options_for(loop));
+      EXPECT_TRUE(same_state(whole.state(), resumed.state())) << s.source << " loop " << static_cast<int>(loop);
+      EXPECT_EQ(whole.observables().collisions, resumed.observables().collisions) << s.source;
+    }
+}
+
+TEST(ForceFree, AdaptiveWindowsGrowWhereCollisionsAreRareWithinTheFlightLimit) {
+  // A dilute gas (area fraction 0.05, a few hundredths of a collision per disk per 0.05 s
+  // interval): the windows lengthen until the rms flight over one would pass the radius (0.5 m at
+  // about 1.4 m/s: four intervals). A dense gas in intervals of 0.5 s (about three collisions per
+  // disk each) keeps single intervals.
+  const Scene dilute = elastic_gas(400, 0.05, 3.0, 0.05), dense = elastic_gas(400, 0.6, 3.0, 0.5);
+  NullObserver none;
+  Engine a(dilute, make_initial_state(dilute)), b(dense, make_initial_state(dense));
+  a.run_until(2.0, none);
+  b.run_until(2.0, none);
+  EXPECT_GT(a.window_length(), a.update_window());
+  double speed2 = 0;
+  for (std::size_t i = 0; i < a.state().size(); ++i) speed2 += a.state().vx[i] * a.state().vx[i] + a.state().vy[i] * a.state().vy[i];
+  EXPECT_LE(std::sqrt(speed2 / a.state().size()) * a.window_length(), 0.5);
+  EXPECT_EQ(b.window_length(), b.update_window());
+}
+
+TEST(ForceFree, InelasticCollapseStopsWithAnErrorAndTheTcModelRunsThrough) {
+  for (Loop loop : {Loop::kFreeFlight, Loop::kAdaptiveWindows}) {
     const Scene s = dense_inelastic_p_in_free_flight(false);
-    Engine engine(s, make_initial_state(s));
+    Engine engine(s, make_initial_state(s), options_for(loop));
     NullObserver none;
-    EXPECT_THROW(engine.run_until(s.timing.duration, none), CollapseError);
+    EXPECT_THROW(engine.run_until(s.timing.duration, none), CollapseError) << static_cast<int>(loop);
   }
   const Scene s = dense_inelastic_p_in_free_flight(true);
   Engine engine(s, make_initial_state(s));

@@ -40,13 +40,13 @@ int main(int argc, char** argv) try {
   Scene gsl_stream = quarter;
   gsl_stream.random_stream = RandomStreamKind::kGslMt19937;
   run(gsl_stream, start, 0.02);
-  // Elastic disks (the benchmark's gas, smaller): free flight, and the same in update windows.
+  // Elastic disks (the benchmark's gas, smaller): adaptive windows, and the same in free flight.
   const Scene gas = testing::elastic_gas(3000, 0.6, 1.0);
   const ParticleState gas_start = make_initial_state(gas);
   run(gas, gas_start, 1.0);
-  EngineOptions windows;
-  windows.update_windows = true;
-  run(gas, gas_start, 0.3, windows);
+  EngineOptions free_flight;
+  free_flight.force_free_loop = EngineOptions::ForceFreeLoop::kFreeFlight;
+  run(gas, gas_start, 0.3, free_flight);
   // The reference path, which the tests and the benchmark compare the fast path against.
   const Scene small = testing::standard_scene(0.015, 0.0075, 11, 53, 0.005);
   EngineOptions reference;
