@@ -43,6 +43,9 @@ constexpr double kShellLead = 0.5;
 // In free flight no window bounds a shell's life, and a thicker one pays (elastic disks at
 // area fraction 0.6; docs/performance.md).
 constexpr double kFreeFlightSkinOverRadius = 1.4;
+// Adaptive windows are longer than the standard scene's, and a thicker skin pays a little there
+// too (elastic disks at area fractions 0.2-0.6, 0.55 -> 0.9: 1.00-1.03x; docs/performance.md).
+constexpr double kAdaptiveWindowSkinOverRadius = 0.9;
 
 using Particle = ParticleRecord;
 using Particles = std::vector<Particle>;
@@ -118,7 +121,10 @@ class EventLoop final : public EngineImpl {
     omega_ = scene_.tray.angular_frequency();
     end_amplitude_ = scene_.tray.end_walls_move ? scene_.tray.end_wall_amplitude : 0.0;
     const double r_min = std::min(radius_[0], radius_[1]);
-    shell_base_ = 0.5 * (options.skin > 0 ? options.skin : (kFreeFlight ? kFreeFlightSkinOverRadius : kDefaultSkinOverRadius) * r_min);
+    const double skin_over_radius = kFreeFlight ? kFreeFlightSkinOverRadius
+                                    : adaptive_  ? kAdaptiveWindowSkinOverRadius
+                                                 : kDefaultSkinOverRadius;
+    shell_base_ = 0.5 * (options.skin > 0 ? options.skin : skin_over_radius * r_min);
     max_window_events_ = static_cast<std::uint64_t>(
         scene_.timing.max_events_per_particle_per_window * static_cast<double>(p_.size())) + 1000;
     radius_vec_.assign(radius_.begin(), radius_.end());
