@@ -25,18 +25,28 @@ frames=$(h5dump -H -d /particles/all/position/value "$work/whole.h5" | grep -o '
 
 # A killed run (SIGKILL part-way) leaves only a .part file; --resume finishes it with the
 # same bits as an uninterrupted run.
-# The kill comes half-way through, timed by the uninterrupted run: a fixed delay went stale as
-# the engine got faster.
+# The kill is timed by the uninterrupted run (a fixed delay went stale as the engine got
+# faster): half-way first. The other tests running beside this one can make the second run
+# faster or slower than the first, so a kill that came after the end or before the first
+# checkpoint is tried again earlier or later.
 started=$(date +%s.%N)
 "$granseg" run "$data/small_long.toml" -o "$work/long.h5" -q --checkpoint-every 0.25
-half_way=$(awk -v a="$started" -v b="$(date +%s.%N)" 'BEGIN { print (b - a) / 2 }')
-"$granseg" run "$data/small_long.toml" -o "$work/resumed.h5" -q --checkpoint-every 0.25 &
-pid=$!
-sleep "$half_way"
-kill -9 $pid 2>/dev/null || true
-wait $pid 2>/dev/null || true
-[ ! -e "$work/resumed.h5" ] || fail "the run finished before it was killed ${half_way} s in (half the uninterrupted run's time)"
-[ -e "$work/resumed.h5.part" ] || fail "killed run left no .part"
+whole_time=$(awk -v a="$started" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
+killed_part_way=no
+for fraction in 0.5 0.25 0.75 0.1 0.9; do
+  rm -f "$work/resumed.h5" "$work/resumed.h5.part"
+  "$granseg" run "$data/small_long.toml" -o "$work/resumed.h5" -q --checkpoint-every 0.25 &
+  pid=$!
+  sleep "$(awk -v t="$whole_time" -v f="$fraction" 'BEGIN { print t * f }')"
+  kill -9 $pid 2>/dev/null || true
+  wait $pid 2>/dev/null || true
+  if [ ! -e "$work/resumed.h5" ] && [ -e "$work/resumed.h5.part" ] && h5ls "$work/resumed.h5.part/checkpoint" > /dev/null 2>&1; then
+    killed_part_way=yes
+    break
+  fi
+done
+[ "$killed_part_way" = yes ] || fail "no kill at 0.1-0.9 of the uninterrupted run's ${whole_time} s left a .part with a checkpoint"
+[ ! -e "$work/resumed.h5" ] || fail "the killed run left a complete file"
 "$granseg" run "$data/small_long.toml" -o "$work/resumed.h5" -q --checkpoint-every 0.25 --resume
 h5diff "$work/long.h5" "$work/resumed.h5" /particles/all/position/value || fail "resumed positions differ"
 h5diff "$work/long.h5" "$work/resumed.h5" /particles/all/velocity/value || fail "resumed velocities differ"
