@@ -147,6 +147,7 @@ class EventLoop final : public EngineImpl {
 
   void run_until(double t_end, Observer& observer) override {
     observer_ = &observer;
+    view_stale_ = true;  // also if the run ends in a collapse error
     emit_frames(window_start(), true);
     while (window_start() < t_end) {
       if constexpr (kFreeFlight) {
@@ -166,12 +167,17 @@ class EventLoop final : public EngineImpl {
       }
     }
     observer_ = nullptr;
+    view_stale_ = true;
   }
 
   double time() const override { return window_start(); }
   double update_window() const override { return h_; }
   double window_length() const override { return static_cast<double>(span_) * h_; }
-  const ParticleState& state() const override { refresh_view(); return s_; }
+  const ParticleState& state() const override {
+    if (view_stale_) refresh_view();
+    view_stale_ = false;
+    return s_;
+  }
   const Observables& observables() const override { return obs_; }
   const Scene& scene() const override { return scene_; }
   Checkpoint checkpoint() const override { return {state(), k_, span_, next_frame_, obs_, rng_.save()}; }
@@ -179,6 +185,8 @@ class EventLoop final : public EngineImpl {
  private:
   double window_start() const { return static_cast<double>(k_) * h_; }
 
+  // Copies the records to s_ (frames need it in the middle of a run; state() only when the
+  // records have changed since, so that a caller may index state() in a loop).
   void refresh_view() const {
     for (std::size_t i = 0; i < p_.size(); ++i) {
       const Particle& q = p_[i];
@@ -770,7 +778,8 @@ class EventLoop final : public EngineImpl {
       const double lengths[4] = {ly - 2 * r_mean, ly - 2 * r_mean, lx - 2 * r_mean, lx - 2 * r_mean};
       for (int w = 0; w < 4; ++w) f.wall_pressure[w] = obs_.wall_impulse[w] / (f.interval * lengths[w]);
     }
-    const ParticleState& view = state();
+    refresh_view();
+    const ParticleState& view = s_;
     f.x = &frame_x_; f.y = &frame_y_; f.vx = &view.vx; f.vy = &view.vy; f.species = &view.species;
     f.totals = &obs_;
     observer_->on_frame(f);
@@ -810,6 +819,7 @@ class EventLoop final : public EngineImpl {
   // The state in the interface's layout: as given at the start, then brought up to date from
   // p_ whenever someone asks for it (frames, checkpoints, state()).
   mutable ParticleState s_;
+  mutable bool view_stale_ = true;
   Particles p_;
   std::vector<std::uint8_t> species_;  // p_'s species as an array, for the neighbour lists
   bool vector_scan_ = false;  // scan_approaching uses AVX-512
