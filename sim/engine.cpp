@@ -97,7 +97,6 @@ class EventLoop final : public EngineImpl {
     p_.resize(s_.size());
     for (std::size_t i = 0; i < s_.size(); ++i)
       p_[i] = {s_.x[i], s_.y[i], s_.vx[i], s_.vy[i], s_.t_pos[i], s_.t_vel[i], s_.t_coll[i], s_.counter[i], s_.species[i]};
-    species_ = s_.species;
     vector_scan_ = options.vector_scan && vector_scan_available();
     for (int sp = 0; sp < kSpeciesCount; ++sp) {
       const SpeciesParams& p = scene_.species[sp];
@@ -139,7 +138,7 @@ class EventLoop final : public EngineImpl {
     remember_response_at_window_start();
     if constexpr (std::is_same_v<Queue, WindowQueue>) queue_ = Queue(h_ / kCalendarDaysPerWindow, BothCurrent{&p_});
     if constexpr (!Neighbours::kAlwaysValid) rebuild();
-    else nb_.build(s_.x, s_.y, species_, {scene_.box.length_x, scene_.box.length_y, &radius_vec_}, 0.0);
+    else nb_.build(s_.x, s_.y, s_.species, {scene_.box.length_x, scene_.box.length_y, &radius_vec_}, 0.0);
     predict_all();
   }
 
@@ -614,7 +613,7 @@ class EventLoop final : public EngineImpl {
     centre_y_.resize(n);
     for (std::size_t i = 0; i < n; ++i)
       free_flight_shell_centre(i, window_start(), shell_base_, &centre_x_[i], &centre_y_[i]);
-    nb_.build(centre_x_, centre_y_, species_, {scene_.box.length_x, scene_.box.length_y, &radius_vec_}, shell_base_);
+    nb_.build(centre_x_, centre_y_, s_.species, {scene_.box.length_x, scene_.box.length_y, &radius_vec_}, shell_base_);
     for (std::uint32_t i = 0; i < n; ++i) schedule_next(i);
   }
 
@@ -735,7 +734,7 @@ class EventLoop final : public EngineImpl {
     centre_x_.resize(n);
     centre_y_.resize(n);
     for (std::size_t i = 0; i < n; ++i) shell_centre(i, shell, &centre_x_[i], &centre_y_[i]);
-    nb_.build(centre_x_, centre_y_, species_, {scene_.box.length_x, scene_.box.length_y, &radius_vec_}, shell);
+    nb_.build(centre_x_, centre_y_, s_.species, {scene_.box.length_x, scene_.box.length_y, &radius_vec_}, shell);
   }
 
   // ---- data taking (steps 9-10) ----
@@ -779,8 +778,7 @@ class EventLoop final : public EngineImpl {
       for (int w = 0; w < 4; ++w) f.wall_pressure[w] = obs_.wall_impulse[w] / (f.interval * lengths[w]);
     }
     refresh_view();
-    const ParticleState& view = s_;
-    f.x = &frame_x_; f.y = &frame_y_; f.vx = &view.vx; f.vy = &view.vy; f.species = &view.species;
+    f.x = &frame_x_; f.y = &frame_y_; f.vx = &s_.vx; f.vy = &s_.vy; f.species = &s_.species;
     f.totals = &obs_;
     observer_->on_frame(f);
     obs_.virial = 0;
@@ -817,11 +815,11 @@ class EventLoop final : public EngineImpl {
 
   Scene scene_;
   // The state in the interface's layout: as given at the start, then brought up to date from
-  // p_ whenever someone asks for it (frames, checkpoints, state()).
+  // p_ whenever someone asks for it (frames, checkpoints, state()). Its species never change,
+  // and the neighbour lists read them from here.
   mutable ParticleState s_;
   mutable bool view_stale_ = true;
   Particles p_;
-  std::vector<std::uint8_t> species_;  // p_'s species as an array, for the neighbour lists
   bool vector_scan_ = false;  // scan_approaching uses AVX-512
   RandomStream rng_;
   Neighbours nb_;
