@@ -178,10 +178,9 @@ int main(int argc, char** argv) {
     const double elastic_duration = 20.0;
     const Scene big = testing::elastic_gas(10000, 0.6, elastic_duration, 0.05);
     const ParticleState ib = make_initial_state(big);
-    const Measure f = median(big, ib, fast_path(), elastic_duration, repeats);
-    std::printf("elastic disks N=10000 phi=0.6, fast path (adaptive windows): %.3g collisions per wall s\n", f.collisions / f.wall);
     // The engine's three loops for a scene without forces, and the scalar partner scan,
-    // interleaved run by run so that the machine's load falls on all alike.
+    // interleaved run by run so that the machine's load falls on all alike; the first is the
+    // default, the figure bench/targets.sh reads.
     struct Variant { const char* name; EngineOptions options; std::vector<Measure> runs; };
     std::vector<Variant> variants = {{"adaptive windows", fast_path(), {}},
                                      {"free flight", with_loop(EngineOptions::ForceFreeLoop::kFreeFlight), {}},
@@ -190,7 +189,9 @@ int main(int argc, char** argv) {
     for (int r = 0; r < std::max(3, repeats); ++r)
       for (Variant& v : variants) v.runs.push_back(run_once(big, ib, v.options, elastic_duration, 0));
     const Measure base = median_of(variants[0].runs);
-    for (const Variant& v : variants) {
+    std::printf("elastic disks N=10000 phi=0.6, fast path (adaptive windows): %.3g collisions per wall s\n", base.collisions / base.wall);
+    for (std::size_t k = 1; k < variants.size(); ++k) {
+      const Variant& v = variants[k];
       const Measure m = median_of(v.runs);
       std::printf("  %s: %.3g collisions per wall s, adaptive windows %.2fx (interleaved)\n", v.name,
                   m.collisions / m.wall, (base.collisions / base.wall) / (m.collisions / m.wall));
