@@ -36,8 +36,7 @@ EngineOptions options_for(Loop loop, bool reference_path = false) {
   return o;
 }
 
-// Runs the scene to its end twice from the same start, with `one` and `other` (the default
-// engine unless given).
+// Runs the scene to its end twice from the same start, with `one` and with `other`.
 struct TwoRuns {
   Engine usual, other;
 };
@@ -49,7 +48,6 @@ TwoRuns run_with(const Scene& s, const EngineOptions& one, const EngineOptions& 
   both.other.run_until(s.timing.duration, none);
   return both;
 }
-TwoRuns run_default_and(const Scene& s, const EngineOptions& other) { return run_with(s, EngineOptions{}, other); }
 // The fast path and the reference path, both in the given loop for a scene without forces.
 TwoRuns run_both_paths(const Scene& s, Loop loop = Loop::kAdaptiveWindows) {
   return run_with(s, options_for(loop), options_for(loop, true));
@@ -134,13 +132,16 @@ TEST(ReferencePath, ElasticGasAgreesBitForBit) {
 // free flight.
 TEST(VectorScan, GivesTheSameBitsAsTheScalarScan) {
   if (!vector_scan_available()) GTEST_SKIP() << "no AVX-512 F and VL on this CPU (or in this build)";
-  EngineOptions scalar;
-  scalar.vector_scan = false;
-  for (const Scene& s : {standard_scene(0.03, 0.015, 40, 250, 0.2), elastic_gas(300, 0.6, 5.0)}) {
-    const auto [vector, plain] = run_default_and(s, scalar);
-    EXPECT_TRUE(same_state(vector.state(), plain.state())) << s.source;
-    EXPECT_EQ(vector.observables().collisions, plain.observables().collisions) << s.source;
-    EXPECT_GT(vector.observables().events, 1000u) << s.source;
+  // Update windows (the standard scene), adaptive windows and free flight (the elastic gas).
+  for (Loop loop : {Loop::kAdaptiveWindows, Loop::kFreeFlight}) {
+    EngineOptions scalar = options_for(loop);
+    scalar.vector_scan = false;
+    for (const Scene& s : {standard_scene(0.03, 0.015, 40, 250, 0.2), elastic_gas(300, 0.6, 5.0)}) {
+      const auto [vector, plain] = run_with(s, options_for(loop), scalar);
+      EXPECT_TRUE(same_state(vector.state(), plain.state())) << s.source << " loop " << static_cast<int>(loop);
+      EXPECT_EQ(vector.observables().collisions, plain.observables().collisions) << s.source;
+      EXPECT_GT(vector.observables().events, 1000u) << s.source;
+    }
   }
 }
 
