@@ -87,7 +87,8 @@ template <class Keep> class CalendarQueue {
 
   void push(const Event& e) {
     bin(e);
-    if (++pushed_ == kPushesPerCheck) adapt_day();
+    ++pushed_since_clear_;
+    if (++pushed_ == kPushesPerCheck && !cleared_) adapt_day();
   }
   const Event& top() { settle(); return today_list_.top(); }
   void pop() {
@@ -95,12 +96,25 @@ template <class Keep> class CalendarQueue {
     today_list_.pop();
   }
   bool empty() { settle(); return today_list_.empty(); }
-  // Drops every event; the day's length stays.
+  // Drops every event, and sets the day from the pushes since the last clear. The update
+  // windows clear the queue at every window's end: their pushes come fast at the window's start
+  // and slow towards its end (fewer predictions fall before it), so a day fitted to 1024 pushes
+  // at a time was re-fitted, and every event binned anew, two or three times a window (elastic
+  // disks). Fitted to the whole window instead it costs nothing: the queue is empty.
   void clear() {
     for (auto& day : days_) day.clear();
     later_.clear();
     today_list_.clear();
     waiting_ = 0;
+    const double span = now_ - cleared_at_;
+    if (cleared_ && span > 0 && std::isfinite(span) && pushed_since_clear_ > 0) {
+      day_ = kEventsPerDay * span / static_cast<double>(pushed_since_clear_);
+      per_day_ = 1 / day_;
+      today_ = day_of(now_);
+    }
+    cleared_ = true;
+    cleared_at_ = now_;
+    pushed_since_clear_ = 0;
   }
 
  private:
@@ -143,8 +157,9 @@ template <class Keep> class CalendarQueue {
     if (slot(d) == 0) rebin_later();
   }
 
-  // Every kPushesPerCheck pushes: if the events came at a rate that would give a day far more or
-  // far fewer than kEventsPerDay, the day changes length and every event is binned anew.
+  // Every kPushesPerCheck pushes, until the queue is first cleared (free flight never is): if the
+  // events came at a rate that would give a day far more or far fewer than kEventsPerDay, the
+  // day changes length and every event is binned anew.
   void adapt_day() {
     pushed_ = 0;
     const double span = now_ - checked_at_;
@@ -193,6 +208,9 @@ template <class Keep> class CalendarQueue {
   double now_ = -INFINITY;         // time of the last event popped
   double checked_at_ = -INFINITY;  // now_ when the day was last checked
   std::uint64_t pushed_ = 0;       // since then
+  bool cleared_ = false;           // clear() has been called: the day is set there
+  double cleared_at_ = -INFINITY;  // now_ at the last clear
+  std::uint64_t pushed_since_clear_ = 0;
   Keep keep_{};
   std::int64_t today_ = -1;
   std::size_t waiting_ = 0;  // events in days_

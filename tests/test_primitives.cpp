@@ -164,9 +164,10 @@ TEST(Langevin, PhaseTurnedByASmallAngleMatchesTheDirectPhase) {
 
 // The calendar queue must pop what the plain sorted list pops, in the same order, as the event
 // loops use it: pops advance the time, each pop pushes later events, the rate of events changes
-// by seven decades (so the day adapts both ways), some events lie far beyond the binned days (and
-// once nothing lies near), superseded events are dropped (the list never holds them), and once
-// everything is cleared and a fresh batch pushed (as at a window's end). Coarse times force ties.
+// by seven decades (so the day adapts both ways: as pushes come, and after the first clear only at
+// each clear), some events lie far beyond the binned days (and once nothing lies near),
+// superseded events are dropped (the list never holds them), and three times everything is
+// cleared and a fresh batch pushed (as at a window's end). Coarse times force ties.
 TEST(EventQueues, CalendarPopsWhatTheSortedListPops) {
   struct Kept {
     bool operator()(const Event& e) const { return e.ci % 5 != 0; }
@@ -195,7 +196,7 @@ TEST(EventQueues, CalendarPopsWhatTheSortedListPops) {
     now = c.time;
     calendar.pop();
     list.pop();
-    if (pops == 5000) {  // a window's end: everything goes, a fresh batch comes
+    if (pops == 5000 || pops == 11000 || pops == 13000) {  // a window's end: all goes, a fresh batch comes
       calendar.clear();
       list.clear();
       for (int k = 0; k < 500; ++k, ++serial) push({now + std::floor(u(gen) * 1e4) / 1e6, serial % 97, 0, serial, 0});
