@@ -43,7 +43,7 @@ inline bool earlier(const Event& a, const Event& b) {
 class SortedListQueue {
  public:
   void push(const Event& e) {
-    auto pos = std::upper_bound(list_.begin(), list_.end(), e, later);
+    auto pos = std::upper_bound(list_.begin(), list_.end(), e, Later{});
     list_.insert(pos, e);
   }
   const Event& top() const { return list_.back(); }
@@ -55,12 +55,15 @@ class SortedListQueue {
   template <class Range, class Keep> void push_all(const Range& events, Keep&& keep) {
     const std::size_t before = list_.size();
     for (const Event& e : events) if (keep(e)) list_.push_back(e);
-    if (list_.size() != before) std::sort(list_.begin(), list_.end(), later);
+    if (list_.size() != before) std::sort(list_.begin(), list_.end(), Later{});
   }
 
  private:
-  // The list's order, earliest event last.
-  static bool later(const Event& a, const Event& b) { return earlier(b, a); }
+  // The list's order, earliest event last: a type, not a function, so that the sort's
+  // comparisons are inlined rather than called through a pointer.
+  struct Later {
+    bool operator()(const Event& a, const Event& b) const { return earlier(b, a); }
+  };
   std::vector<Event> list_;
 };
 
