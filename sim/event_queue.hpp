@@ -91,7 +91,7 @@ template <class Keep> class CalendarQueue {
   void push(const Event& e) {
     bin(e);
     ++pushed_since_clear_;
-    if (++pushed_ == kPushesPerCheck && !cleared_) adapt_day();
+    if (!cleared_ && ++pushed_ == kPushesPerCheck) adapt_day();
   }
   const Event& top() { settle(); return today_list_.top(); }
   void pop() {

@@ -166,7 +166,7 @@ TEST(Langevin, PhaseTurnedByASmallAngleMatchesTheDirectPhase) {
 // loops use it: pops advance the time, each pop pushes later events, the rate of events changes
 // by seven decades (so the day adapts both ways: as pushes come, and after the first clear only at
 // each clear), some events lie far beyond the binned days (and once nothing lies near),
-// superseded events are dropped (the list never holds them), and three times everything is
+// superseded events are dropped (the list never holds them), and four times everything is
 // cleared and a fresh batch pushed (as at a window's end). Coarse times force ties.
 TEST(EventQueues, CalendarPopsWhatTheSortedListPops) {
   struct Kept {
@@ -196,7 +196,7 @@ TEST(EventQueues, CalendarPopsWhatTheSortedListPops) {
     now = c.time;
     calendar.pop();
     list.pop();
-    if (pops == 5000 || pops == 11000 || pops == 13000) {  // a window's end: all goes, a fresh batch comes
+    if (pops == 5000 || pops == 11000 || pops == 13000 || pops == 20000) {  // a window's end: all goes, anew
       calendar.clear();
       list.clear();
       for (int k = 0; k < 500; ++k, ++serial) push({now + std::floor(u(gen) * 1e4) / 1e6, serial % 97, 0, serial, 0});
