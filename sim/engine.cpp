@@ -119,11 +119,10 @@ class EventLoop final : public EngineImpl {
       if (scene_.species[sp].count > 0) smallest_radius_ = std::min(smallest_radius_, scene_.species[sp].radius);
     omega_ = scene_.tray.angular_frequency();
     end_amplitude_ = scene_.tray.end_walls_move ? scene_.tray.end_wall_amplitude : 0.0;
-    const double r_min = std::min(radius_[0], radius_[1]);
     const double skin_over_radius = kFreeFlight ? kFreeFlightSkinOverRadius
                                     : adaptive_  ? kAdaptiveWindowSkinOverRadius
                                                  : kDefaultSkinOverRadius;
-    shell_base_ = 0.5 * (options.skin > 0 ? options.skin : skin_over_radius * r_min);
+    shell_base_ = 0.5 * (options.skin > 0 ? options.skin : skin_over_radius * smallest_radius_);
     max_window_events_ = static_cast<std::uint64_t>(
         scene_.timing.max_events_per_particle_per_window * static_cast<double>(p_.size())) + 1000;
     radius_vec_.assign(radius_.begin(), radius_.end());
@@ -222,6 +221,7 @@ class EventLoop final : public EngineImpl {
   // loop's own bookkeeping for the others); frames are recorded on the way.
   template <class Runs> void run_window_events(Runs&& runs) {
     const double t_end = window_end();
+    const std::uint64_t limit = window_event_limit(), watch_from = collapse_watch_from();
     std::uint64_t window_events = 0;
     while (!queue_.empty()) {
       const Event e = queue_.top();
@@ -231,8 +231,8 @@ class EventLoop final : public EngineImpl {
       emit_frames(e.time, true);
       // Halfway to the limit the counters are noted, so that a collapse can name the particles
       // busiest since: a copy at every window start would cost a pass over the state.
-      if (++window_events == collapse_watch_from()) counter_at_watch_ = counters();
-      if (window_events > max_window_events_ * static_cast<std::uint64_t>(span_)) throw collapse_error(e.time, window_events);
+      if (++window_events == watch_from) counter_at_watch_ = counters();
+      if (window_events > limit) throw collapse_error(e.time, window_events);
       // In free flight either of the two may have predicted a pair: each runs in one order.
       if (e.is_wall()) process_wall(e); else process_pair(std::min(e.i, e.j), std::max(e.i, e.j), e.time);
     }
@@ -786,7 +786,10 @@ class EventLoop final : public EngineImpl {
     obs_.since = t;
   }
 
-  std::uint64_t collapse_watch_from() const { return max_window_events_ * static_cast<std::uint64_t>(span_) / 2; }
+  // The most events the current window may hold before it counts as a collapse, and when the
+  // counters are noted on the way there.
+  std::uint64_t window_event_limit() const { return max_window_events_ * static_cast<std::uint64_t>(span_); }
+  std::uint64_t collapse_watch_from() const { return window_event_limit() / 2; }
   std::vector<std::uint32_t> counters() const {
     std::vector<std::uint32_t> c(p_.size());
     for (std::size_t i = 0; i < p_.size(); ++i) c[i] = p_[i].counter;

@@ -17,7 +17,7 @@ struct EngineOptions {
   // same scene, state and seed it produces bit-identical trajectories to the fast path.
   bool reference_path = false;
   // Neighbour skin (twice the radius of each particle's shell), m; 0 picks 0.55 of the smallest
-  // radius with update windows of t_minupdate/2, 0.9 in adaptive windows and 1.4 in free flight
+  // radius present with update windows of t_minupdate/2, 0.9 in adaptive windows and 1.4 in free flight
   // (tuned in docs/performance.md). Results do not depend on it.
   double skin = 0;
   // How a scene without Langevin forces (no damping or noise, still walls: velocities change
