@@ -97,12 +97,18 @@ void ShellLists::build(const std::vector<double>& cx, const std::vector<double>&
   ny_ = std::max(1, static_cast<int>(geometry.length_y / range));
   cell_x_ = geometry.length_x / nx_;
   cell_y_ = geometry.length_y / ny_;
-  cells_.assign(std::size_t(nx_) * ny_, {});
   cell_.resize(n);
+  std::vector<std::uint32_t> members(std::size_t(nx_) * ny_, 0);
+  std::uint32_t fullest = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
     cell_[i] = cell_of(cx_[i], cy_[i]);
-    cells_[cell_[i]].push_back(i);
+    fullest = std::max(fullest, ++members[cell_[i]]);
   }
+  // Room for one more than the fullest cell holds now; a cell that fills later widens them all.
+  cell_stride_ = 4;
+  while (cell_stride_ < fullest + 2) cell_stride_ *= 2;
+  cell_slots_.assign(members.size() * cell_stride_, 0);
+  for (std::uint32_t i = 0; i < n; ++i) add_to_cell(cell_[i], i);
   capacity_ = std::max<std::uint32_t>(capacity_, 16);
   list_.assign(std::size_t(n) * capacity_, 0);
   lower_.assign(n, 0);
@@ -118,10 +124,8 @@ void ShellLists::build(const std::vector<double>& cx, const std::vector<double>&
 void ShellLists::recentre(std::uint32_t i, double cx, double cy) {
   const std::uint32_t c = cell_of(cx, cy);
   if (c != cell_[i]) {
-    auto& old_cell = cells_[cell_[i]];
-    *std::find(old_cell.begin(), old_cell.end(), i) = old_cell.back();
-    old_cell.pop_back();
-    cells_[c].push_back(i);
+    remove_from_cell(cell_[i], i);
+    add_to_cell(c, i);
     cell_[i] = c;
   }
   cx_[i] = cx;
@@ -173,14 +177,40 @@ std::uint32_t ShellLists::gather_in_reach(std::uint32_t i) {
   std::uint32_t found = 0;
   for (int jy = std::max(0, iy - 1); jy <= std::min(ny_ - 1, iy + 1); ++jy)
     for (int jx = std::max(0, ix - 1); jx <= std::min(nx_ - 1, ix + 1); ++jx) {
-      const std::vector<std::uint32_t>& cell = cells_[std::size_t(jy) * nx_ + jx];
-      if (in_reach_.size() < found + cell.size()) in_reach_.resize(2 * (found + cell.size()));
-      for (const std::uint32_t j : cell) {
+      const std::uint32_t* cell = cell_block(static_cast<std::uint32_t>(jy * nx_ + jx));
+      const std::uint32_t size = cell[0];
+      if (in_reach_.size() < found + size) in_reach_.resize(2 * (found + size));
+      for (std::uint32_t k = 1; k <= size; ++k) {
+        const std::uint32_t j = cell[k];
         in_reach_[found] = j;
         found += static_cast<std::uint32_t>((j != i) & within_reach(i, j));
       }
     }
   return found;
+}
+
+void ShellLists::add_to_cell(std::uint32_t c, std::uint32_t i) {
+  if (cell_block(c)[0] + 1 == cell_stride_) grow_cells();
+  std::uint32_t* cell = cell_block(c);
+  cell[++cell[0]] = i;
+}
+
+// The last member takes i's slot, as a vector's swap and pop would.
+void ShellLists::remove_from_cell(std::uint32_t c, std::uint32_t i) {
+  std::uint32_t* cell = cell_block(c);
+  std::uint32_t* members = cell + 1;
+  *std::find(members, members + cell[0], i) = members[cell[0] - 1];
+  --cell[0];
+}
+
+void ShellLists::grow_cells() {
+  const std::uint32_t wider = 2 * cell_stride_;
+  const std::size_t cells = cell_slots_.size() / cell_stride_;
+  std::vector<std::uint32_t> slots(cells * wider, 0);
+  for (std::size_t c = 0; c < cells; ++c)
+    std::copy_n(&cell_slots_[c * cell_stride_], cell_slots_[c * cell_stride_] + 1, &slots[c * wider]);
+  cell_slots_.swap(slots);
+  cell_stride_ = wider;
 }
 
 void ShellLists::insert(std::uint32_t i, std::uint32_t j) {

@@ -96,6 +96,11 @@ class ShellLists {
   // Gathers the centres in reach of i's into in_reach_ and returns their number.
   std::uint32_t gather_in_reach(std::uint32_t i);
   void mark_near_wall(std::uint32_t i);
+  std::uint32_t* cell_block(std::uint32_t c) { return &cell_slots_[std::size_t(c) * cell_stride_]; }
+  const std::uint32_t* cell_block(std::uint32_t c) const { return &cell_slots_[std::size_t(c) * cell_stride_]; }
+  void add_to_cell(std::uint32_t c, std::uint32_t i);
+  void remove_from_cell(std::uint32_t c, std::uint32_t i);
+  void grow_cells();
   void insert(std::uint32_t i, std::uint32_t j);
   void erase(std::uint32_t i, std::uint32_t j);
   void grow();
@@ -115,8 +120,13 @@ class ShellLists {
   std::uint32_t epoch_ = 0;
   int nx_ = 1, ny_ = 1;
   double cell_x_ = 1, cell_y_ = 1;
-  std::vector<std::vector<std::uint32_t>> cells_;
-  std::vector<std::uint32_t> cell_;
+  // Cell c's members in one block of cell_stride_ slots, its count first. The blocks of cells
+  // side by side in x lie side by side in memory, so the 3 x 3 cells around a centre are three
+  // short runs of memory; a vector per cell made each of the nine a lookup of its own, which was
+  // the costliest load of a shell move (docs/performance.md, session 11).
+  std::vector<std::uint32_t> cell_slots_;
+  std::uint32_t cell_stride_ = 4;
+  std::vector<std::uint32_t> cell_;  // the cell of each centre
   std::vector<std::uint32_t> in_reach_;  // gather_in_reach's partners
 };
 

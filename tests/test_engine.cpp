@@ -195,9 +195,38 @@ TEST(VelocityUpdate, FirstOrderSchemeRunsAndStaysCloseToExactInTemperature) {
   EXPECT_NEAR(v2 / expected, 1.0, 4 * std::sqrt(2.0 / 500));
 }
 
+namespace {
+
+// Compares every list with a brute-force look at all centres (symmetric, complete, nothing out
+// of reach, the upper parts above their particle) and returns the number of pairs in reach.
+std::size_t expect_lists_hold_pairs_in_reach(const ShellLists& lists, const std::vector<double>& cx,
+                                             const std::vector<double>& cy, const std::vector<std::uint8_t>& sp,
+                                             const std::vector<double>& radius, double shell) {
+  const int n = static_cast<int>(cx.size());
+  std::size_t expected = 0, found = 0;
+  for (int i = 0; i < n; ++i) {
+    std::vector<std::uint32_t> partners;
+    lists.for_each_neighbour(static_cast<std::uint32_t>(i), [&](std::uint32_t j) { partners.push_back(j); });
+    std::sort(partners.begin(), partners.end());
+    std::vector<std::uint32_t> in_reach;
+    for (int j = 0; j < n; ++j) {
+      const double reach = radius[sp[i]] + radius[sp[j]] + 2 * shell;
+      if (j != i && (cx[i] - cx[j]) * (cx[i] - cx[j]) + (cy[i] - cy[j]) * (cy[i] - cy[j]) < reach * reach)
+        in_reach.push_back(static_cast<std::uint32_t>(j));
+    }
+    EXPECT_EQ(partners, in_reach) << "particle " << i;
+    lists.for_each_upper_neighbour(static_cast<std::uint32_t>(i), [&](std::uint32_t j) { EXPECT_GT(j, static_cast<std::uint32_t>(i)); ++found; });
+    expected += in_reach.size();
+  }
+  EXPECT_EQ(2 * found, expected);
+  return expected / 2;
+}
+
+}  // namespace
+
 TEST(ShellLists, AfterManyRecentringsTheListsHoldExactlyThePairsInReach) {
   // Shells moved one at a time, as the fast path moves them, must leave the same lists as a
-  // brute-force look at all centres: symmetric, complete, and nothing out of reach.
+  // brute-force look at all centres.
   std::mt19937_64 gen(5);
   const int n = 800;
   const double lx = 0.06, ly = 0.03, shell = 1.5e-4;
@@ -215,23 +244,36 @@ TEST(ShellLists, AfterManyRecentringsTheListsHoldExactlyThePairsInReach) {
     cy[i] = std::clamp(cy[i] + step(gen), 0.0, ly);
     lists.recentre(static_cast<std::uint32_t>(i), cx[i], cy[i]);
   }
-  std::size_t expected = 0, found = 0;
-  for (int i = 0; i < n; ++i) {
-    std::vector<std::uint32_t> partners;
-    lists.for_each_neighbour(static_cast<std::uint32_t>(i), [&](std::uint32_t j) { partners.push_back(j); });
-    std::sort(partners.begin(), partners.end());
-    std::vector<std::uint32_t> in_reach;
-    for (int j = 0; j < n; ++j) {
-      const double reach = radius[sp[i]] + radius[sp[j]] + 2 * shell;
-      if (j != i && (cx[i] - cx[j]) * (cx[i] - cx[j]) + (cy[i] - cy[j]) * (cy[i] - cy[j]) < reach * reach)
-        in_reach.push_back(static_cast<std::uint32_t>(j));
-    }
-    EXPECT_EQ(partners, in_reach) << "particle " << i;
-    lists.for_each_upper_neighbour(static_cast<std::uint32_t>(i), [&](std::uint32_t j) { EXPECT_GT(j, static_cast<std::uint32_t>(i)); ++found; });
-    expected += in_reach.size();
+  EXPECT_GT(expect_lists_hold_pairs_in_reach(lists, cx, cy, sp, radius, shell), 500u);
+}
+
+TEST(ShellLists, ShellsCrowdedIntoOneCellAndOutAgainAreAllListed) {
+  // The cells hold their members in blocks sized for the fullest cell at the build: sixty
+  // shells moved into one cell make the blocks widen (several times), and moved out again they
+  // must leave no trace in the old cell.
+  std::mt19937_64 gen(9);
+  const int n = 300;
+  const double lx = 0.06, ly = 0.03, shell = 1.5e-4;
+  const std::vector<double> radius = {7.5e-4, 5.4e-4};
+  std::uniform_real_distribution<double> ux(0, lx), uy(0, ly), near(0.0301, 0.0306);
+  std::vector<double> cx(n), cy(n);
+  std::vector<std::uint8_t> sp(n);
+  for (int i = 0; i < n; ++i) { cx[i] = ux(gen); cy[i] = uy(gen); sp[i] = i % 5 == 0 ? kC : kP; }
+  ShellLists lists;
+  lists.build(cx, cy, sp, {lx, ly, &radius}, shell);
+  for (int i = 0; i < 60; ++i) {
+    cx[i] = near(gen);
+    cy[i] = near(gen) - 0.015;
+    lists.recentre(static_cast<std::uint32_t>(i), cx[i], cy[i]);
   }
-  EXPECT_EQ(2 * found, expected);
-  EXPECT_GT(expected, 1000u);
+  // All sixty lie within 0.7 mm of each other, so each pair of them is in reach.
+  EXPECT_GE(expect_lists_hold_pairs_in_reach(lists, cx, cy, sp, radius, shell), 60u * 59 / 2);
+  for (int i = 0; i < 60; i += 2) {
+    cx[i] = ux(gen);
+    cy[i] = uy(gen);
+    lists.recentre(static_cast<std::uint32_t>(i), cx[i], cy[i]);
+  }
+  EXPECT_GE(expect_lists_hold_pairs_in_reach(lists, cx, cy, sp, radius, shell), 30u * 29 / 2);
 }
 
 // ---- scenes without Langevin forces: adaptive windows (the default) and free flight ----
