@@ -109,9 +109,10 @@ void ShellLists::build(const std::vector<double>& cx, const std::vector<double>&
   while (cell_stride_ < fullest + 2) cell_stride_ *= 2;
   cell_slots_.assign(members.size() * cell_stride_, 0);
   for (std::uint32_t i = 0; i < n; ++i) add_to_cell(cell_[i], i);
-  // Rows start with room for 8 partners (half a cache line), which the paper's scenes never
-  // outgrow; a row that needs more widens them all (grow). Rows of 16 doubled the lists' memory
-  // for nothing, and at 10^5 particles that cost 6-9 % (docs/performance.md, session 11).
+  // Rows start with room for 8 partners (half a cache line), which the standard scene did not
+  // outgrow at any compacity up to 0.74; a row that needs more widens them all (grow). Rows of
+  // 16 doubled the lists' memory, which at 10^5 particles cost 6-9 % (docs/performance.md,
+  // session 11).
   capacity_ = std::max<std::uint32_t>(capacity_, 8);
   list_.assign(std::size_t(n) * capacity_, 0);
   lower_.assign(n, 0);
