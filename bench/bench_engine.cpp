@@ -227,15 +227,34 @@ int main(int argc, char** argv) {
     std::printf("standard scene, 1/36 tray (N=%d): fast/reference speed ratio %.1f\n", tiny.particle_count(), tr.wall / tf.wall);
   }
   if (wanted("scaling")) {
-    std::printf("# cost per particle: standard scene at C=0.60, tray scaled to hold N particles, timed after 0.02 s\n");
-    for (int n : {1000, 3000, 10000, 30000, 100000}) {
-      const Scene s = testing::standard_scene_holding(n);
-      const ParticleState init = make_initial_state(s);
-      const double duration = std::max(0.04, 0.3 * 1000.0 / n);
-      const Measure m = median(s, init, fast_path(), duration, n >= 30000 ? 1 : repeats, 0.02);
-      std::printf("N=%6d: %.3g microseconds of wall time per particle per simulated ms\n", s.particle_count(),
-                  1e6 * m.wall / (s.particle_count() * m.simulated * 1e3));
+    // The sizes take turns round by round (each round starting one size later), so that a spell
+    // of the machine's load falls on all of them alike rather than on one size's runs whole;
+    // each figure is the median of its rounds, and the ratios to N = 10^4 are measured in one run.
+    std::printf("# cost per particle: standard scene at C=0.60, tray scaled to hold N particles, timed after 0.02 s,"
+                " sizes alternated over %d rounds\n", std::max(3, repeats));
+    const std::vector<int> sizes = {1000, 3000, 10000, 30000, 100000};
+    std::vector<Scene> scenes;
+    std::vector<ParticleState> starts;
+    for (int n : sizes) {
+      scenes.push_back(testing::standard_scene_holding(n));
+      starts.push_back(make_initial_state(scenes.back()));
     }
+    std::vector<std::vector<Measure>> runs(sizes.size());
+    for (int r = 0; r < std::max(3, repeats); ++r)
+      for (std::size_t k0 = 0; k0 < sizes.size(); ++k0) {
+        const std::size_t k = (k0 + static_cast<std::size_t>(r)) % sizes.size();
+        const double duration = std::max(0.04, 0.3 * 1000.0 / sizes[k]);
+        runs[k].push_back(run_once(scenes[k], starts[k], fast_path(), duration, 0.02));
+      }
+    std::vector<double> cost(sizes.size());
+    for (std::size_t k = 0; k < sizes.size(); ++k) {
+      const Measure m = median_of(runs[k]);
+      cost[k] = 1e6 * m.wall / (scenes[k].particle_count() * m.simulated * 1e3);
+    }
+    const double at_10k = cost[2];
+    for (std::size_t k = 0; k < sizes.size(); ++k)
+      std::printf("N=%6d: %.3g microseconds of wall time per particle per simulated ms, %.2fx N=10^4\n",
+                  scenes[k].particle_count(), cost[k], cost[k] / at_10k);
   }
   return 0;
 }
