@@ -46,6 +46,53 @@ std::vector<T> read_dataset(hid_t parent, const char* name, hid_t type) {
   return out;
 }
 
+// Closes a file however the reading that needs it ends.
+struct FileHandle {
+  explicit FileHandle(hid_t file) : id(file) {}
+  hid_t id;
+  FileHandle(const FileHandle&) = delete;
+  FileHandle& operator=(const FileHandle&) = delete;
+  ~FileHandle() { if (id >= 0) H5Fclose(id); }
+};
+
+// Closes a group however the reading that needs it ends.
+struct GroupHandle {
+  explicit GroupHandle(hid_t group) : id(group) {}
+  hid_t id;
+  GroupHandle(const GroupHandle&) = delete;
+  GroupHandle& operator=(const GroupHandle&) = delete;
+  ~GroupHandle() { if (id >= 0) H5Gclose(id); }
+};
+
+// What `resume` reads from a .part, each failure worded with the file and the item's path.
+struct PartReader {
+  std::string part;
+  [[noreturn]] void fail(const std::string& item, const std::string& why) const {
+    throw std::runtime_error("cannot resume from " + part + ": " + item + " " + why +
+                             "; run without --resume to start afresh");
+  }
+  template <class T>
+  std::vector<T> dataset_of(hid_t g, const char* name, hid_t type, std::size_t size) const {
+    std::vector<T> out;
+    const h5::ReadStatus status = h5::read_dataset(g, name, type, &out);
+    const std::string item = std::string("checkpoint/") + name;
+    if (status == h5::ReadStatus::kMissing) fail(item, "is missing");
+    if (status != h5::ReadStatus::kOk) fail(item, "cannot be read");
+    if (size != 0 && out.size() != size)
+      fail(item, "holds " + std::to_string(out.size()) + " values, not " + std::to_string(size));
+    return out;
+  }
+  long long attribute_of(hid_t g, const char* name, long long lowest) const {
+    long long value = 0;
+    const h5::ReadStatus status = h5::read_scalar_attribute(g, name, H5T_NATIVE_LLONG, &value);
+    const std::string item = std::string("checkpoint/") + name;
+    if (status == h5::ReadStatus::kMissing) fail(item, "is missing");
+    if (status != h5::ReadStatus::kOk) fail(item, "cannot be read as one integer");
+    if (value < lowest) fail(item, "is " + std::to_string(value) + ", below " + std::to_string(lowest));
+    return value;
+  }
+};
+
 // Appends one row to an extendible dataset whose first dimension is time.
 void append_row(hid_t d, const void* row, hid_t type) {
   hid_t space = H5Dget_space(d);
@@ -219,46 +266,71 @@ void H5mdWriter::write_checkpoint(const Checkpoint& cp) {
   H5Fflush(file_, H5F_SCOPE_GLOBAL);
 }
 
-H5mdWriter H5mdWriter::resume(const std::string& path, const Scene& scene, Checkpoint* cp) {
-  H5mdWriter w;
-  w.path_ = path;
-  w.position_every_ = scene.timing.position_every;
-  const std::string part = part_path(path);
-  w.file_ = H5Fopen(part.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  if (w.file_ < 0) throw std::runtime_error("cannot resume: no readable " + part);
-  if (H5Lexists(w.file_, "checkpoint", H5P_DEFAULT) <= 0)
+namespace {
+
+// Reads the checkpoint of a .part, opened read-only, after checking that it continues the same
+// run: nothing in the file changes unless all of it is sound.
+void read_checkpoint(const std::string& part, const Scene& scene, Checkpoint* cp) {
+  const PartReader read{part};
+  const hid_t file = H5Fopen(part.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file < 0) throw std::runtime_error("cannot resume: no readable " + part);
+  const FileHandle closes{file};
+  if (H5Lexists(file, "checkpoint", H5P_DEFAULT) <= 0)
     throw std::runtime_error("cannot resume: " + part + " holds no checkpoint yet (the run died before its first)");
-  hid_t g = H5Gopen2(w.file_, "checkpoint", H5P_DEFAULT);
+  // The .part must continue the same run: the same scene (seed and duration included, as the
+  // command line gives them) and the same model, else the result would be neither run.
+  if (H5Lexists(file, "parameters", H5P_DEFAULT) <= 0) read.fail("parameters", "is missing");
+  std::string stored_scene;
+  int model_version = 0;
+  const GroupHandle params{H5Gopen2(file, "parameters", H5P_DEFAULT)};
+  const h5::ReadStatus scene_status = h5::read_string_attribute(params.id, "scene", &stored_scene);
+  const h5::ReadStatus model_status = h5::read_scalar_attribute(params.id, "model_version", H5T_NATIVE_INT, &model_version);
+  if (scene_status != h5::ReadStatus::kOk) read.fail("parameters/scene", "is missing or unreadable");
+  if (stored_scene != scene_to_toml(scene))
+    read.fail("parameters/scene", "differs from " + scene.source + " with the options given (another scene, seed or duration)");
+  if (model_status != h5::ReadStatus::kOk || model_version != GRANSEG_MODEL_VERSION)
+    read.fail("parameters/model_version", "is not this program's model version " + std::to_string(GRANSEG_MODEL_VERSION));
+
+  const GroupHandle checkpoint{H5Gopen2(file, "checkpoint", H5P_DEFAULT)};
+  const hid_t g = checkpoint.id;
+  const std::size_t n = static_cast<std::size_t>(scene.particle_count());
   ParticleState& s = cp->state;
-  s.x = read_dataset<double>(g, "x", H5T_NATIVE_DOUBLE);
-  s.y = read_dataset<double>(g, "y", H5T_NATIVE_DOUBLE);
-  s.vx = read_dataset<double>(g, "vx", H5T_NATIVE_DOUBLE);
-  s.vy = read_dataset<double>(g, "vy", H5T_NATIVE_DOUBLE);
-  s.t_pos = read_dataset<double>(g, "t_pos", H5T_NATIVE_DOUBLE);
-  s.t_vel = read_dataset<double>(g, "t_vel", H5T_NATIVE_DOUBLE);
-  s.t_coll = read_dataset<double>(g, "t_coll", H5T_NATIVE_DOUBLE);
-  s.counter = read_dataset<std::uint32_t>(g, "counter", H5T_NATIVE_UINT32);
-  s.species = read_dataset<std::uint8_t>(g, "species", H5T_NATIVE_UINT8);
-  cp->rng_state = read_dataset<unsigned char>(g, "rng_state", H5T_NATIVE_UCHAR);
-  const auto counts = read_dataset<std::uint64_t>(g, "counts", H5T_NATIVE_UINT64);
-  const auto sums = read_dataset<double>(g, "accumulators", H5T_NATIVE_DOUBLE);
+  s.x = read.dataset_of<double>(g, "x", H5T_NATIVE_DOUBLE, n);
+  s.y = read.dataset_of<double>(g, "y", H5T_NATIVE_DOUBLE, n);
+  s.vx = read.dataset_of<double>(g, "vx", H5T_NATIVE_DOUBLE, n);
+  s.vy = read.dataset_of<double>(g, "vy", H5T_NATIVE_DOUBLE, n);
+  s.t_pos = read.dataset_of<double>(g, "t_pos", H5T_NATIVE_DOUBLE, n);
+  s.t_vel = read.dataset_of<double>(g, "t_vel", H5T_NATIVE_DOUBLE, n);
+  s.t_coll = read.dataset_of<double>(g, "t_coll", H5T_NATIVE_DOUBLE, n);
+  s.counter = read.dataset_of<std::uint32_t>(g, "counter", H5T_NATIVE_UINT32, n);
+  s.species = read.dataset_of<std::uint8_t>(g, "species", H5T_NATIVE_UINT8, n);
+  cp->rng_state = read.dataset_of<unsigned char>(g, "rng_state", H5T_NATIVE_UCHAR, 0);
+  const auto counts = read.dataset_of<std::uint64_t>(g, "counts", H5T_NATIVE_UINT64, kCollisionKinds + 3);
+  const auto sums = read.dataset_of<double>(g, "accumulators", H5T_NATIVE_DOUBLE, 6);
   Observables& o = cp->observables;
   for (int k = 0; k < kCollisionKinds; ++k) o.collisions[k] = counts[k];
-  o.events = counts[5]; o.windows = counts[6]; o.rebuilds = counts[7];
+  o.events = counts[kCollisionKinds]; o.windows = counts[kCollisionKinds + 1]; o.rebuilds = counts[kCollisionKinds + 2];
   o.virial = sums[0];
   for (int k = 0; k < 4; ++k) o.wall_impulse[k] = sums[1 + k];
   o.since = sums[5];
-  long long window = 0, next_frame = 0;
-  hid_t a = H5Aopen(g, "window", H5P_DEFAULT); H5Aread(a, H5T_NATIVE_LLONG, &window); H5Aclose(a);
-  a = H5Aopen(g, "next_frame", H5P_DEFAULT); H5Aread(a, H5T_NATIVE_LLONG, &next_frame); H5Aclose(a);
-  long long window_span = 1;
-  if (H5Aexists(g, "window_span") > 0) {
-    a = H5Aopen(g, "window_span", H5P_DEFAULT); H5Aread(a, H5T_NATIVE_LLONG, &window_span); H5Aclose(a);
-  }
-  H5Gclose(g);
-  cp->window = window;
-  cp->window_span = window_span;
-  cp->next_frame = next_frame;
+  cp->window = read.attribute_of(g, "window", 0);
+  cp->next_frame = read.attribute_of(g, "next_frame", 0);
+  // Written since adaptive windows (model version 4); 1 is what earlier checkpoints meant.
+  cp->window_span = H5Aexists(g, "window_span") > 0 ? read.attribute_of(g, "window_span", 1) : 1;
+}
+
+}  // namespace
+
+H5mdWriter H5mdWriter::resume(const std::string& path, const Scene& scene, Checkpoint* cp) {
+  const std::string part = part_path(path);
+  read_checkpoint(part, scene, cp);
+  const ParticleState& s = cp->state;
+  const long long next_frame = cp->next_frame;
+  H5mdWriter w;
+  w.path_ = path;
+  w.position_every_ = scene.timing.position_every;
+  w.file_ = H5Fopen(part.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (w.file_ < 0) throw std::runtime_error("cannot resume: " + part + " cannot be opened for writing");
   w.n_ = s.size();
   // Drop frames recorded after the checkpoint: the resumed run records them again.
   std::vector<std::string> groups = {"/particles/all/position", "/particles/all/velocity"};

@@ -59,4 +59,35 @@ ReadStatus read_dataset(hid_t parent, const std::string& name, hid_t type, std::
   return status < 0 ? ReadStatus::kFailed : ReadStatus::kOk;
 }
 
+// A scalar string attribute.
+inline ReadStatus read_string_attribute(hid_t obj, const char* name, std::string* out) {
+  if (H5Aexists(obj, name) <= 0) return ReadStatus::kMissing;
+  hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  hid_t type = a < 0 ? -1 : H5Aget_type(a);
+  herr_t status = -1;
+  if (type >= 0 && H5Tget_class(type) == H5T_STRING && !H5Tis_variable_str(type)) {
+    std::string value(H5Tget_size(type), '\0');
+    status = H5Aread(a, type, value.data());
+    value.resize(value.find('\0') == std::string::npos ? value.size() : value.find('\0'));
+    *out = value;
+  }
+  if (type >= 0) H5Tclose(type);
+  if (a >= 0) H5Aclose(a);
+  return status < 0 ? ReadStatus::kFailed : ReadStatus::kOk;
+}
+
+// A scalar numeric attribute, converted to `type`.
+template <class T>
+ReadStatus read_scalar_attribute(hid_t obj, const char* name, hid_t type, T* out) {
+  if (H5Aexists(obj, name) <= 0) return ReadStatus::kMissing;
+  hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  if (a < 0) return ReadStatus::kFailed;
+  hid_t space = H5Aget_space(a);
+  const bool scalar = H5Sget_simple_extent_npoints(space) == 1;
+  H5Sclose(space);
+  const herr_t status = scalar ? H5Aread(a, type, out) : -1;
+  H5Aclose(a);
+  return status < 0 ? ReadStatus::kFailed : ReadStatus::kOk;
+}
+
 }  // namespace granseg::h5

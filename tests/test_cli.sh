@@ -47,6 +47,16 @@ for fraction in 0.5 0.25 0.75 0.1 0.9; do
 done
 [ "$killed_part_way" = yes ] || fail "no kill at 0.1-0.9 of the uninterrupted run's ${whole_time} s left a .part with a checkpoint"
 [ ! -e "$work/resumed.h5" ] || fail "the killed run left a complete file"
+# Resuming it as another run (another seed) is refused, naming the file and what differs, and
+# leaves the .part as it was for the right command.
+cp "$work/resumed.h5.part" "$work/before_refusal.part"
+set +e
+msg=$("$granseg" run "$data/small_long.toml" -o "$work/resumed.h5" -q --checkpoint-every 0.25 --seed 99 --resume 2>&1); rc=$?
+set -e
+[ $rc -ne 0 ] || fail "resuming with another seed was accepted"
+echo "$msg" | grep -q "resumed.h5.part: parameters/scene differs" || fail "refusal does not name the file and item: $msg"
+cmp -s "$work/resumed.h5.part" "$work/before_refusal.part" || fail "the refused resume changed the .part"
+[ ! -e "$work/resumed.h5" ] || fail "the refused resume left a complete file"
 "$granseg" run "$data/small_long.toml" -o "$work/resumed.h5" -q --checkpoint-every 0.25 --resume
 h5diff "$work/long.h5" "$work/resumed.h5" /particles/all/position/value || fail "resumed positions differ"
 h5diff "$work/long.h5" "$work/resumed.h5" /particles/all/velocity/value || fail "resumed velocities differ"

@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include "engine.hpp"
+#include <filesystem>
+#include <hdf5.h>
+#include <unistd.h>
+#include "h5md_writer.hpp"
 #include <random>
 
 #include "initial.hpp"
@@ -375,3 +379,72 @@ TEST(ForceFree, InelasticCollapseStopsWithAnErrorAndTheTcModelRunsThrough) {
   EXPECT_LE(engine.max_overlap(), 1e-12);
 }
 
+// ---- resuming a run file ----
+namespace {
+
+// A .part file as a killed run leaves it: frames and one checkpoint, not finished.
+std::string part_of_killed_run(const Scene& s, const std::string& name) {
+  const std::string path = (std::filesystem::temp_directory_path() / name).string();
+  const ParticleState initial = make_initial_state(s);
+  H5mdWriter writer(path, s, initial);
+  Engine e(s, initial);
+  e.run_until(0.02, writer);
+  writer.write_checkpoint(e.checkpoint());
+  return path;
+}
+
+// Edits the checkpoint group of a .part in place.
+template <class Edit> void damage_checkpoint(const std::string& part, Edit edit) {
+  hid_t f = H5Fopen(part.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  hid_t g = H5Gopen2(f, "checkpoint", H5P_DEFAULT);
+  edit(g);
+  H5Gclose(g);
+  H5Fclose(f);
+}
+
+std::string resume_error(const std::string& path, const Scene& s) {
+  Checkpoint cp;
+  try {
+    H5mdWriter::resume(path, s, &cp);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(RunFileResume, RefusesAnotherRunAndDamagedCheckpointsNamingTheItem) {
+  Scene s = standard_scene(0.03, 0.015, 20, 80, 0.05);
+  s.source = "resume-test scene";
+  const std::string path = part_of_killed_run(s, "granseg_resume_test_" + std::to_string(::getpid()) + ".h5");
+  const std::string part = H5mdWriter::part_path(path);
+  Checkpoint cp;
+  {
+    H5mdWriter resumed = H5mdWriter::resume(path, s, &cp);
+    EXPECT_EQ(cp.state.size(), 100u);
+    EXPECT_GT(cp.window, 0);
+  }
+  Scene other_seed = s;
+  other_seed.seed += 1;
+  EXPECT_NE(resume_error(path, other_seed).find(part + ": parameters/scene differs from resume-test scene"), std::string::npos)
+      << resume_error(path, other_seed);
+  Scene longer = s;
+  longer.timing.duration = 0.1;
+  EXPECT_NE(resume_error(path, longer).find("parameters/scene differs"), std::string::npos);
+
+  damage_checkpoint(part, [](hid_t g) { H5Adelete(g, "window"); });
+  EXPECT_NE(resume_error(path, s).find(part + ": checkpoint/window is missing"), std::string::npos) << resume_error(path, s);
+  damage_checkpoint(part, [](hid_t g) {
+    const std::vector<double> wrong = {1.0, 2.0};
+    H5Ldelete(g, "vx", H5P_DEFAULT);
+    const hsize_t n = wrong.size();
+    hid_t space = H5Screate_simple(1, &n, nullptr);
+    hid_t d = H5Dcreate2(g, "vx", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, wrong.data());
+    H5Dclose(d);
+    H5Sclose(space);
+  });
+  EXPECT_NE(resume_error(path, s).find("checkpoint/vx holds 2 values, not 100"), std::string::npos) << resume_error(path, s);
+  std::filesystem::remove(part);
+}
