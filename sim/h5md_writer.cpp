@@ -268,6 +268,19 @@ void H5mdWriter::write_checkpoint(const Checkpoint& cp) {
 
 namespace {
 
+// A resolved scene's TOML without its comment lines: they name the file it came from, which may
+// be reached by another path on resume.
+std::string scene_settings(const std::string& toml_text) {
+  std::string kept, line;
+  for (std::size_t at = 0; at < toml_text.size();) {
+    const std::size_t end = std::min(toml_text.find('\n', at), toml_text.size());
+    line = toml_text.substr(at, end - at);
+    if (line.empty() || line[0] != '#') kept += line + '\n';
+    at = end + 1;
+  }
+  return kept;
+}
+
 // Reads the checkpoint of a .part, opened read-only, after checking that it continues the same
 // run: nothing in the file changes unless all of it is sound.
 void read_checkpoint(const std::string& part, const Scene& scene, Checkpoint* cp) {
@@ -286,7 +299,7 @@ void read_checkpoint(const std::string& part, const Scene& scene, Checkpoint* cp
   const h5::ReadStatus scene_status = h5::read_string_attribute(params.id, "scene", &stored_scene);
   const h5::ReadStatus model_status = h5::read_scalar_attribute(params.id, "model_version", H5T_NATIVE_INT, &model_version);
   if (scene_status != h5::ReadStatus::kOk) read.fail("parameters/scene", "is missing or unreadable");
-  if (stored_scene != scene_to_toml(scene))
+  if (scene_settings(stored_scene) != scene_settings(scene_to_toml(scene)))
     read.fail("parameters/scene", "differs from " + scene.source + " with the options given (another scene, seed or duration)");
   if (model_status != h5::ReadStatus::kOk || model_version != GRANSEG_MODEL_VERSION)
     read.fail("parameters/model_version", "is not this program's model version " + std::to_string(GRANSEG_MODEL_VERSION));

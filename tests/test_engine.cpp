@@ -429,6 +429,9 @@ TEST(RunFileResume, RefusesAnotherRunAndDamagedCheckpointsNamingTheItem) {
   other_seed.seed += 1;
   EXPECT_NE(resume_error(path, other_seed).find(part + ": parameters/scene differs from resume-test scene"), std::string::npos)
       << resume_error(path, other_seed);
+  Scene moved = s;  // the same scene reached by another path resumes
+  moved.source = "./resume-test scene";
+  EXPECT_EQ(resume_error(path, moved), "");
   Scene longer = s;
   longer.timing.duration = 0.1;
   EXPECT_NE(resume_error(path, longer).find("parameters/scene differs"), std::string::npos);
