@@ -46,23 +46,16 @@ std::vector<T> read_dataset(hid_t parent, const char* name, hid_t type) {
   return out;
 }
 
-// Closes a file however the reading that needs it ends.
-struct FileHandle {
-  explicit FileHandle(hid_t file) : id(file) {}
+// Closes an HDF5 object however the reading that needs it ends.
+template <herr_t (*Close)(hid_t)> struct Handle {
+  explicit Handle(hid_t object) : id(object) {}
   hid_t id;
-  FileHandle(const FileHandle&) = delete;
-  FileHandle& operator=(const FileHandle&) = delete;
-  ~FileHandle() { if (id >= 0) H5Fclose(id); }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  ~Handle() { if (id >= 0) Close(id); }
 };
-
-// Closes a group however the reading that needs it ends.
-struct GroupHandle {
-  explicit GroupHandle(hid_t group) : id(group) {}
-  hid_t id;
-  GroupHandle(const GroupHandle&) = delete;
-  GroupHandle& operator=(const GroupHandle&) = delete;
-  ~GroupHandle() { if (id >= 0) H5Gclose(id); }
-};
+using FileHandle = Handle<H5Fclose>;
+using GroupHandle = Handle<H5Gclose>;
 
 // What `resume` reads from a .part, each failure worded with the file and the item's path.
 struct PartReader {
