@@ -67,19 +67,15 @@ RunFile::RunFile(const std::string& path) : path_(path) {
     complete_ = false;
     if (link_exists(file_, "/parameters")) {
       hid_t g = H5Gopen2(file_, "/parameters", H5P_DEFAULT);
-      if (H5Aexists(g, "compacity") > 0) {
-        hid_t a = H5Aopen(g, "compacity", H5P_DEFAULT);
-        H5Aread(a, H5T_NATIVE_DOUBLE, &compacity_);
-        H5Aclose(a);
-      }
-      if (H5Aexists(g, "complete") > 0) {
-        int c = 0;
-        hid_t a = H5Aopen(g, "complete", H5P_DEFAULT);
-        H5Aread(a, H5T_NATIVE_INT, &c);
-        H5Aclose(a);
-        complete_ = c == 1;
-      }
+      // Both are optional (files of other programs); one that is there must read as one number.
+      int complete = 0;
+      const h5::ReadStatus compacity_status = h5::read_scalar_attribute(g, "compacity", H5T_NATIVE_DOUBLE, &compacity_);
+      const h5::ReadStatus complete_status = h5::read_scalar_attribute(g, "complete", H5T_NATIVE_INT, &complete);
       H5Gclose(g);
+      if (compacity_status == h5::ReadStatus::kFailed) throw RunFileError(path + ": /parameters compacity is not one number");
+      if (complete_status == h5::ReadStatus::kFailed) throw RunFileError(path + ": /parameters complete is not one integer");
+      if (compacity_status != h5::ReadStatus::kOk) compacity_ = std::numeric_limits<double>::quiet_NaN();
+      complete_ = complete_status == h5::ReadStatus::kOk && complete == 1;
     }
   } catch (...) {
     H5Fclose(file_);
