@@ -278,6 +278,13 @@ std::string scene_settings(const std::string& toml_text) {
 // run: nothing in the file changes unless all of it is sound.
 void read_checkpoint(const std::string& part, const Scene& scene, Checkpoint* cp) {
   const PartReader read{part};
+  // Checked first, so that the common mistakes get a plain answer and no HDF5 error stack.
+  if (!std::filesystem::exists(part)) {
+    const std::string done = part.substr(0, part.size() - std::string(".part").size());
+    throw std::runtime_error("cannot resume: there is no " + part +
+                             (std::filesystem::exists(done) ? " (" + done + " is complete: that run has finished)"
+                                                            : " (no run to this file was started)"));
+  }
   const hid_t file = H5Fopen(part.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (file < 0) throw std::runtime_error("cannot resume: no readable " + part);
   const FileHandle closes{file};

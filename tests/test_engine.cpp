@@ -450,4 +450,6 @@ TEST(RunFileResume, RefusesAnotherRunAndDamagedCheckpointsNamingTheItem) {
   });
   EXPECT_NE(resume_error(path, s).find("checkpoint/vx holds 2 values, not 100"), std::string::npos) << resume_error(path, s);
   std::filesystem::remove(part);
+  EXPECT_NE(resume_error(path, s).find("there is no " + part + " (no run to this file was started)"), std::string::npos)
+      << resume_error(path, s);
 }
