@@ -110,11 +110,8 @@ template <class Keep> class CalendarQueue {
     today_list_.clear();
     waiting_ = 0;
     const double span = now_ - cleared_at_;
-    if (cleared_ && span > 0 && std::isfinite(span) && pushed_since_clear_ > 0) {
-      day_ = kEventsPerDay * span / static_cast<double>(pushed_since_clear_);
-      per_day_ = 1 / day_;
-      today_ = day_of(now_);
-    }
+    if (cleared_ && span > 0 && std::isfinite(span) && pushed_since_clear_ > 0)
+      set_day(kEventsPerDay * span / static_cast<double>(pushed_since_clear_));
     cleared_ = true;
     cleared_at_ = now_;
     pushed_since_clear_ = 0;
@@ -179,10 +176,15 @@ template <class Keep> class CalendarQueue {
     }
     for (; !today_list_.empty(); today_list_.pop()) all.push_back(today_list_.top());
     waiting_ = 0;
+    set_day(length);
+    for (const Event& e : all) if (keep_(e)) bin(e);
+  }
+
+  // A day of `length` s from now on; the caller has taken every event out of the days.
+  void set_day(double length) {
     day_ = length;
     per_day_ = 1 / day_;
     today_ = day_of(now_);
-    for (const Event& e : all) if (keep_(e)) bin(e);
   }
 
   // The far events that now lie within the ring go to their days. Done every ring() days, and
