@@ -37,15 +37,6 @@ void dataset(hid_t parent, const char* name, hid_t type, const std::vector<T>& v
   check(h5::write_dataset(parent, name, type, values, std::move(dims)), "writing a dataset");
 }
 
-template <class T>
-std::vector<T> read_dataset(hid_t parent, const char* name, hid_t type) {
-  std::vector<T> out;
-  const h5::ReadStatus status = h5::read_dataset(parent, name, type, &out);
-  if (status == h5::ReadStatus::kMissing) throw std::runtime_error(std::string("checkpoint lacks dataset ") + name);
-  check(status == h5::ReadStatus::kOk ? 0 : -1, "reading a checkpoint");
-  return out;
-}
-
 // Closes an HDF5 object however the reading that needs it ends.
 template <herr_t (*Close)(hid_t)> struct Handle {
   explicit Handle(hid_t object) : id(object) {}
@@ -64,11 +55,14 @@ struct PartReader {
     throw std::runtime_error("cannot resume from " + part + ": " + item + " " + why +
                              "; run without --resume to start afresh");
   }
+  // Dataset `name` of `parent` (the checkpoint group unless `within` says otherwise), of `size`
+  // values unless 0.
   template <class T>
-  std::vector<T> dataset_of(hid_t g, const char* name, hid_t type, std::size_t size) const {
+  std::vector<T> dataset_of(hid_t parent, const std::string& name, hid_t type, std::size_t size,
+                            const char* within = "checkpoint/") const {
     std::vector<T> out;
-    const h5::ReadStatus status = h5::read_dataset(g, name, type, &out);
-    const std::string item = std::string("checkpoint/") + name;
+    const h5::ReadStatus status = h5::read_dataset(parent, name, type, &out);
+    const std::string item = within + name;
     if (status == h5::ReadStatus::kMissing) fail(item, "is missing");
     if (status != h5::ReadStatus::kOk) fail(item, "cannot be read");
     if (size != 0 && out.size() != size)
@@ -361,7 +355,7 @@ H5mdWriter H5mdWriter::resume(const std::string& path, const Scene& scene, Check
     if (H5Lexists(w.file_, grp.c_str(), H5P_DEFAULT) <= 0) continue;
     // Series may be sparser than the frames (positions every position_every frames), so
     // keep the rows whose step precedes the checkpoint's next frame.
-    const auto steps = read_dataset<long long>(w.file_, (grp + "/step").c_str(), H5T_NATIVE_LLONG);
+    const auto steps = PartReader{part}.dataset_of<long long>(w.file_, grp + "/step", H5T_NATIVE_LLONG, 0, "");
     const auto keep = static_cast<hsize_t>(
         std::count_if(steps.begin(), steps.end(), [&](long long st) { return st < next_frame; }));
     for (const char* name : {"step", "time", "value"}) {

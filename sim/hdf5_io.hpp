@@ -68,8 +68,7 @@ inline ReadStatus read_string_attribute(hid_t obj, const char* name, std::string
   if (type >= 0 && H5Tget_class(type) == H5T_STRING && !H5Tis_variable_str(type)) {
     std::string value(H5Tget_size(type), '\0');
     status = H5Aread(a, type, value.data());
-    value.resize(value.find('\0') == std::string::npos ? value.size() : value.find('\0'));
-    *out = value;
+    *out = value.substr(0, value.find('\0'));  // the whole if there is no terminator
   }
   if (type >= 0) H5Tclose(type);
   if (a >= 0) H5Aclose(a);

@@ -2,13 +2,14 @@
 // resuming from a checkpoint.
 #include <gtest/gtest.h>
 
-#include "engine.hpp"
-#include <filesystem>
 #include <hdf5.h>
 #include <unistd.h>
-#include "h5md_writer.hpp"
+
+#include <filesystem>
 #include <random>
 
+#include "engine.hpp"
+#include "h5md_writer.hpp"
 #include "initial.hpp"
 #include "neighbours.hpp"
 #include "test_scenes.hpp"
