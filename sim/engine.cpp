@@ -314,8 +314,13 @@ class EventLoop final : public EngineImpl {
     if (!active_[sp] || dt <= 0.0) return;
     const double t_from = p_[i].t_vel;
     const bool exact = scene_.timing.velocity_update == VelocityUpdate::kExact;
-    const IntervalFactors& f = exact ? interval_factors(sp, dt) : IntervalFactors{};
-    const std::array<double, 2>& response_to = exact ? responses_at(t)[sp] : std::array<double, 2>{};
+    // Both sides of each conditional are lvalues, so that it names the memo itself: with a
+    // temporary on one side it copied the memo, and the copy's wide loads of the memo's fresh
+    // narrow stores stalled on store forwarding (13 % of this function in perf).
+    static constexpr IntervalFactors kNoFactors{};
+    static constexpr std::array<double, 2> kNoResponse{};
+    const IntervalFactors& f = exact ? interval_factors(sp, dt) : kNoFactors;
+    const std::array<double, 2>& response_to = exact ? responses_at(t)[sp] : kNoResponse;
     // The response at t_from: remembered at the window start, else from the phase there (one
     // phase for both components).
     std::array<double, 2> response_from = response_at_window_start_[sp];
