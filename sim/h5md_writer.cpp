@@ -350,26 +350,34 @@ H5mdWriter H5mdWriter::resume(const std::string& path, const Scene& scene, Check
                }, &groups);
     H5Gclose(obs);
   }
+  // Every series is read and checked before any is cut, so that a damaged one stops the resume
+  // with the file as it was, not part-way through.
+  struct Cut { std::string group; hsize_t keep; };
+  std::vector<Cut> cuts;
+  const PartReader read{part};
   for (const auto& grp : groups) {
     if (H5Lexists(w.file_, grp.substr(0, grp.find('/', 1)).c_str(), H5P_DEFAULT) <= 0) continue;
     if (H5Lexists(w.file_, grp.c_str(), H5P_DEFAULT) <= 0) continue;
     // Series may be sparser than the frames (positions every position_every frames), so
     // keep the rows whose step precedes the checkpoint's next frame.
-    const auto steps = PartReader{part}.dataset_of<long long>(w.file_, grp + "/step", H5T_NATIVE_LLONG, 0, "");
-    const auto keep = static_cast<hsize_t>(
-        std::count_if(steps.begin(), steps.end(), [&](long long st) { return st < next_frame; }));
+    const auto steps = read.dataset_of<long long>(w.file_, grp + "/step", H5T_NATIVE_LLONG, 0, "");
+    for (const char* name : {"time", "value"})
+      if (H5Lexists(w.file_, (grp + "/" + name).c_str(), H5P_DEFAULT) <= 0) read.fail(grp + "/" + name, "is missing");
+    cuts.push_back({grp, static_cast<hsize_t>(std::count_if(steps.begin(), steps.end(),
+                                                            [&](long long st) { return st < next_frame; }))});
+  }
+  for (const Cut& cut : cuts)
     for (const char* name : {"step", "time", "value"}) {
-      const std::string p = grp + "/" + name;
+      const std::string p = cut.group + "/" + name;
       hid_t d = H5Dopen2(w.file_, p.c_str(), H5P_DEFAULT);
       hid_t space = H5Dget_space(d);
       hsize_t dims[3] = {0, 0, 0};
       H5Sget_simple_extent_dims(space, dims, nullptr);
       H5Sclose(space);
-      dims[0] = keep;
+      dims[0] = cut.keep;
       check(H5Dset_extent(d, dims), "truncating a time series for resume");
       H5Dclose(d);
     }
-  }
   return w;
 }
 

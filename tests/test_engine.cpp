@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <random>
 
 #include "engine.hpp"
@@ -413,7 +414,73 @@ std::string resume_error(const std::string& path, const Scene& s) {
   return "";
 }
 
+// The length of a series in a run file.
+hsize_t series_length(const std::string& file, const std::string& dataset) {
+  hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  hid_t d = H5Dopen2(f, dataset.c_str(), H5P_DEFAULT);
+  hid_t space = H5Dget_space(d);
+  hsize_t dims[3] = {0, 0, 0};
+  H5Sget_simple_extent_dims(space, dims, nullptr);
+  H5Sclose(space);
+  H5Dclose(d);
+  H5Fclose(f);
+  return dims[0];
+}
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 }  // namespace
+
+TEST(RunFileResume, ADamagedSeriesStopsTheResumeBeforeAnySeriesIsCut) {
+  // A run killed after frames past its last checkpoint: a resume cuts every series back to the
+  // checkpoint. With one observable's step array gone it must refuse, naming that array, and
+  // leave the file as it was (positions first in the cutting order, so a resume that cut as it
+  // went would have shortened them before meeting the damage).
+  Scene s = standard_scene(0.03, 0.015, 20, 80, 0.1);
+  s.timing.t_takedata = 0.005;
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("granseg_resume_series_" + std::to_string(::getpid()) + ".h5")).string();
+  const std::string part = H5mdWriter::part_path(path);
+  {
+    const ParticleState initial = make_initial_state(s);
+    H5mdWriter writer(path, s, initial);
+    Engine e(s, initial);
+    e.run_until(0.01, writer);
+    writer.write_checkpoint(e.checkpoint());
+    e.run_until(0.03, writer);
+  }
+  const hsize_t frames = series_length(part, "/particles/all/position/step");
+  hid_t f = H5Fopen(part.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  std::vector<std::string> observables;
+  hid_t obs = H5Gopen2(f, "observables", H5P_DEFAULT);
+  H5Literate(obs, H5_INDEX_NAME, H5_ITER_INC, nullptr,
+             [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
+               static_cast<std::vector<std::string>*>(data)->push_back(name);
+               return 0;
+             }, &observables);
+  ASSERT_FALSE(observables.empty());
+  const std::string damaged = "/observables/" + observables.back() + "/step";
+  H5Ldelete(obs, (observables.back() + "/step").c_str(), H5P_DEFAULT);
+  H5Gclose(obs);
+  H5Fclose(f);
+  const std::string before = file_bytes(part);
+
+  Checkpoint cp;
+  std::string error;
+  try {
+    H5mdWriter::resume(path, s, &cp);
+  } catch (const std::runtime_error& e) {
+    error = e.what();
+  }
+  EXPECT_NE(error.find("cannot resume from " + part + ": " + damaged + " is missing"), std::string::npos) << error;
+  EXPECT_GT(frames, static_cast<hsize_t>(cp.next_frame));  // there were frames to cut
+  EXPECT_EQ(series_length(part, "/particles/all/position/step"), frames);
+  EXPECT_TRUE(file_bytes(part) == before);
+  std::filesystem::remove(part);
+}
 
 TEST(RunFileResume, RefusesAnotherRunAndDamagedCheckpointsNamingTheItem) {
   Scene s = standard_scene(0.03, 0.015, 20, 80, 0.05);
