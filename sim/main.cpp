@@ -77,10 +77,11 @@ int run(const RunArgs& a) {
   }
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
   writer->finish(wall);
-  std::fprintf(stderr, "granseg: wrote %s (%.6g s simulated in %.2f s wall, %llu events, %llu windows, %llu list rebuilds)\n",
-               out.c_str(), engine->time(), wall, static_cast<unsigned long long>(engine->observables().events),
-               static_cast<unsigned long long>(engine->observables().windows),
-               static_cast<unsigned long long>(engine->observables().rebuilds));
+  const Observables& totals = engine->observables();
+  std::fprintf(stderr, "granseg: wrote %s (%.6g s simulated in %.2f s wall, %llu events = %.4g per simulated s, %llu windows, %llu list rebuilds)\n",
+               out.c_str(), engine->time(), wall, static_cast<unsigned long long>(totals.events),
+               engine->time() > 0 ? static_cast<double>(totals.events) / engine->time() : 0.0,
+               static_cast<unsigned long long>(totals.windows), static_cast<unsigned long long>(totals.rebuilds));
   return 0;
 }
 

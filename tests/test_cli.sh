@@ -16,8 +16,12 @@ echo "$msg" | grep -q "'species.c.mass' = -1 is out of range: allowed (0, inf) k
 [ ! -e "$work/bad.h5" ] && [ ! -e "$work/bad.h5.part" ] || fail "bad scene left output"
 
 # A complete run: H5MD layout readable by the HDF5 tools, marked complete, no .part left.
-"$granseg" run "$data/small.toml" -o "$work/whole.h5" -q --checkpoint-every 0.1
+summary=$("$granseg" run "$data/small.toml" -o "$work/whole.h5" -q --checkpoint-every 0.1 2>&1)
 [ -f "$work/whole.h5" ] && [ ! -e "$work/whole.h5.part" ] || fail "complete run did not produce whole.h5"
+# Its last line gives the events per simulated second: the events over the time simulated.
+echo "$summary" | sed -n -E 's/.*\(([0-9.e+-]+) s simulated.*, ([0-9]+) events = ([0-9.e+-]+) per simulated s.*/\1 \2 \3/p' |
+  awk '{ ok = $1 > 0 && $2 > 0 && ($3 - $2 / $1) ^ 2 < (1e-3 * $3) ^ 2 } END { exit !ok }' ||
+  fail "no events per simulated second in: $summary"
 h5dump -a /h5md/version "$work/whole.h5" | grep -q "1, 1" || fail "no H5MD version"
 h5dump -a /parameters/complete "$work/whole.h5" | grep -q "(0): 1" || fail "not marked complete"
 frames=$(h5dump -H -d /particles/all/position/value "$work/whole.h5" | grep -o 'DATASPACE  SIMPLE { ( [0-9]*' | grep -o '[0-9]*$')
