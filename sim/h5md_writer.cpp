@@ -99,9 +99,9 @@ void append_row(hid_t d, const void* row, hid_t type) {
 }  // namespace
 
 H5mdWriter::H5mdWriter(const std::string& path, const Scene& scene, const ParticleState& initial)
-    : path_(path), n_(initial.size()), position_every_(scene.timing.position_every) {
+    : path_(path), scene_text_(scene_to_toml(scene)), n_(initial.size()), position_every_(scene.timing.position_every) {
   const std::string part = part_path(path);
-  std::filesystem::remove(part);
+  remove_unfinished(path);
   file_ = H5Fcreate(part.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (file_ < 0) throw std::runtime_error("cannot create " + part);
   hid_t h5md = make_group(file_, "h5md");
@@ -141,7 +141,7 @@ H5mdWriter::H5mdWriter(const std::string& path, const Scene& scene, const Partic
   H5Gclose(box); H5Gclose(all); H5Gclose(particles);
 
   hid_t params = make_group(file_, "parameters");
-  attr_string(params, "scene", scene_to_toml(scene));
+  attr_string(params, "scene", scene_text_);
   attr_string(params, "scene_file", scene.source);
   attr_array<unsigned long long>(params, "seed", H5T_NATIVE_ULLONG, {static_cast<unsigned long long>(scene.seed)});
   attr_string(params, "program_version", GRANSEG_VERSION);
@@ -153,7 +153,7 @@ H5mdWriter::H5mdWriter(const std::string& path, const Scene& scene, const Partic
 }
 
 H5mdWriter::H5mdWriter(H5mdWriter&& o) noexcept
-    : path_(std::move(o.path_)), file_(o.file_), n_(o.n_), position_every_(o.position_every_), open_(std::move(o.open_)) {
+    : path_(std::move(o.path_)), scene_text_(std::move(o.scene_text_)), file_(o.file_), n_(o.n_), position_every_(o.position_every_), open_(std::move(o.open_)) {
   o.file_ = -1;
   o.open_.clear();
 }
@@ -227,8 +227,23 @@ void H5mdWriter::on_frame(const Frame& f) {
   scalar("events", static_cast<double>(f.totals->events));
 }
 
-void H5mdWriter::write_checkpoint(const Checkpoint& cp) {
-  hid_t g = make_group(file_, "checkpoint");
+void H5mdWriter::remove_unfinished(const std::string& path) {
+  for (const std::string& p : {part_path(path), checkpoint_path(path), checkpoint_path(path) + ".tmp"})
+    std::filesystem::remove(p);
+}
+
+namespace {
+
+// The checkpoint's own file: the scene and model it belongs to, and /checkpoint.
+void write_checkpoint_file(const std::string& file_path, const std::string& scene_text, const Checkpoint& cp) {
+  const hid_t f = H5Fcreate(file_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (f < 0) throw std::runtime_error("cannot create " + file_path);
+  FileHandle closes{f};  // on an error
+  hid_t params = make_group(f, "parameters");
+  attr_string(params, "scene", scene_text);
+  attr_array<int>(params, "model_version", H5T_NATIVE_INT, {GRANSEG_MODEL_VERSION});
+  H5Gclose(params);
+  hid_t g = make_group(f, "checkpoint");
   const ParticleState& s = cp.state;
   dataset<double>(g, "x", H5T_NATIVE_DOUBLE, s.x);
   dataset<double>(g, "y", H5T_NATIVE_DOUBLE, s.y);
@@ -250,7 +265,22 @@ void H5mdWriter::write_checkpoint(const Checkpoint& cp) {
   attr_array<long long>(g, "window_span", H5T_NATIVE_LLONG, {static_cast<long long>(cp.window_span)});
   attr_array<long long>(g, "next_frame", H5T_NATIVE_LLONG, {static_cast<long long>(cp.next_frame)});
   H5Gclose(g);
-  H5Fflush(file_, H5F_SCOPE_GLOBAL);
+  closes.id = -1;
+  check(H5Fclose(f), "closing a checkpoint file");
+}
+
+}  // namespace
+
+// The checkpoint had been rewritten in place inside the .part, array by array: a kill during the
+// write left positions of one time beside velocities and clocks of another, and a resume from it
+// went its own way (1 of 19 kills, with a checkpoint every 0.01 s). Now the frames reach the disk
+// first, and the checkpoint is written whole under a temporary name and renamed over the last,
+// which POSIX makes atomic: a kill at any moment leaves the last checkpoint or the new one.
+void H5mdWriter::write_checkpoint(const Checkpoint& cp) {
+  check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing the frames before a checkpoint");
+  const std::string temporary = checkpoint_path(path_) + ".tmp";
+  write_checkpoint_file(temporary, scene_text_, cp);
+  std::filesystem::rename(temporary, checkpoint_path(path_));
 }
 
 namespace {
@@ -268,10 +298,26 @@ std::string scene_settings(const std::string& toml_text) {
   return kept;
 }
 
-// Reads the checkpoint of a .part, opened read-only, after checking that it continues the same
-// run: nothing in the file changes unless all of it is sound.
-void read_checkpoint(const std::string& part, const Scene& scene, Checkpoint* cp) {
-  const PartReader read{part};
+// The scene a run file or checkpoint file was written for, after checking that this program's
+// model wrote it.
+std::string stored_scene_of(hid_t file, const PartReader& read) {
+  if (H5Lexists(file, "parameters", H5P_DEFAULT) <= 0) read.fail("parameters", "is missing");
+  std::string scene_text;
+  int model_version = 0;
+  const GroupHandle params{H5Gopen2(file, "parameters", H5P_DEFAULT)};
+  if (h5::read_string_attribute(params.id, "scene", &scene_text) != h5::ReadStatus::kOk)
+    read.fail("parameters/scene", "is missing or unreadable");
+  if (h5::read_scalar_attribute(params.id, "model_version", H5T_NATIVE_INT, &model_version) != h5::ReadStatus::kOk ||
+      model_version != GRANSEG_MODEL_VERSION)
+    read.fail("parameters/model_version", "is not this program's model version " + std::to_string(GRANSEG_MODEL_VERSION));
+  return scene_text;
+}
+
+// Reads the checkpoint file of a .part, both opened read-only, after checking that they continue
+// the same run: nothing in either file changes unless all of it is sound. Returns the .part's
+// scene text.
+std::string read_checkpoint(const std::string& part, const std::string& checkpoint_file, const Scene& scene,
+                            Checkpoint* cp) {
   // Checked first, so that the common mistakes get a plain answer and no HDF5 error stack.
   if (!std::filesystem::exists(part)) {
     const std::string done = part.substr(0, part.size() - std::string(".part").size());
@@ -279,25 +325,25 @@ void read_checkpoint(const std::string& part, const Scene& scene, Checkpoint* cp
                              (std::filesystem::exists(done) ? " (" + done + " is complete: that run has finished)"
                                                             : " (no run to this file was started)"));
   }
-  const hid_t file = H5Fopen(part.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (file < 0) throw std::runtime_error("cannot resume: no readable " + part);
-  const FileHandle closes{file};
-  if (H5Lexists(file, "checkpoint", H5P_DEFAULT) <= 0)
-    throw std::runtime_error("cannot resume: " + part + " holds no checkpoint yet (the run died before its first)");
+  const hid_t part_file = H5Fopen(part.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (part_file < 0) throw std::runtime_error("cannot resume: no readable " + part);
+  const FileHandle closes_part{part_file};
   // The .part must continue the same run: the same scene (seed and duration included, as the
   // command line gives them) and the same model, else the result would be neither run.
-  if (H5Lexists(file, "parameters", H5P_DEFAULT) <= 0) read.fail("parameters", "is missing");
-  std::string stored_scene;
-  int model_version = 0;
-  const GroupHandle params{H5Gopen2(file, "parameters", H5P_DEFAULT)};
-  const h5::ReadStatus scene_status = h5::read_string_attribute(params.id, "scene", &stored_scene);
-  const h5::ReadStatus model_status = h5::read_scalar_attribute(params.id, "model_version", H5T_NATIVE_INT, &model_version);
-  if (scene_status != h5::ReadStatus::kOk) read.fail("parameters/scene", "is missing or unreadable");
+  const std::string stored_scene = stored_scene_of(part_file, PartReader{part});
   if (scene_settings(stored_scene) != scene_settings(scene_to_toml(scene)))
-    read.fail("parameters/scene", "differs from " + scene.source + " with the options given (another scene, seed or duration)");
-  if (model_status != h5::ReadStatus::kOk || model_version != GRANSEG_MODEL_VERSION)
-    read.fail("parameters/model_version", "is not this program's model version " + std::to_string(GRANSEG_MODEL_VERSION));
-
+    PartReader{part}.fail("parameters/scene", "differs from " + scene.source +
+                                                  " with the options given (another scene, seed or duration)");
+  if (!std::filesystem::exists(checkpoint_file))
+    throw std::runtime_error("cannot resume: " + part + " has no checkpoint yet (no " + checkpoint_file +
+                             ": the run died before its first)");
+  const PartReader read{checkpoint_file};
+  const hid_t file = H5Fopen(checkpoint_file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file < 0) throw std::runtime_error("cannot resume: no readable " + checkpoint_file);
+  const FileHandle closes{file};
+  // Written by the run that wrote the .part (a fresh run removes an old checkpoint first).
+  if (stored_scene_of(file, read) != stored_scene) read.fail("parameters/scene", "differs from " + part + "'s");
+  if (H5Lexists(file, "checkpoint", H5P_DEFAULT) <= 0) read.fail("checkpoint", "is missing");
   const GroupHandle checkpoint{H5Gopen2(file, "checkpoint", H5P_DEFAULT)};
   const hid_t g = checkpoint.id;
   const std::size_t n = static_cast<std::size_t>(scene.particle_count());
@@ -324,17 +370,19 @@ void read_checkpoint(const std::string& part, const Scene& scene, Checkpoint* cp
   cp->next_frame = read.attribute_of(g, "next_frame", 0);
   // Written since adaptive windows (model version 4); 1 is what earlier checkpoints meant.
   cp->window_span = H5Aexists(g, "window_span") > 0 ? read.attribute_of(g, "window_span", 1) : 1;
+  return stored_scene;
 }
 
 }  // namespace
 
 H5mdWriter H5mdWriter::resume(const std::string& path, const Scene& scene, Checkpoint* cp) {
   const std::string part = part_path(path);
-  read_checkpoint(part, scene, cp);
+  const std::string scene_text = read_checkpoint(part, checkpoint_path(path), scene, cp);
   const ParticleState& s = cp->state;
   const long long next_frame = cp->next_frame;
   H5mdWriter w;
   w.path_ = path;
+  w.scene_text_ = scene_text;
   w.position_every_ = scene.timing.position_every;
   w.file_ = H5Fopen(part.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   if (w.file_ < 0) throw std::runtime_error("cannot resume: " + part + " cannot be opened for writing");
@@ -386,12 +434,14 @@ void H5mdWriter::finish(double wall_seconds) {
   attr_array<double>(params, "wall_seconds", H5T_NATIVE_DOUBLE, {wall_seconds});
   attr_array<int>(params, "complete", H5T_NATIVE_INT, {1});
   H5Gclose(params);
-  if (H5Lexists(file_, "checkpoint", H5P_DEFAULT) > 0) H5Ldelete(file_, "checkpoint", H5P_DEFAULT);
   for (auto& [k, d] : open_) H5Dclose(d);
   open_.clear();
-  H5Fclose(file_);
+  check(H5Fclose(file_), "closing the run file");
   file_ = -1;
   std::filesystem::rename(part_path(path_), path_);
+  // Only now: a kill before the rename leaves a .part that can still be resumed.
+  std::filesystem::remove(checkpoint_path(path_));
+  std::filesystem::remove(checkpoint_path(path_) + ".tmp");
 }
 
 }  // namespace granseg

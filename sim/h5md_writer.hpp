@@ -1,7 +1,8 @@
 // The only code that knows the HDF5 layout of a run file (H5MD 1.1, see docs/output.md).
 // A run writes to "<file>.part" and renames it to "<file>" only when finished, so a killed run
-// never leaves a file that claims to be complete; the .part file carries a checkpoint from
-// which `granseg run --resume` continues bit-identically.
+// never leaves a file that claims to be complete. Beside the .part, "<file>.checkpoint" holds
+// the last checkpoint, from which `granseg run --resume` continues bit-identically; each one is
+// written whole under another name and renamed over the last, so a kill never tears it.
 #pragma once
 #include <hdf5.h>
 
@@ -17,9 +18,10 @@ namespace granseg {
 
 class H5mdWriter final : public Observer {
  public:
-  // Creates path + ".part" (replacing a stale one).
+  // Creates path + ".part" (replacing a stale one and its checkpoint).
   H5mdWriter(const std::string& path, const Scene& scene, const ParticleState& initial);
-  // Reopens path + ".part" and cuts every time series back to the checkpoint's frames.
+  // Reads the checkpoint, reopens path + ".part" and cuts every time series back to the
+  // checkpoint's frames.
   static H5mdWriter resume(const std::string& path, const Scene& scene, Checkpoint* checkpoint);
   H5mdWriter(H5mdWriter&& other) noexcept;
   ~H5mdWriter() override;
@@ -29,16 +31,22 @@ class H5mdWriter final : public Observer {
   void on_frame(const Frame& frame) override;
   // Appends one value to the H5MD observable /observables/<name> (in-situ measurements).
   void write_observable(const std::string& name, std::int64_t step, double time, double value);
+  // Flushes the frames, then replaces the checkpoint file.
   void write_checkpoint(const Checkpoint& checkpoint);
-  // Marks the file complete and moves it to its final name.
+  // Marks the file complete, moves it to its final name and removes the checkpoint file.
   void finish(double wall_seconds);
   static std::string part_path(const std::string& path) { return path + ".part"; }
+  static std::string checkpoint_path(const std::string& path) { return path + ".checkpoint"; }
+  // Removes what an unfinished run to `path` leaves: the .part, the checkpoint, a checkpoint
+  // being written.
+  static void remove_unfinished(const std::string& path);
 
  private:
   H5mdWriter() = default;
   void append_element(const std::string& group, std::int64_t step, double time);
   hid_t series(const std::string& group, const std::string& name, hid_t type, int columns);
   std::string path_;
+  std::string scene_text_;  // the .part's /parameters/scene, repeated in each checkpoint file
   hid_t file_ = -1;
   std::size_t n_ = 0;
   std::int64_t position_every_ = 1;

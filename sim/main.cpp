@@ -72,7 +72,7 @@ int run(const RunArgs& a) {
     }
   } catch (const CollapseError&) {
     writer.reset();
-    std::filesystem::remove(H5mdWriter::part_path(out));
+    H5mdWriter::remove_unfinished(out);
     throw;
   }
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();

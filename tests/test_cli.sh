@@ -44,7 +44,7 @@ for fraction in 0.5 0.25 0.75 0.1 0.9; do
   sleep "$(awk -v t="$whole_time" -v f="$fraction" 'BEGIN { print t * f }')"
   kill -9 $pid 2>/dev/null || true
   wait $pid 2>/dev/null || true
-  if [ ! -e "$work/resumed.h5" ] && [ -e "$work/resumed.h5.part" ] && h5ls "$work/resumed.h5.part/checkpoint" > /dev/null 2>&1; then
+  if [ ! -e "$work/resumed.h5" ] && [ -e "$work/resumed.h5.part" ] && [ -e "$work/resumed.h5.checkpoint" ]; then
     killed_part_way=yes
     break
   fi
@@ -54,15 +54,43 @@ done
 # Resuming it as another run (another seed) is refused, naming the file and what differs, and
 # leaves the .part as it was for the right command.
 cp "$work/resumed.h5.part" "$work/before_refusal.part"
+cp "$work/resumed.h5.checkpoint" "$work/before_refusal.checkpoint"
 set +e
 msg=$("$granseg" run "$data/small_long.toml" -o "$work/resumed.h5" -q --checkpoint-every 0.25 --seed 99 --resume 2>&1); rc=$?
 set -e
 [ $rc -ne 0 ] || fail "resuming with another seed was accepted"
 echo "$msg" | grep -q "resumed.h5.part: parameters/scene differs" || fail "refusal does not name the file and item: $msg"
 cmp -s "$work/resumed.h5.part" "$work/before_refusal.part" || fail "the refused resume changed the .part"
+cmp -s "$work/resumed.h5.checkpoint" "$work/before_refusal.checkpoint" || fail "the refused resume changed the checkpoint"
 [ ! -e "$work/resumed.h5" ] || fail "the refused resume left a complete file"
 "$granseg" run "$data/small_long.toml" -o "$work/resumed.h5" -q --checkpoint-every 0.25 --resume
 h5diff "$work/long.h5" "$work/resumed.h5" /particles/all/position/value || fail "resumed positions differ"
 h5diff "$work/long.h5" "$work/resumed.h5" /particles/all/velocity/value || fail "resumed velocities differ"
 h5diff "$work/long.h5" "$work/resumed.h5" /observables/events/value || fail "resumed observables differ"
+[ ! -e "$work/resumed.h5.part" ] && [ ! -e "$work/resumed.h5.checkpoint" ] || fail "the finished run left its .part or checkpoint"
+
+# Kills that land while a checkpoint is being written: with one every 0.002 simulated s the run
+# spends most of its time writing them. Each kill must leave a checkpoint that resumes to the
+# uninterrupted run's bits (written in place, a checkpoint cut short by the kill mixed two times:
+# 7 of 11 such resumes went wrong).
+started=$(date +%s.%N)
+"$granseg" run "$data/small_long.toml" -o "$work/dense.h5" -q --checkpoint-every 0.002
+dense_time=$(awk -v a="$started" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
+h5diff "$work/long.h5" "$work/dense.h5" /particles/all/position/value || fail "checkpoints changed the run"
+resumed_runs=0
+for fraction in 0.2 0.4 0.6 0.8; do
+  rm -f "$work/cut.h5" "$work/cut.h5.part" "$work/cut.h5.checkpoint" "$work/cut.h5.checkpoint.tmp"
+  "$granseg" run "$data/small_long.toml" -o "$work/cut.h5" -q --checkpoint-every 0.002 &
+  pid=$!
+  sleep "$(awk -v t="$dense_time" -v f="$fraction" 'BEGIN { print t * f }')"
+  kill -9 $pid 2>/dev/null || true
+  wait $pid 2>/dev/null || true
+  [ -e "$work/cut.h5.checkpoint" ] && [ ! -e "$work/cut.h5" ] || continue
+  "$granseg" run "$data/small_long.toml" -o "$work/cut.h5" -q --checkpoint-every 0.002 --resume 2> /dev/null ||
+    fail "resuming a run killed at $fraction of its time failed"
+  h5diff "$work/long.h5" "$work/cut.h5" /particles/all/position/value ||
+    fail "a run killed at $fraction of its time (during its checkpoints) resumed to other positions"
+  resumed_runs=$((resumed_runs + 1))
+done
+[ "$resumed_runs" -ge 2 ] || fail "only $resumed_runs of the 4 kills left a checkpoint to resume from"
 echo "1 passed, 0 failed"

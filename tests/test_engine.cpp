@@ -395,9 +395,9 @@ std::string part_of_killed_run(const Scene& s, const std::string& name) {
   return path;
 }
 
-// Edits the checkpoint group of a .part in place.
-template <class Edit> void damage_checkpoint(const std::string& part, Edit edit) {
-  hid_t f = H5Fopen(part.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+// Edits the checkpoint group of a run's checkpoint file in place.
+template <class Edit> void damage_checkpoint(const std::string& path, Edit edit) {
+  hid_t f = H5Fopen(H5mdWriter::checkpoint_path(path).c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   hid_t g = H5Gopen2(f, "checkpoint", H5P_DEFAULT);
   edit(g);
   H5Gclose(g);
@@ -479,7 +479,50 @@ TEST(RunFileResume, ADamagedSeriesStopsTheResumeBeforeAnySeriesIsCut) {
   EXPECT_GT(frames, static_cast<hsize_t>(cp.next_frame));  // there were frames to cut
   EXPECT_EQ(series_length(part, "/particles/all/position/step"), frames);
   EXPECT_TRUE(file_bytes(part) == before);
-  std::filesystem::remove(part);
+  H5mdWriter::remove_unfinished(path);
+}
+
+TEST(RunFileResume, ACheckpointCutShortLeavesTheLastOneToResumeFrom) {
+  // A run killed while writing a checkpoint: the frames after the last whole checkpoint are in
+  // the .part, and half of the new checkpoint file lies under its temporary name. The resume
+  // continues from the last whole checkpoint, bit for bit as the uninterrupted run.
+  Scene s = standard_scene(0.03, 0.015, 20, 80, 0.1);
+  s.timing.t_takedata = 0.005;
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("granseg_resume_cut_" + std::to_string(::getpid()) + ".h5")).string();
+  const ParticleState initial = make_initial_state(s);
+  NullObserver none;
+  Engine whole(s, initial);
+  whole.run_until(0.03, none);
+  const std::string checkpoint = H5mdWriter::checkpoint_path(path), first = checkpoint + ".first";
+  std::int64_t last_whole_window = 0;
+  {
+    H5mdWriter writer(path, s, initial);
+    Engine e(s, initial);
+    e.run_until(0.01, writer);
+    writer.write_checkpoint(e.checkpoint());
+    last_whole_window = e.checkpoint().window;
+    std::filesystem::copy_file(checkpoint, first, std::filesystem::copy_options::overwrite_existing);
+    e.run_until(0.02, writer);
+    writer.write_checkpoint(e.checkpoint());
+  }
+  // The second checkpoint as the kill left it: half written under its temporary name, the
+  // first still in place.
+  std::filesystem::rename(checkpoint, checkpoint + ".tmp");
+  std::filesystem::resize_file(checkpoint + ".tmp", std::filesystem::file_size(checkpoint + ".tmp") / 2);
+  std::filesystem::rename(first, checkpoint);
+
+  Checkpoint cp;
+  H5mdWriter resumed = H5mdWriter::resume(path, s, &cp);
+  EXPECT_EQ(cp.window, last_whole_window);
+  Engine e(s, cp);
+  e.run_until(0.03, resumed);
+  resumed.finish(0);
+  EXPECT_TRUE(same_state(whole.state(), e.state()));
+  EXPECT_FALSE(std::filesystem::exists(checkpoint));
+  EXPECT_FALSE(std::filesystem::exists(checkpoint + ".tmp"));
+  EXPECT_TRUE(std::filesystem::exists(path));
+  std::filesystem::remove(path);
 }
 
 TEST(RunFileResume, RefusesAnotherRunAndDamagedCheckpointsNamingTheItem) {
@@ -504,9 +547,10 @@ TEST(RunFileResume, RefusesAnotherRunAndDamagedCheckpointsNamingTheItem) {
   longer.timing.duration = 0.1;
   EXPECT_NE(resume_error(path, longer).find("parameters/scene differs"), std::string::npos);
 
-  damage_checkpoint(part, [](hid_t g) { H5Adelete(g, "window"); });
-  EXPECT_NE(resume_error(path, s).find(part + ": checkpoint/window is missing"), std::string::npos) << resume_error(path, s);
-  damage_checkpoint(part, [](hid_t g) {
+  const std::string checkpoint = H5mdWriter::checkpoint_path(path);
+  damage_checkpoint(path, [](hid_t g) { H5Adelete(g, "window"); });
+  EXPECT_NE(resume_error(path, s).find(checkpoint + ": checkpoint/window is missing"), std::string::npos) << resume_error(path, s);
+  damage_checkpoint(path, [](hid_t g) {
     const std::vector<double> wrong = {1.0, 2.0};
     H5Ldelete(g, "vx", H5P_DEFAULT);
     const hsize_t n = wrong.size();
@@ -517,6 +561,8 @@ TEST(RunFileResume, RefusesAnotherRunAndDamagedCheckpointsNamingTheItem) {
     H5Sclose(space);
   });
   EXPECT_NE(resume_error(path, s).find("checkpoint/vx holds 2 values, not 100"), std::string::npos) << resume_error(path, s);
+  std::filesystem::remove(checkpoint);
+  EXPECT_NE(resume_error(path, s).find(part + " has no checkpoint yet"), std::string::npos) << resume_error(path, s);
   std::filesystem::remove(part);
   EXPECT_NE(resume_error(path, s).find("there is no " + part + " (no run to this file was started)"), std::string::npos)
       << resume_error(path, s);

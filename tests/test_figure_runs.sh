@@ -57,4 +57,14 @@ s1=$(samples "$work/out/one/fig7.dat"); s2=$(samples "$work/out/two/fig7.dat")
 [ -n "$s1" ] && [ "$s1" -gt 0 ] || fail "no Voronoi samples with one run"
 [ "$s2" -gt "$s1" ] && [ "$s2" -lt $((3 * s1)) ] || fail "two runs pooled $s2 samples against $s1 for one"
 grep -q '#1, frames.*; fig7 C=0.401 #2, frames' "$work/out/two/fig7.dat" || fail "fig7 block does not name both runs"
-echo "samples: one run $s1, two runs $s2"; echo "1 passed, 0 failed"
+echo "samples: one run $s1, two runs $s2"
+
+# A run killed before its first checkpoint leaves a .part and no checkpoint: the next make runs
+# it afresh instead of failing to resume it.
+run=$(sed -n 's/^# source \([^ ]*\) .*/\1/p' "$work/out/one/fig4.dat" | head -1)
+[ -f "$run" ] || fail "fig4.dat names no run file: '$run'"
+rm "$run"
+echo "killed before its first checkpoint" > "$run.part"
+make one
+[ -f "$run" ] && [ ! -e "$run.part" ] || fail "a .part without a checkpoint was not run afresh"
+echo "1 passed, 0 failed"

@@ -51,12 +51,16 @@ std::string quoted(const std::string& s) {
   return q + "'";
 }
 
+// What `granseg run` leaves beside a run file it did not finish (sim/h5md_writer.hpp).
+bool resumable(const std::string& out) { return fs::exists(out + ".part") && fs::exists(out + ".checkpoint"); }
+
 std::vector<std::string> run_command(const RunSpec& r, const PlanPaths& paths, const RunnerOptions& options) {
   const std::string out = run_file_path(paths, r);
   std::vector<std::string> argv = {options.granseg, "run", run_scene_path(paths, r), "-o", out};
   if (!options.insitu_measures.empty()) { argv.push_back("--measure"); argv.push_back(options.insitu_measures); }
-  // A .part left by a killed run is continued where its last checkpoint stopped.
-  if (fs::exists(out + ".part")) argv.push_back("--resume");
+  // A .part left by a killed run is continued where its last checkpoint stopped; one killed
+  // before its first checkpoint starts afresh (which replaces the .part).
+  if (resumable(out)) argv.push_back("--resume");
   return argv;
 }
 
@@ -127,7 +131,7 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
       const std::string out = run_file_path(paths, *r), log = run_log_path(paths, *r);
       const std::vector<std::string> argv = run_command(*r, paths, options);
       std::fprintf(stderr, "granseg-figure: [%zu/%zu] started  %s (%s%s)\n", next, total, r->label.c_str(),
-                   r->hash.c_str(), fs::exists(out + ".part") ? ", resuming" : "");
+                   r->hash.c_str(), resumable(out) ? ", resuming" : "");
       running[spawn(argv, log)] = {r, Clock::now()};
     }
     int status = 0;
