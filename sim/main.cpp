@@ -13,6 +13,7 @@
 #include "h5md_writer.hpp"
 #include "initial.hpp"
 #include "insitu.hpp"
+#include "run_lock.hpp"
 #include "scene.hpp"
 
 namespace {
@@ -35,6 +36,14 @@ int run(const RunArgs& a) {
   if (a.seed >= 0) scene.seed = static_cast<std::uint64_t>(a.seed);
   if (a.duration > 0) scene.timing.duration = a.duration;
   const std::string out = a.output.empty() ? std::filesystem::path(a.scene_path).stem().string() + ".h5" : a.output;
+  // Held until the run file is complete or the run has failed; a second run to the same file
+  // would write the same .part.
+  RunLock lock;
+  if (!lock.try_acquire(out)) {
+    std::fprintf(stderr, "granseg: error: another granseg is writing %s (it holds %s); wait for it to end, or write elsewhere\n",
+                 out.c_str(), RunLock::lock_path(out).c_str());
+    return RunLock::kBusyExitCode;
+  }
   EngineOptions options;
   options.reference_path = a.reference;
   options.skin = a.skin;

@@ -69,6 +69,20 @@ h5diff "$work/long.h5" "$work/resumed.h5" /particles/all/velocity/value || fail 
 h5diff "$work/long.h5" "$work/resumed.h5" /observables/events/value || fail "resumed observables differ"
 [ ! -e "$work/resumed.h5.part" ] && [ ! -e "$work/resumed.h5.checkpoint" ] || fail "the finished run left its .part or checkpoint"
 
+# Two runs to one file: the second stops at once (exit 75), naming the lock, and the first
+# ends as it would have alone, its lock gone.
+"$granseg" run "$data/small_long.toml" -o "$work/busy.h5" -q &
+pid=$!
+for _ in $(seq 50); do [ -e "$work/busy.h5.lock" ] && break; sleep 0.02; done
+set +e
+msg=$("$granseg" run "$data/small.toml" -o "$work/busy.h5" -q 2>&1); rc=$?
+set -e
+wait $pid || fail "the first run to busy.h5 failed"
+[ $rc -eq 75 ] || fail "a second run to a file being written gave exit code $rc: $msg"
+echo "$msg" | grep -q "another granseg is writing $work/busy.h5 (it holds $work/busy.h5.lock)" || fail "no lock named in: $msg"
+h5diff "$work/long.h5" "$work/busy.h5" /particles/all/position/value || fail "the second run changed the first's output"
+[ ! -e "$work/busy.h5.lock" ] || fail "the finished run left its lock"
+
 # Kills that land while a checkpoint is being written: with one every 0.002 simulated s the run
 # spends most of its time writing them. Each kill must leave a checkpoint that resumes to the
 # uninterrupted run's bits (written in place, a checkpoint cut short by the kill mixed two times:

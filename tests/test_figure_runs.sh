@@ -67,4 +67,23 @@ rm "$run"
 echo "killed before its first checkpoint" > "$run.part"
 make one
 [ -f "$run" ] && [ ! -e "$run.part" ] || fail "a .part without a checkpoint was not run afresh"
+
+# Another granseg-figure on the same cache simulating the same run holds its lock (flock(1)
+# stands in for its granseg here). This make waits for it: if the other stops without the run
+# file, this one runs it; if the other finishes it, this one takes it from the cache.
+cp "$run" "$work/saved.h5"
+rm "$run"
+flock "$run.lock" sleep 1.5 &
+sleep 0.3
+make one
+wait
+grep -q "is being simulated by another granseg-figure; waiting for it" "$work/one.log" || { cat "$work/one.log"; fail "no wait for the lock"; }
+[ -f "$run" ] && h5diff -q "$run" "$work/saved.h5" /particles /particles || fail "the run given up by the other was not run here"
+rm "$run"
+flock "$run.lock" sh -c "sleep 1; cp '$work/saved.h5' '$run'" &
+sleep 0.3
+make one
+wait
+grep -q "finished fig4 C=0.401 #1 (by another granseg-figure)" "$work/one.log" || { cat "$work/one.log"; fail "the run finished by the other was not taken from the cache"; }
+cmp -s "$run" "$work/saved.h5" || fail "a run finished by the other was simulated again"
 echo "1 passed, 0 failed"

@@ -4,6 +4,7 @@
 #include <unistd.h>
 #include <fcntl.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +12,8 @@
 #include <map>
 #include <set>
 #include <thread>
+
+#include "run_lock.hpp"
 
 namespace granseg::figures {
 namespace fs = std::filesystem;
@@ -53,6 +56,17 @@ std::string quoted(const std::string& s) {
 
 // What `granseg run` leaves beside a run file it did not finish (sim/h5md_writer.hpp).
 bool resumable(const std::string& out) { return fs::exists(out + ".part") && fs::exists(out + ".checkpoint"); }
+
+// Whole or not at all: a granseg of another granseg-figure sharing the cache may be reading it.
+void write_scene(const std::string& path, const std::string& text) {
+  const std::string temporary = path + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream f(temporary);
+    f << text;
+    if (!f) throw PlanError("cannot write " + temporary);
+  }
+  fs::rename(temporary, path);
+}
 
 std::vector<std::string> run_command(const RunSpec& r, const PlanPaths& paths, const RunnerOptions& options) {
   const std::string out = run_file_path(paths, r);
@@ -116,7 +130,7 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
     return 0;
   }
   std::fprintf(stderr, "granseg-figure: %zu runs to simulate (%zu cached), %d at a time\n", total, cached, options.jobs);
-  for (const RunSpec* r : todo) { std::ofstream f(run_scene_path(paths, *r)); f << r->scene_text; }
+  for (const RunSpec* r : todo) write_scene(run_scene_path(paths, *r), r->scene_text);
   if (options.launcher == "slurm") {
     run_on_slurm(todo, paths, options);
     return static_cast<int>(total);
@@ -124,13 +138,30 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
   std::map<pid_t, Running> running;
   std::size_t next = 0, done = 0;
   std::vector<std::string> failures;
+  // Runs another granseg-figure on this cache was found simulating (its granseg held the run's
+  // lock): each is taken from the cache when that one has finished it, or run here from its
+  // checkpoint if that one stopped first.
+  std::vector<const RunSpec*> elsewhere;
   auto last_report = Clock::now();
-  while (next < todo.size() || !running.empty()) {
+  while (next < todo.size() || !running.empty() || !elsewhere.empty()) {
+    for (auto it = elsewhere.begin(); it != elsewhere.end();) {
+      const RunSpec* r = *it;
+      if (is_cached(paths, *r)) {
+        std::fprintf(stderr, "granseg-figure: [%zu/%zu] finished %s (by another granseg-figure)\n", ++done, total,
+                     r->label.c_str());
+      } else if (!RunLock::held_elsewhere(run_file_path(paths, *r))) {
+        todo.push_back(r);  // that one stopped: this one goes on with it
+      } else {
+        ++it;
+        continue;
+      }
+      it = elsewhere.erase(it);
+    }
     while (next < todo.size() && static_cast<int>(running.size()) < options.jobs) {
       const RunSpec* r = todo[next++];
       const std::string out = run_file_path(paths, *r), log = run_log_path(paths, *r);
       const std::vector<std::string> argv = run_command(*r, paths, options);
-      std::fprintf(stderr, "granseg-figure: [%zu/%zu] started  %s (%s%s)\n", next, total, r->label.c_str(),
+      std::fprintf(stderr, "granseg-figure: [%zu/%zu] started  %s (%s%s)\n", std::min(next, total), total, r->label.c_str(),
                    r->hash.c_str(), resumable(out) ? ", resuming" : "");
       running[spawn(argv, log)] = {r, Clock::now()};
     }
@@ -139,8 +170,21 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
     if (pid > 0 && running.count(pid)) {
       const Running done_run = running[pid];
       running.erase(pid);
+      if (WIFEXITED(status) && WEXITSTATUS(status) == RunLock::kBusyExitCode) {
+        std::fprintf(stderr, "granseg-figure: %s is being simulated by another granseg-figure; waiting for it\n",
+                     done_run.run->label.c_str());
+        elsewhere.push_back(done_run.run);
+        continue;
+      }
       ++done;
       const double wall = seconds_since(done_run.start);
+      // A failure may be a late view of the same: told to resume a .part that another
+      // granseg-figure's granseg finished just before this one's started.
+      if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) && is_cached(paths, *done_run.run)) {
+        std::fprintf(stderr, "granseg-figure: [%zu/%zu] finished %s (by another granseg-figure)\n", done, total,
+                     done_run.run->label.c_str());
+        continue;
+      }
       if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
         std::fprintf(stderr, "granseg-figure: [%zu/%zu] finished %s in %.1f s wall\n", done, total,
                      done_run.run->label.c_str(), wall);
