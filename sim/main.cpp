@@ -36,6 +36,9 @@ int run(const RunArgs& a) {
   if (a.seed >= 0) scene.seed = static_cast<std::uint64_t>(a.seed);
   if (a.duration > 0) scene.timing.duration = a.duration;
   const std::string out = a.output.empty() ? std::filesystem::path(a.scene_path).stem().string() + ".h5" : a.output;
+  // As the README's `-o runs/c060.h5` expects of a fresh clone.
+  const std::filesystem::path directory = std::filesystem::path(out).parent_path();
+  if (!directory.empty()) std::filesystem::create_directories(directory);
   // Held until the run file is complete or the run has failed; a second run to the same file
   // would write the same .part.
   RunLock lock;

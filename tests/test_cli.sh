@@ -27,6 +27,11 @@ h5dump -a /parameters/complete "$work/whole.h5" | grep -q "(0): 1" || fail "not 
 frames=$(h5dump -H -d /particles/all/position/value "$work/whole.h5" | grep -o 'DATASPACE  SIMPLE { ( [0-9]*' | grep -o '[0-9]*$')
 [ "$frames" -eq 11 ] || fail "expected 11 frames (t = 0, 0.1, ..., 1), got $frames"
 
+# An output in directories that do not exist yet (as the README's -o runs/c060.h5 from a fresh
+# clone) gets them.
+"$granseg" run "$data/small.toml" -o "$work/new/dir/short.h5" -q --duration 0.05 2> /dev/null &&
+  [ -f "$work/new/dir/short.h5" ] || fail "no run file in new directories"
+
 # A killed run (SIGKILL part-way) leaves only a .part file; --resume finishes it with the
 # same bits as an uninterrupted run.
 # The kill is timed by the uninterrupted run (a fixed delay went stale as the engine got
