@@ -98,7 +98,8 @@ void append_row(hid_t d, const void* row, hid_t type) {
 
 }  // namespace
 
-H5mdWriter::H5mdWriter(const std::string& path, const Scene& scene, const ParticleState& initial)
+H5mdWriter::H5mdWriter(const std::string& path, const Scene& scene, const ParticleState& initial,
+                       const std::string& insitu_measures)
     : path_(path), scene_text_(scene_to_toml(scene)), n_(initial.size()), position_every_(scene.timing.position_every) {
   const std::string part = part_path(path);
   remove_unfinished(path);
@@ -143,6 +144,7 @@ H5mdWriter::H5mdWriter(const std::string& path, const Scene& scene, const Partic
   hid_t params = make_group(file_, "parameters");
   attr_string(params, "scene", scene_text_);
   attr_string(params, "scene_file", scene.source);
+  attr_string(params, "insitu_measures", insitu_measures);
   attr_array<unsigned long long>(params, "seed", H5T_NATIVE_ULLONG, {static_cast<unsigned long long>(scene.seed)});
   attr_string(params, "program_version", GRANSEG_VERSION);
   attr_array<int>(params, "model_version", H5T_NATIVE_INT, {GRANSEG_MODEL_VERSION});
@@ -317,7 +319,7 @@ std::string stored_scene_of(hid_t file, const PartReader& read) {
 // the same run: nothing in either file changes unless all of it is sound. Returns the .part's
 // scene text.
 std::string read_checkpoint(const std::string& part, const std::string& checkpoint_file, const Scene& scene,
-                            Checkpoint* cp) {
+                            const std::string& insitu_measures, Checkpoint* cp) {
   // Checked first, so that the common mistakes get a plain answer and no HDF5 error stack.
   if (!std::filesystem::exists(part)) {
     const std::string done = part.substr(0, part.size() - std::string(".part").size());
@@ -334,9 +336,22 @@ std::string read_checkpoint(const std::string& part, const std::string& checkpoi
   if (scene_settings(stored_scene) != scene_settings(scene_to_toml(scene)))
     PartReader{part}.fail("parameters/scene", "differs from " + scene.source +
                                                   " with the options given (another scene, seed or duration)");
-  if (!std::filesystem::exists(checkpoint_file))
+  // The in-situ series must go on as they began (written before these were recorded: none).
+  std::string stored_measures;
+  const GroupHandle params{H5Gopen2(part_file, "parameters", H5P_DEFAULT)};
+  if (h5::read_string_attribute(params.id, "insitu_measures", &stored_measures) == h5::ReadStatus::kFailed)
+    PartReader{part}.fail("parameters/insitu_measures", "cannot be read");
+  if (stored_measures != insitu_measures)
+    PartReader{part}.fail("parameters/insitu_measures", "is '" + stored_measures + "', but this command measures '" +
+                                                           insitu_measures + "' (give the killed run's --measure)");
+  if (!std::filesystem::exists(checkpoint_file)) {
+    if (H5Lexists(part_file, "checkpoint", H5P_DEFAULT) > 0)
+      throw std::runtime_error("cannot resume: " + part + " holds its checkpoint inside, as granseg wrote them up to "
+                               "program version 0.1.0 (docs/output.md); this one resumes only from " +
+                               checkpoint_file + ": run afresh");
     throw std::runtime_error("cannot resume: " + part + " has no checkpoint yet (no " + checkpoint_file +
                              ": the run died before its first)");
+  }
   const PartReader read{checkpoint_file};
   const hid_t file = H5Fopen(checkpoint_file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (file < 0) throw std::runtime_error("cannot resume: no readable " + checkpoint_file);
@@ -375,9 +390,10 @@ std::string read_checkpoint(const std::string& part, const std::string& checkpoi
 
 }  // namespace
 
-H5mdWriter H5mdWriter::resume(const std::string& path, const Scene& scene, Checkpoint* cp) {
+H5mdWriter H5mdWriter::resume(const std::string& path, const Scene& scene, Checkpoint* cp,
+                              const std::string& insitu_measures) {
   const std::string part = part_path(path);
-  const std::string scene_text = read_checkpoint(part, checkpoint_path(path), scene, cp);
+  const std::string scene_text = read_checkpoint(part, checkpoint_path(path), scene, insitu_measures, cp);
   const ParticleState& s = cp->state;
   const long long next_frame = cp->next_frame;
   H5mdWriter w;

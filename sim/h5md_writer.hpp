@@ -18,11 +18,14 @@ namespace granseg {
 
 class H5mdWriter final : public Observer {
  public:
-  // Creates path + ".part" (replacing a stale one and its checkpoint).
-  H5mdWriter(const std::string& path, const Scene& scene, const ParticleState& initial);
+  // Creates path + ".part" (replacing a stale one and its checkpoint). insitu_measures: what
+  // `granseg run --measure` will add to /observables (recorded, so that a resume adds the same).
+  H5mdWriter(const std::string& path, const Scene& scene, const ParticleState& initial,
+             const std::string& insitu_measures = "");
   // Reads the checkpoint, reopens path + ".part" and cuts every time series back to the
   // checkpoint's frames.
-  static H5mdWriter resume(const std::string& path, const Scene& scene, Checkpoint* checkpoint);
+  static H5mdWriter resume(const std::string& path, const Scene& scene, Checkpoint* checkpoint,
+                           const std::string& insitu_measures = "");
   H5mdWriter(H5mdWriter&& other) noexcept;
   ~H5mdWriter() override;
 

@@ -55,12 +55,12 @@ int run(const RunArgs& a) {
   std::optional<H5mdWriter> writer;
   std::optional<Engine> engine;
   if (a.resume) {
-    writer.emplace(H5mdWriter::resume(out, scene, &cp));
+    writer.emplace(H5mdWriter::resume(out, scene, &cp, a.measure));
     engine.emplace(scene, cp, options);
     std::fprintf(stderr, "granseg: resuming %s at t = %.6g s\n", out.c_str(), engine->time());
   } else {
     ParticleState initial = make_initial_state(scene);
-    writer.emplace(out, scene, initial);
+    writer.emplace(out, scene, initial, a.measure);
     engine.emplace(scene, std::move(initial), options);
   }
   analysis::RunObserver observer(scene, a.measure, *writer);

@@ -67,6 +67,14 @@ set -e
 echo "$msg" | grep -q "resumed.h5.part: parameters/scene differs" || fail "refusal does not name the file and item: $msg"
 cmp -s "$work/resumed.h5.part" "$work/before_refusal.part" || fail "the refused resume changed the .part"
 cmp -s "$work/resumed.h5.checkpoint" "$work/before_refusal.checkpoint" || fail "the refused resume changed the checkpoint"
+# So is a resume that would add other in-situ series than the killed run did.
+set +e
+msg=$("$granseg" run "$data/small_long.toml" -o "$work/resumed.h5" -q --checkpoint-every 0.25 --measure W --resume 2>&1); rc=$?
+set -e
+[ $rc -ne 0 ] || fail "resuming with another --measure was accepted"
+echo "$msg" | grep -q "resumed.h5.part: parameters/insitu_measures is '', but this command measures 'W'" ||
+  fail "refusal does not name the measures: $msg"
+cmp -s "$work/resumed.h5.part" "$work/before_refusal.part" || fail "the refused resume changed the .part"
 [ ! -e "$work/resumed.h5" ] || fail "the refused resume left a complete file"
 "$granseg" run "$data/small_long.toml" -o "$work/resumed.h5" -q --checkpoint-every 0.25 --resume
 h5diff "$work/long.h5" "$work/resumed.h5" /particles/all/position/value || fail "resumed positions differ"

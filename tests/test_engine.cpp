@@ -563,6 +563,12 @@ TEST(RunFileResume, RefusesAnotherRunAndDamagedCheckpointsNamingTheItem) {
   EXPECT_NE(resume_error(path, s).find("checkpoint/vx holds 2 values, not 100"), std::string::npos) << resume_error(path, s);
   std::filesystem::remove(checkpoint);
   EXPECT_NE(resume_error(path, s).find(part + " has no checkpoint yet"), std::string::npos) << resume_error(path, s);
+  {  // a .part of granseg 0.1.0, which kept its checkpoint inside
+    hid_t f = H5Fopen(part.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    H5Gclose(H5Gcreate2(f, "checkpoint", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    H5Fclose(f);
+  }
+  EXPECT_NE(resume_error(path, s).find(part + " holds its checkpoint inside"), std::string::npos) << resume_error(path, s);
   std::filesystem::remove(part);
   EXPECT_NE(resume_error(path, s).find("there is no " + part + " (no run to this file was started)"), std::string::npos)
       << resume_error(path, s);
