@@ -22,7 +22,9 @@ $(BUILD)/CMakeCache.txt: | deps
 build: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(jobs)
 
+# The tests also want munge and slurm-wlm: the Slurm test runs a one-node cluster of its own.
 test: build
+	@bash scripts/install-deps.sh --test
 	ctest --test-dir $(BUILD) --output-on-failure -j $(jobs)
 
 # make fig5 [PROFILE=quick|paper] [JOBS=2] [FIRST_SEED=1]: simulate what the run cache lacks,
