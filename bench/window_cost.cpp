@@ -1,11 +1,19 @@
 // Engine time per particle and update window on the standard scene (C = 0.60, the paper's
 // replicas) with N particles, timed after a 0.02 s warm-up: the figure by which two builds with
 // the same bits were compared in docs/performance.md, run for each at the same time on the two
-// cores (the set-up is not timed).
+// cores (the set-up is not timed). Under callgrind with --instr-atstart=no only the timed part is
+// counted (bench/scaling_instructions.sh).
 //   bench_window_cost N WINDOWS     e.g. bench_window_cost 2300 3000 (the quarter tray)
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>  // its macros do nothing outside valgrind
+#else
+#define CALLGRIND_START_INSTRUMENTATION
+#define CALLGRIND_STOP_INSTRUMENTATION
+#endif
 
 #include "engine.hpp"
 #include "initial.hpp"
@@ -30,7 +38,9 @@ int main(int argc, char** argv) {
   engine.run_until(0.02, none);
   const double t_end = engine.time() + windows * engine.update_window();
   const auto start = std::chrono::steady_clock::now();
+  CALLGRIND_START_INSTRUMENTATION;
   engine.run_until(t_end, none);
+  CALLGRIND_STOP_INSTRUMENTATION;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("N=%d windows=%g %.4g ns per particle and window\n", scene.particle_count(), windows,
               1e9 * wall / (scene.particle_count() * windows));
