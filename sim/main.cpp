@@ -42,11 +42,15 @@ int run(const RunArgs& a) {
   // Held until the run file is complete or the run has failed; a second run to the same file
   // would write the same .part.
   RunLock lock;
-  if (!lock.try_acquire(out)) {
+  const RunLock::Outcome locked = lock.try_acquire(out);
+  if (locked == RunLock::Outcome::kBusy) {
     std::fprintf(stderr, "granseg: error: another granseg is writing %s (it holds %s); wait for it to end, or write elsewhere\n",
                  out.c_str(), RunLock::lock_path(out).c_str());
     return RunLock::kBusyExitCode;
   }
+  if (locked == RunLock::Outcome::kUnsupported)
+    std::fprintf(stderr, "granseg: warning: this file system keeps no locks (%s): a second run to %s would not be stopped\n",
+                 RunLock::lock_path(out).c_str(), out.c_str());
   EngineOptions options;
   options.reference_path = a.reference;
   options.skin = a.skin;

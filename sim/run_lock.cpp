@@ -11,7 +11,7 @@
 
 namespace granseg {
 
-bool RunLock::try_acquire(const std::string& run_path) {
+RunLock::Outcome RunLock::try_acquire(const std::string& run_path) {
   release();
   const std::string path = lock_path(run_path);
   for (;;) {
@@ -20,7 +20,8 @@ bool RunLock::try_acquire(const std::string& run_path) {
     if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
       const int error = errno;
       close(fd);
-      if (error == EWOULDBLOCK) return false;
+      if (error == EWOULDBLOCK) return Outcome::kBusy;
+      if (error == ENOLCK || error == EOPNOTSUPP || error == ENOSYS) return Outcome::kUnsupported;
       throw std::runtime_error("cannot lock " + path + ": " + std::strerror(error));
     }
     // The holder before may have removed the file between our open and our lock: then the lock
@@ -30,7 +31,7 @@ bool RunLock::try_acquire(const std::string& run_path) {
         held.st_ino == at_path.st_ino) {
       fd_ = fd;
       path_ = path;
-      return true;
+      return Outcome::kHeld;
     }
     close(fd);
   }

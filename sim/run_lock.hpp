@@ -15,8 +15,11 @@ class RunLock {
   // EX_TEMPFAIL of sysexits.h: another granseg is writing the file; try again later.
   static constexpr int kBusyExitCode = 75;
   static std::string lock_path(const std::string& run_path) { return run_path + ".lock"; }
-  // Takes the lock of run_path; false if another process holds it.
-  bool try_acquire(const std::string& run_path);
+  // kUnsupported: the file system keeps no locks (an NFS mount with nolock, say); the run may go
+  // on unguarded.
+  enum class Outcome { kHeld, kBusy, kUnsupported };
+  // Takes the lock of run_path, unless another process holds it.
+  Outcome try_acquire(const std::string& run_path);
   // Whether another process holds run_path's lock now (taking and releasing it if free).
   static bool held_elsewhere(const std::string& run_path);
   RunLock() = default;
