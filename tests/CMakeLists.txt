@@ -18,6 +18,13 @@ target_compile_definitions(test_scene_file PRIVATE GRANSEG_SOURCE_DIR="${PROJECT
 add_test(NAME cli_run_resume_and_errors
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:granseg> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set_tests_properties(cli_run_resume_and_errors PROPERTIES LABELS "engine;reliability")
+# On a file system without locks (flock failing with ENOLCK, through a preloaded shim) a run warns
+# and goes on.
+add_library(flock_unsupported MODULE flock_unsupported.c)
+add_test(NAME cli_run_without_locks
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_no_locks.sh $<TARGET_FILE:granseg>
+                 $<TARGET_FILE:flock_unsupported> ${CMAKE_CURRENT_SOURCE_DIR}/data/small.toml)
+set_tests_properties(cli_run_without_locks PROPERTIES LABELS "engine;reliability")
 
 # Analysis (issue 4): measures on exactly known configurations, fits, and the run-file paths.
 foreach(t test_analysis_measures test_analysis_fits test_analysis_io)
