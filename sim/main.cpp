@@ -31,26 +31,35 @@ struct RunArgs {
   std::string measure;          // in-situ measures, comma list (analysis/insitu.hpp)
 };
 
+// Makes the output's directories (as the README's `-o runs/c060.h5` expects of a fresh clone)
+// and takes the output's lock, since a second run to the same file would write the same .part.
+// False if another run holds it.
+bool claim_output(const std::string& out, RunLock& lock) {
+  const std::filesystem::path directory = std::filesystem::path(out).parent_path();
+  if (!directory.empty()) std::filesystem::create_directories(directory);
+  switch (lock.try_acquire(out)) {
+    case RunLock::Outcome::kHeld:
+      return true;
+    case RunLock::Outcome::kUnsupported:
+      std::fprintf(stderr, "granseg: warning: this file system keeps no locks (%s): a second run to %s would not be stopped\n",
+                   RunLock::lock_path(out).c_str(), out.c_str());
+      return true;
+    case RunLock::Outcome::kBusy:
+      break;
+  }
+  std::fprintf(stderr, "granseg: error: another granseg is writing %s (it holds %s); wait for it to end, or write elsewhere\n",
+               out.c_str(), RunLock::lock_path(out).c_str());
+  return false;
+}
+
 int run(const RunArgs& a) {
   Scene scene = load_scene(a.scene_path);
   if (a.seed >= 0) scene.seed = static_cast<std::uint64_t>(a.seed);
   if (a.duration > 0) scene.timing.duration = a.duration;
   const std::string out = a.output.empty() ? std::filesystem::path(a.scene_path).stem().string() + ".h5" : a.output;
-  // As the README's `-o runs/c060.h5` expects of a fresh clone.
-  const std::filesystem::path directory = std::filesystem::path(out).parent_path();
-  if (!directory.empty()) std::filesystem::create_directories(directory);
-  // Held until the run file is complete or the run has failed; a second run to the same file
-  // would write the same .part.
+  // Held until the run file is complete or the run has failed.
   RunLock lock;
-  const RunLock::Outcome locked = lock.try_acquire(out);
-  if (locked == RunLock::Outcome::kBusy) {
-    std::fprintf(stderr, "granseg: error: another granseg is writing %s (it holds %s); wait for it to end, or write elsewhere\n",
-                 out.c_str(), RunLock::lock_path(out).c_str());
-    return RunLock::kBusyExitCode;
-  }
-  if (locked == RunLock::Outcome::kUnsupported)
-    std::fprintf(stderr, "granseg: warning: this file system keeps no locks (%s): a second run to %s would not be stopped\n",
-                 RunLock::lock_path(out).c_str(), out.c_str());
+  if (!claim_output(out, lock)) return RunLock::kBusyExitCode;
   EngineOptions options;
   options.reference_path = a.reference;
   options.skin = a.skin;
