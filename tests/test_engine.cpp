@@ -13,6 +13,7 @@
 #include "h5md_writer.hpp"
 #include "initial.hpp"
 #include "neighbours.hpp"
+#include "run_lock.hpp"
 #include "test_scenes.hpp"
 
 using namespace granseg;
@@ -480,6 +481,24 @@ TEST(RunFileResume, ADamagedSeriesStopsTheResumeBeforeAnySeriesIsCut) {
   EXPECT_EQ(series_length(part, "/particles/all/position/step"), frames);
   EXPECT_TRUE(file_bytes(part) == before);
   H5mdWriter::remove_unfinished(path);
+}
+
+TEST(RunLock, OneHolderAtATimeAndTheLockFileGoesWithIt) {
+  // Two locks in one process conflict as two processes' would: flock locks belong to the open
+  // file, not the process.
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("granseg_lock_test_" + std::to_string(::getpid()) + ".h5")).string();
+  RunLock first, second;
+  EXPECT_FALSE(RunLock::held_elsewhere(path));
+  ASSERT_EQ(first.try_acquire(path), RunLock::Outcome::kHeld);
+  EXPECT_TRUE(std::filesystem::exists(RunLock::lock_path(path)));
+  EXPECT_EQ(second.try_acquire(path), RunLock::Outcome::kBusy);
+  EXPECT_TRUE(RunLock::held_elsewhere(path));
+  first.release();
+  EXPECT_FALSE(std::filesystem::exists(RunLock::lock_path(path)));
+  EXPECT_FALSE(RunLock::held_elsewhere(path));
+  EXPECT_EQ(second.try_acquire(path), RunLock::Outcome::kHeld);
+  second.release();
 }
 
 TEST(RunFileResume, ACheckpointCutShortLeavesTheLastOneToResumeFrom) {
