@@ -330,20 +330,20 @@ std::string read_checkpoint(const std::string& part, const std::string& checkpoi
   const hid_t part_file = H5Fopen(part.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (part_file < 0) throw std::runtime_error("cannot resume: no readable " + part);
   const FileHandle closes_part{part_file};
+  const PartReader part_read{part};
   // The .part must continue the same run: the same scene (seed and duration included, as the
   // command line gives them) and the same model, else the result would be neither run.
-  const std::string stored_scene = stored_scene_of(part_file, PartReader{part});
+  const std::string stored_scene = stored_scene_of(part_file, part_read);
   if (scene_settings(stored_scene) != scene_settings(scene_to_toml(scene)))
-    PartReader{part}.fail("parameters/scene", "differs from " + scene.source +
-                                                  " with the options given (another scene, seed or duration)");
+    part_read.fail("parameters/scene", "differs from " + scene.source + " with the options given (another scene, seed or duration)");
   // The in-situ series must go on as they began (written before these were recorded: none).
   std::string stored_measures;
   const GroupHandle params{H5Gopen2(part_file, "parameters", H5P_DEFAULT)};
   if (h5::read_string_attribute(params.id, "insitu_measures", &stored_measures) == h5::ReadStatus::kFailed)
-    PartReader{part}.fail("parameters/insitu_measures", "cannot be read");
+    part_read.fail("parameters/insitu_measures", "cannot be read");
   if (stored_measures != insitu_measures)
-    PartReader{part}.fail("parameters/insitu_measures", "is '" + stored_measures + "', but this command measures '" +
-                                                           insitu_measures + "' (give the killed run's --measure)");
+    part_read.fail("parameters/insitu_measures", "is '" + stored_measures + "', but this command measures '" +
+                                                    insitu_measures + "' (give the killed run's --measure)");
   if (!std::filesystem::exists(checkpoint_file)) {
     if (H5Lexists(part_file, "checkpoint", H5P_DEFAULT) > 0)
       throw std::runtime_error("cannot resume: " + part + " holds its checkpoint inside, as granseg wrote them up to "
@@ -456,8 +456,7 @@ void H5mdWriter::finish(double wall_seconds) {
   file_ = -1;
   std::filesystem::rename(part_path(path_), path_);
   // Only now: a kill before the rename leaves a .part that can still be resumed.
-  std::filesystem::remove(checkpoint_path(path_));
-  std::filesystem::remove(checkpoint_path(path_) + ".tmp");
+  remove_unfinished(path_);
 }
 
 }  // namespace granseg

@@ -322,12 +322,6 @@ void voronoi_peaks(const FigurePlan& plan, const PlanPaths& paths, Table& table)
   }
 }
 
-void write_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  { std::ofstream f(tmp); f << text; }
-  fs::rename(tmp, path);
-}
-
 }  // namespace
 
 void write_figure_data(const FigurePlan& plan, const PlanPaths& paths, const Provenance& prov, const std::string& out_dir) {

@@ -124,6 +124,16 @@ std::string run_scene_path(const PlanPaths& p, const RunSpec& r) { return p.cach
 std::string run_file_path(const PlanPaths& p, const RunSpec& r) { return p.cache_dir + "/" + r.hash + ".h5"; }
 std::string run_log_path(const PlanPaths& p, const RunSpec& r) { return p.cache_dir + "/" + r.hash + ".log"; }
 
+void write_atomically(const std::string& path, const std::string& text) {
+  const std::string temporary = path + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream f(temporary);
+    f << text;
+    if (!f) throw PlanError("cannot write " + temporary);
+  }
+  std::filesystem::rename(temporary, path);
+}
+
 namespace {
 
 std::string profile_path(const std::string& profile, const PlanPaths& paths) {

@@ -76,4 +76,8 @@ std::string run_scene_path(const PlanPaths& paths, const RunSpec& run);
 std::string run_file_path(const PlanPaths& paths, const RunSpec& run);
 std::string run_log_path(const PlanPaths& paths, const RunSpec& run);
 
+// Writes text to path whole or not at all (a temporary of this process's, renamed): another
+// granseg-figure on the same cache, or a granseg it started, may be reading the file.
+void write_atomically(const std::string& path, const std::string& text);
+
 }  // namespace granseg::figures

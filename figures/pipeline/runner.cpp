@@ -13,6 +13,7 @@
 #include <set>
 #include <thread>
 
+#include "h5md_writer.hpp"
 #include "run_lock.hpp"
 
 namespace granseg::figures {
@@ -54,18 +55,9 @@ std::string quoted(const std::string& s) {
   return q + "'";
 }
 
-// What `granseg run` leaves beside a run file it did not finish (sim/h5md_writer.hpp).
-bool resumable(const std::string& out) { return fs::exists(out + ".part") && fs::exists(out + ".checkpoint"); }
-
-// Whole or not at all: a granseg of another granseg-figure sharing the cache may be reading it.
-void write_scene(const std::string& path, const std::string& text) {
-  const std::string temporary = path + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream f(temporary);
-    f << text;
-    if (!f) throw PlanError("cannot write " + temporary);
-  }
-  fs::rename(temporary, path);
+// Whether `granseg run` left a .part and a checkpoint beside the run file, to resume from.
+bool resumable(const std::string& out) {
+  return fs::exists(H5mdWriter::part_path(out)) && fs::exists(H5mdWriter::checkpoint_path(out));
 }
 
 std::vector<std::string> run_command(const RunSpec& r, const PlanPaths& paths, const RunnerOptions& options) {
@@ -130,7 +122,7 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
     return 0;
   }
   std::fprintf(stderr, "granseg-figure: %zu runs to simulate (%zu cached), %d at a time\n", total, cached, options.jobs);
-  for (const RunSpec* r : todo) write_scene(run_scene_path(paths, *r), r->scene_text);
+  for (const RunSpec* r : todo) write_atomically(run_scene_path(paths, *r), r->scene_text);
   if (options.launcher == "slurm") {
     run_on_slurm(todo, paths, options);
     return static_cast<int>(total);
@@ -142,13 +134,16 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
   // lock): each is taken from the cache when that one has finished it, or run here from its
   // checkpoint if that one stopped first.
   std::vector<const RunSpec*> elsewhere;
+  auto finished_elsewhere = [&](const RunSpec* r) {
+    std::fprintf(stderr, "granseg-figure: [%zu/%zu] finished %s (by another granseg-figure)\n", ++done, total,
+                 r->label.c_str());
+  };
   auto last_report = Clock::now();
   while (next < todo.size() || !running.empty() || !elsewhere.empty()) {
     for (auto it = elsewhere.begin(); it != elsewhere.end();) {
       const RunSpec* r = *it;
       if (is_cached(paths, *r)) {
-        std::fprintf(stderr, "granseg-figure: [%zu/%zu] finished %s (by another granseg-figure)\n", ++done, total,
-                     r->label.c_str());
+        finished_elsewhere(r);
       } else if (!RunLock::held_elsewhere(run_file_path(paths, *r))) {
         todo.push_back(r);  // that one stopped: this one goes on with it
       } else {
@@ -176,15 +171,14 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
         elsewhere.push_back(done_run.run);
         continue;
       }
-      ++done;
-      const double wall = seconds_since(done_run.start);
       // A failure may be a late view of the same: told to resume a .part that another
       // granseg-figure's granseg finished just before this one's started.
       if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) && is_cached(paths, *done_run.run)) {
-        std::fprintf(stderr, "granseg-figure: [%zu/%zu] finished %s (by another granseg-figure)\n", done, total,
-                     done_run.run->label.c_str());
+        finished_elsewhere(done_run.run);
         continue;
       }
+      ++done;
+      const double wall = seconds_since(done_run.start);
       if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
         std::fprintf(stderr, "granseg-figure: [%zu/%zu] finished %s in %.1f s wall\n", done, total,
                      done_run.run->label.c_str(), wall);
