@@ -385,14 +385,22 @@ TEST(ForceFree, InelasticCollapseStopsWithAnErrorAndTheTcModelRunsThrough) {
 // ---- resuming a run file ----
 namespace {
 
-// A .part file as a killed run leaves it: frames and one checkpoint, not finished.
-std::string part_of_killed_run(const Scene& s, const std::string& name) {
-  const std::string path = (std::filesystem::temp_directory_path() / name).string();
+// A run file's path in the temporary folder, of this process: "<stem>_<pid>.h5".
+std::string temporary_run_path(const std::string& stem) {
+  return (std::filesystem::temp_directory_path() / (stem + "_" + std::to_string(::getpid()) + ".h5")).string();
+}
+
+// What a killed run leaves (a .part, not finished): frames to killed_at, a checkpoint at
+// checkpoint_at. Returns the run file's path.
+std::string part_of_killed_run(const Scene& s, const std::string& stem, double checkpoint_at = 0.02,
+                               double killed_at = 0.02) {
+  const std::string path = temporary_run_path(stem);
   const ParticleState initial = make_initial_state(s);
   H5mdWriter writer(path, s, initial);
   Engine e(s, initial);
-  e.run_until(0.02, writer);
+  e.run_until(checkpoint_at, writer);
   writer.write_checkpoint(e.checkpoint());
+  e.run_until(killed_at, writer);
   return path;
 }
 
@@ -442,17 +450,8 @@ TEST(RunFileResume, ADamagedSeriesStopsTheResumeBeforeAnySeriesIsCut) {
   // went would have shortened them before meeting the damage).
   Scene s = standard_scene(0.03, 0.015, 20, 80, 0.1);
   s.timing.t_takedata = 0.005;
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("granseg_resume_series_" + std::to_string(::getpid()) + ".h5")).string();
+  const std::string path = part_of_killed_run(s, "granseg_resume_series", 0.01, 0.03);
   const std::string part = H5mdWriter::part_path(path);
-  {
-    const ParticleState initial = make_initial_state(s);
-    H5mdWriter writer(path, s, initial);
-    Engine e(s, initial);
-    e.run_until(0.01, writer);
-    writer.write_checkpoint(e.checkpoint());
-    e.run_until(0.03, writer);
-  }
   const hsize_t frames = series_length(part, "/particles/all/position/step");
   hid_t f = H5Fopen(part.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   std::vector<std::string> observables;
@@ -486,8 +485,7 @@ TEST(RunFileResume, ADamagedSeriesStopsTheResumeBeforeAnySeriesIsCut) {
 TEST(RunLock, OneHolderAtATimeAndTheLockFileGoesWithIt) {
   // Two locks in one process conflict as two processes' would: flock locks belong to the open
   // file, not the process.
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("granseg_lock_test_" + std::to_string(::getpid()) + ".h5")).string();
+  const std::string path = temporary_run_path("granseg_lock_test");
   RunLock first, second;
   EXPECT_FALSE(RunLock::held_elsewhere(path));
   ASSERT_EQ(first.try_acquire(path), RunLock::Outcome::kHeld);
@@ -507,8 +505,7 @@ TEST(RunFileResume, ACheckpointCutShortLeavesTheLastOneToResumeFrom) {
   // continues from the last whole checkpoint, bit for bit as the uninterrupted run.
   Scene s = standard_scene(0.03, 0.015, 20, 80, 0.1);
   s.timing.t_takedata = 0.005;
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("granseg_resume_cut_" + std::to_string(::getpid()) + ".h5")).string();
+  const std::string path = temporary_run_path("granseg_resume_cut");
   const ParticleState initial = make_initial_state(s);
   NullObserver none;
   Engine whole(s, initial);
@@ -547,7 +544,7 @@ TEST(RunFileResume, ACheckpointCutShortLeavesTheLastOneToResumeFrom) {
 TEST(RunFileResume, RefusesAnotherRunAndDamagedCheckpointsNamingTheItem) {
   Scene s = standard_scene(0.03, 0.015, 20, 80, 0.05);
   s.source = "resume-test scene";
-  const std::string path = part_of_killed_run(s, "granseg_resume_test_" + std::to_string(::getpid()) + ".h5");
+  const std::string path = part_of_killed_run(s, "granseg_resume_test");
   const std::string part = H5mdWriter::part_path(path);
   Checkpoint cp;
   {
