@@ -38,17 +38,28 @@ frames=$(h5dump -H -d /particles/all/position/value "$work/whole.h5" | grep -o '
 # faster): half-way first. The other tests running beside this one can make the second run
 # faster or slower than the first, so a kill that came after the end or before the first
 # checkpoint is tried again earlier or later.
-started=$(date +%s.%N)
-"$granseg" run "$data/small_long.toml" -o "$work/long.h5" -q --checkpoint-every 0.25
-whole_time=$(awk -v a="$started" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
+# wall_of_run OUT EVERY: small_long.toml run to OUT with a checkpoint every EVERY simulated s;
+# prints its wall time, s.
+wall_of_run() {
+  local started
+  started=$(date +%s.%N)
+  "$granseg" run "$data/small_long.toml" -o "$1" -q --checkpoint-every "$2" || return 1
+  awk -v a="$started" -v b="$(date +%s.%N)" 'BEGIN { print b - a }'
+}
+# kill_part_way OUT EVERY WALL FRACTION: the same run from scratch, killed (SIGKILL) after
+# FRACTION of WALL seconds.
+kill_part_way() {
+  rm -f "$1" "$1.part" "$1.checkpoint" "$1.checkpoint.tmp"
+  "$granseg" run "$data/small_long.toml" -o "$1" -q --checkpoint-every "$2" &
+  local pid=$!
+  sleep "$(awk -v t="$3" -v f="$4" 'BEGIN { print t * f }')"
+  kill -9 $pid 2> /dev/null || true
+  wait $pid 2> /dev/null || true
+}
+whole_time=$(wall_of_run "$work/long.h5" 0.25)
 killed_part_way=no
 for fraction in 0.5 0.25 0.75 0.1 0.9; do
-  rm -f "$work/resumed.h5" "$work/resumed.h5.part"
-  "$granseg" run "$data/small_long.toml" -o "$work/resumed.h5" -q --checkpoint-every 0.25 &
-  pid=$!
-  sleep "$(awk -v t="$whole_time" -v f="$fraction" 'BEGIN { print t * f }')"
-  kill -9 $pid 2>/dev/null || true
-  wait $pid 2>/dev/null || true
+  kill_part_way "$work/resumed.h5" 0.25 "$whole_time" "$fraction"
   if [ ! -e "$work/resumed.h5" ] && [ -e "$work/resumed.h5.part" ] && [ -e "$work/resumed.h5.checkpoint" ]; then
     killed_part_way=yes
     break
@@ -100,18 +111,11 @@ h5diff "$work/long.h5" "$work/busy.h5" /particles/all/position/value || fail "th
 # spends most of its time writing them. Each kill must leave a checkpoint that resumes to the
 # uninterrupted run's bits (written in place, a checkpoint cut short by the kill mixed two times:
 # 7 of 11 such resumes went wrong).
-started=$(date +%s.%N)
-"$granseg" run "$data/small_long.toml" -o "$work/dense.h5" -q --checkpoint-every 0.002
-dense_time=$(awk -v a="$started" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
+dense_time=$(wall_of_run "$work/dense.h5" 0.002)
 h5diff "$work/long.h5" "$work/dense.h5" /particles/all/position/value || fail "checkpoints changed the run"
 resumed_runs=0
 for fraction in 0.2 0.4 0.6 0.8; do
-  rm -f "$work/cut.h5" "$work/cut.h5.part" "$work/cut.h5.checkpoint" "$work/cut.h5.checkpoint.tmp"
-  "$granseg" run "$data/small_long.toml" -o "$work/cut.h5" -q --checkpoint-every 0.002 &
-  pid=$!
-  sleep "$(awk -v t="$dense_time" -v f="$fraction" 'BEGIN { print t * f }')"
-  kill -9 $pid 2>/dev/null || true
-  wait $pid 2>/dev/null || true
+  kill_part_way "$work/cut.h5" 0.002 "$dense_time" "$fraction"
   [ -e "$work/cut.h5.checkpoint" ] && [ ! -e "$work/cut.h5" ] || continue
   "$granseg" run "$data/small_long.toml" -o "$work/cut.h5" -q --checkpoint-every 0.002 --resume 2> /dev/null ||
     fail "resuming a run killed at $fraction of its time failed"
