@@ -68,6 +68,18 @@ echo "killed before its first checkpoint" > "$run.part"
 make one
 [ -f "$run" ] && [ ! -e "$run.part" ] || fail "a .part without a checkpoint was not run afresh"
 
+# A .part and checkpoint that cannot be resumed (torn by a kill while they were written, say):
+# the resume fails, and the make runs the run from the start instead of failing until someone
+# deletes them. The run is the same as ever (same scene, same seed).
+cp "$run" "$work/fresh.h5"
+rm "$run"
+echo "torn" > "$run.part"; echo "torn" > "$run.checkpoint"
+make one
+grep -q "resuming fig4 C=0.401 #1 failed (.*); running it from the start" "$work/one.log" ||
+  { cat "$work/one.log"; fail "no resume was tried and given up"; }
+[ -f "$run" ] && [ ! -e "$run.part" ] && [ ! -e "$run.checkpoint" ] || fail "a .part that cannot be resumed was not run afresh"
+h5diff -q "$run" "$work/fresh.h5" /particles /particles || fail "the run from the start differs from the first one"
+
 # Another granseg-figure on the same cache simulating the same run holds its lock (flock(1)
 # stands in for its granseg here). This make waits for it: if the other stops without the run
 # file, this one runs it; if the other finishes it, this one takes it from the cache.

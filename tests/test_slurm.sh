@@ -94,3 +94,13 @@ fi
 "$figure" make fig1 --profile quick --launcher slurm --jobs 2 --cache "$work/cache" --out "$work/out" --no-plot
 ls "$work"/cache/*.h5 > /dev/null || { echo "FAIL: the Slurm tasks wrote no run file"; exit 1; }
 "$figure" check fig1 --profile quick --out "$work/out"
+# A run whose .part and checkpoint cannot be resumed goes out a second time, from the start.
+run=$(ls "$work"/cache/*.h5 | head -1)
+cp "$run" "$work/first.h5"
+rm "$run"
+echo "torn" > "$run.part"; echo "torn" > "$run.checkpoint"
+"$figure" make fig1 --profile quick --launcher slurm --jobs 2 --cache "$work/cache" --out "$work/out" --no-plot \
+  2> "$work/again.log" || { cat "$work/again.log"; echo "FAIL: a run that cannot be resumed failed the make"; exit 1; }
+grep -q "failed (.*); running it from the start" "$work/again.log" ||
+  { cat "$work/again.log"; echo "FAIL: the failed resume was not run again from the start"; exit 1; }
+h5diff -q "$run" "$work/first.h5" /particles /particles || { echo "FAIL: the run from the start differs from the first"; exit 1; }

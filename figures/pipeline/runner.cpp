@@ -25,6 +25,7 @@ using Clock = std::chrono::steady_clock;
 struct Running {
   const RunSpec* run;
   Clock::time_point start;
+  bool resumed;  // started with --resume
 };
 
 std::string last_line(const std::string& path) {
@@ -60,26 +61,34 @@ bool resumable(const std::string& out) {
   return fs::exists(H5mdWriter::part_path(out)) && fs::exists(H5mdWriter::checkpoint_path(out));
 }
 
-std::vector<std::string> run_command(const RunSpec& r, const PlanPaths& paths, const RunnerOptions& options) {
+// The run's command line. A .part left by a killed run is continued where its last checkpoint
+// stopped, unless `afresh`; one killed before its first checkpoint starts afresh (which
+// replaces the .part).
+std::vector<std::string> run_command(const RunSpec& r, const PlanPaths& paths, const RunnerOptions& options,
+                                     bool afresh = false) {
   const std::string out = run_file_path(paths, r);
   std::vector<std::string> argv = {options.granseg, "run", run_scene_path(paths, r), "-o", out};
   if (!options.insitu_measures.empty()) { argv.push_back("--measure"); argv.push_back(options.insitu_measures); }
-  // A .part left by a killed run is continued where its last checkpoint stopped; one killed
-  // before its first checkpoint starts afresh (which replaces the .part).
-  if (resumable(out)) argv.push_back("--resume");
+  if (!afresh && resumable(out)) argv.push_back("--resume");
   return argv;
 }
 
 // One Slurm job array, a task per run; `sbatch --wait` returns when all tasks have ended and
-// passes a failure through. Progress goes to each run's log as for local runs.
-void run_on_slurm(const std::vector<const RunSpec*>& todo, const PlanPaths& paths, const RunnerOptions& options) {
+// passes a failure through. Progress goes to each run's log as for local runs. Returns the runs
+// that failed, each with its log's last line; those in `afresh` ran from the start.
+struct SlurmFailure { const RunSpec* run; bool resumed; std::string why; };
+std::vector<SlurmFailure> run_on_slurm(const std::vector<const RunSpec*>& todo, const PlanPaths& paths,
+                                       const RunnerOptions& options, const std::set<const RunSpec*>& afresh) {
   const std::string list = paths.cache_dir + "/.slurm-" + std::to_string(::getpid()) + ".tasks";
   const std::string script = list + ".sh";
+  std::set<const RunSpec*> resumed;
   {
     std::ofstream f(list);
     for (const RunSpec* r : todo) {
+      const std::vector<std::string> argv = run_command(*r, paths, options, afresh.count(r) > 0);
+      if (argv.back() == "--resume") resumed.insert(r);
       std::string line;
-      for (const auto& a : run_command(*r, paths, options)) line += quoted(a) + " ";
+      for (const auto& a : argv) line += quoted(a) + " ";
       f << line << ">> " << quoted(run_log_path(paths, *r)) << " 2>&1\n";
     }
     std::ofstream s(script);
@@ -93,15 +102,37 @@ void run_on_slurm(const std::vector<const RunSpec*>& todo, const PlanPaths& path
   const int status = std::system(cmd.c_str());
   fs::remove(list);
   fs::remove(script);
-  std::vector<std::string> failures;
-  for (const RunSpec* r : todo)
-    if (!is_cached(paths, *r)) failures.push_back(r->label + ": " + last_line(run_log_path(paths, *r)));
   std::fprintf(stderr, "granseg-figure: Slurm array ended after %.1f s wall (sbatch status %d)\n", seconds_since(start), status);
-  if (!failures.empty() || status != 0) {
-    std::string m = "Slurm runs failed (sbatch status " + std::to_string(status) + "):";
-    for (const auto& f : failures) m += "\n  " + f;
-    throw PlanError(m);
+  std::vector<SlurmFailure> failures;
+  for (const RunSpec* r : todo)
+    if (!is_cached(paths, *r)) failures.push_back({r, resumed.count(r) > 0, last_line(run_log_path(paths, *r))});
+  if (failures.empty() && status != 0)
+    throw PlanError("Slurm runs failed (sbatch status " + std::to_string(status) + ") though every run file is there");
+  return failures;
+}
+
+// The Slurm array, and a second one for the runs whose resume failed, from the start (as the
+// local runner does).
+void run_all_on_slurm(const std::vector<const RunSpec*>& todo, const PlanPaths& paths, const RunnerOptions& options) {
+  std::set<const RunSpec*> afresh;
+  std::vector<SlurmFailure> failures = run_on_slurm(todo, paths, options, afresh);
+  std::vector<const RunSpec*> again;
+  for (const SlurmFailure& f : failures)
+    if (f.resumed) {
+      std::fprintf(stderr, "granseg-figure: resuming %s failed (%s); running it from the start\n", f.run->label.c_str(),
+                   f.why.c_str());
+      again.push_back(f.run);
+      afresh.insert(f.run);
+    }
+  if (!again.empty()) {
+    std::vector<SlurmFailure> rest = run_on_slurm(again, paths, options, afresh);
+    std::erase_if(failures, [](const SlurmFailure& f) { return f.resumed; });
+    failures.insert(failures.end(), rest.begin(), rest.end());
   }
+  if (failures.empty()) return;
+  std::string m = "Slurm runs failed:";
+  for (const SlurmFailure& f : failures) m += "\n  " + f.run->label + ": " + f.why;
+  throw PlanError(m);
 }
 
 }  // namespace
@@ -124,7 +155,7 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
   std::fprintf(stderr, "granseg-figure: %zu runs to simulate (%zu cached), %d at a time\n", total, cached, options.jobs);
   for (const RunSpec* r : todo) write_atomically(run_scene_path(paths, *r), r->scene_text);
   if (options.launcher == "slurm") {
-    run_on_slurm(todo, paths, options);
+    run_all_on_slurm(todo, paths, options);
     return static_cast<int>(total);
   }
   std::map<pid_t, Running> running;
@@ -134,6 +165,10 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
   // lock): each is taken from the cache when that one has finished it, or run here from its
   // checkpoint if that one stopped first.
   std::vector<const RunSpec*> elsewhere;
+  // Runs whose resume failed (a .part torn by a kill during its own write, say): each is run
+  // once more from the start, which costs time but never a make that fails until someone
+  // deletes the .part by hand.
+  std::set<const RunSpec*> afresh;
   auto finished_elsewhere = [&](const RunSpec* r) {
     std::fprintf(stderr, "granseg-figure: [%zu/%zu] finished %s (by another granseg-figure)\n", ++done, total,
                  r->label.c_str());
@@ -155,10 +190,11 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
     while (next < todo.size() && static_cast<int>(running.size()) < options.jobs) {
       const RunSpec* r = todo[next++];
       const std::string out = run_file_path(paths, *r), log = run_log_path(paths, *r);
-      const std::vector<std::string> argv = run_command(*r, paths, options);
+      const std::vector<std::string> argv = run_command(*r, paths, options, afresh.count(r) > 0);
+      const bool resumed = argv.back() == "--resume";
       std::fprintf(stderr, "granseg-figure: [%zu/%zu] started  %s (%s%s)\n", std::min(next, total), total, r->label.c_str(),
-                   r->hash.c_str(), resumable(out) ? ", resuming" : "");
-      running[spawn(argv, log)] = {r, Clock::now()};
+                   r->hash.c_str(), resumed ? ", resuming" : "");
+      running[spawn(argv, log)] = {r, Clock::now(), resumed};
     }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, WNOHANG);
@@ -175,6 +211,12 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
       // granseg-figure's granseg finished just before this one's started.
       if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) && is_cached(paths, *done_run.run)) {
         finished_elsewhere(done_run.run);
+        continue;
+      }
+      if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) && done_run.resumed && afresh.insert(done_run.run).second) {
+        std::fprintf(stderr, "granseg-figure: resuming %s failed (%s); running it from the start\n",
+                     done_run.run->label.c_str(), last_line(run_log_path(paths, *done_run.run)).c_str());
+        todo.push_back(done_run.run);
         continue;
       }
       ++done;
