@@ -327,8 +327,10 @@ std::string read_checkpoint(const std::string& part, const std::string& checkpoi
                              (std::filesystem::exists(done) ? " (" + done + " is complete: that run has finished)"
                                                             : " (no run to this file was started)"));
   }
-  const hid_t part_file = H5Fopen(part.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (part_file < 0) throw std::runtime_error("cannot resume: no readable " + part);
+  const hid_t part_file = h5::open_file_quietly(part, H5F_ACC_RDONLY);
+  if (part_file < 0)
+    throw std::runtime_error("cannot resume: " + part + " is not a readable HDF5 file (cut short by a kill while it "
+                             "was written?): run afresh, without --resume");
   const FileHandle closes_part{part_file};
   const PartReader part_read{part};
   // The .part must continue the same run: the same scene (seed and duration included, as the
@@ -353,8 +355,9 @@ std::string read_checkpoint(const std::string& part, const std::string& checkpoi
                              ": the run died before its first)");
   }
   const PartReader read{checkpoint_file};
-  const hid_t file = H5Fopen(checkpoint_file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (file < 0) throw std::runtime_error("cannot resume: no readable " + checkpoint_file);
+  const hid_t file = h5::open_file_quietly(checkpoint_file, H5F_ACC_RDONLY);
+  if (file < 0)
+    throw std::runtime_error("cannot resume: " + checkpoint_file + " is not a readable HDF5 file: run afresh, without --resume");
   const FileHandle closes{file};
   // Written by the run that wrote the .part (a fresh run removes an old checkpoint first).
   if (stored_scene_of(file, read) != stored_scene) read.fail("parameters/scene", "differs from " + part + "'s");

@@ -9,6 +9,18 @@
 
 namespace granseg::h5 {
 
+// H5Fopen without HDF5's own error stack printout, for a file that may not be whole: the caller
+// names the file in its own message. The printout is restored afterwards.
+inline hid_t open_file_quietly(const std::string& path, unsigned flags) {
+  H5E_auto2_t print = nullptr;
+  void* print_data = nullptr;
+  H5Eget_auto2(H5E_DEFAULT, &print, &print_data);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t file = H5Fopen(path.c_str(), flags, H5P_DEFAULT);
+  H5Eset_auto2(H5E_DEFAULT, print, print_data);
+  return file;
+}
+
 inline hid_t open_or_create_group(hid_t parent, const std::string& name) {
   if (H5Lexists(parent, name.c_str(), H5P_DEFAULT) > 0) return H5Gopen2(parent, name.c_str(), H5P_DEFAULT);
   return H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);

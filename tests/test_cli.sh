@@ -87,6 +87,18 @@ echo "$msg" | grep -q "resumed.h5.part: parameters/insitu_measures is '', but th
   fail "refusal does not name the measures: $msg"
 cmp -s "$work/resumed.h5.part" "$work/before_refusal.part" || fail "the refused resume changed the .part"
 [ ! -e "$work/resumed.h5" ] || fail "the refused resume left a complete file"
+# A .part that is not HDF5 (cut short while it was written): a refusal naming it and saying
+# what to do, without HDF5's own error stack.
+cp "$work/resumed.h5.part" "$work/kept.part"
+head -c 100 "$work/kept.part" > "$work/resumed.h5.part"
+set +e
+msg=$("$granseg" run "$data/small_long.toml" -o "$work/resumed.h5" -q --checkpoint-every 0.25 --resume 2>&1); rc=$?
+set -e
+[ $rc -ne 0 ] || fail "resuming a torn .part was accepted"
+echo "$msg" | grep -q "cannot resume: $work/resumed.h5.part is not a readable HDF5 file.*run afresh, without --resume" ||
+  fail "no plain refusal of a torn .part: $msg"
+echo "$msg" | grep -q "HDF5-DIAG" && fail "HDF5's error stack printed for a torn .part: $msg"
+mv "$work/kept.part" "$work/resumed.h5.part"
 "$granseg" run "$data/small_long.toml" -o "$work/resumed.h5" -q --checkpoint-every 0.25 --resume
 h5diff "$work/long.h5" "$work/resumed.h5" /particles/all/position/value || fail "resumed positions differ"
 h5diff "$work/long.h5" "$work/resumed.h5" /particles/all/velocity/value || fail "resumed velocities differ"
