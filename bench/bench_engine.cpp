@@ -255,6 +255,31 @@ int main(int argc, char** argv) {
     for (std::size_t k = 0; k < sizes.size(); ++k)
       std::printf("N=%6d: %.3g microseconds of wall time per particle per simulated ms, %.2fx N=10^4\n",
                   scenes[k].particle_count(), cost[k], cost[k] / at_10k);
+    // Elastic disks at 10^4 and 10^5, alternated: the figure to set beside another event-driven
+    // code's at the two sizes (docs/performance.md compares EDMD's), whose ratio shows what the
+    // memory, not the work, costs at 10^5.
+    // Timed after 0.5 simulated s, for about 1.3 million collisions at each size.
+    const std::vector<int> elastic_sizes = {10000, 100000};
+    const std::vector<double> elastic_durations = {20.0, 2.0};
+    const double elastic_warm_up = 0.5;
+    std::vector<Scene> elastic;
+    std::vector<ParticleState> elastic_starts;
+    for (std::size_t k = 0; k < elastic_sizes.size(); ++k) {
+      elastic.push_back(testing::elastic_gas(elastic_sizes[k], 0.6, elastic_warm_up + elastic_durations[k], 0.05));
+      elastic_starts.push_back(make_initial_state(elastic.back()));
+    }
+    std::vector<std::vector<Measure>> elastic_runs(elastic_sizes.size());
+    for (int r = 0; r < std::max(3, repeats); ++r)
+      for (std::size_t k = 0; k < elastic_sizes.size(); ++k)
+        elastic_runs[k].push_back(run_once(elastic[k], elastic_starts[k], fast_path(), elastic_durations[k], elastic_warm_up));
+    std::vector<double> per_second;
+    for (const auto& runs_of_size : elastic_runs) {
+      const Measure m = median_of(runs_of_size);
+      per_second.push_back(m.collisions / m.wall);
+    }
+    std::printf("elastic disks phi=0.6, alternated over %d rounds: N=10^4 %.3g, N=10^5 %.3g collisions per wall s; "
+                "time per collision at 10^5 %.2fx 10^4\n", std::max(3, repeats), per_second[0], per_second[1],
+                per_second[0] / per_second[1]);
   }
   return 0;
 }
