@@ -189,7 +189,7 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
     }
     while (next < todo.size() && static_cast<int>(running.size()) < options.jobs) {
       const RunSpec* r = todo[next++];
-      const std::string out = run_file_path(paths, *r), log = run_log_path(paths, *r);
+      const std::string log = run_log_path(paths, *r);
       const std::vector<std::string> argv = run_command(*r, paths, options, afresh.count(r) > 0);
       const bool resumed = argv.back() == "--resume";
       std::fprintf(stderr, "granseg-figure: [%zu/%zu] started  %s (%s%s)\n", std::min(next, total), total, r->label.c_str(),
