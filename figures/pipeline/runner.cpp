@@ -74,11 +74,13 @@ std::vector<std::string> run_command(const RunSpec& r, const PlanPaths& paths, c
 }
 
 // One Slurm job array, a task per run; `sbatch --wait` returns when all tasks have ended and
-// passes a failure through. Progress goes to each run's log as for local runs. Returns the runs
-// that failed, each with its log's last line; those in `afresh` ran from the start.
+// passes a failure through. Progress goes to each run's log as for local runs. Returns sbatch's
+// status and the runs that failed, each with its log's last line; those in `afresh` ran from
+// the start.
 struct SlurmFailure { const RunSpec* run; bool resumed; std::string why; };
-std::vector<SlurmFailure> run_on_slurm(const std::vector<const RunSpec*>& todo, const PlanPaths& paths,
-                                       const RunnerOptions& options, const std::set<const RunSpec*>& afresh) {
+struct SlurmOutcome { int sbatch_status; std::vector<SlurmFailure> failures; };
+SlurmOutcome run_on_slurm(const std::vector<const RunSpec*>& todo, const PlanPaths& paths, const RunnerOptions& options,
+                          const std::set<const RunSpec*>& afresh) {
   const std::string list = paths.cache_dir + "/.slurm-" + std::to_string(::getpid()) + ".tasks";
   const std::string script = list + ".sh";
   std::set<const RunSpec*> resumed;
@@ -103,19 +105,18 @@ std::vector<SlurmFailure> run_on_slurm(const std::vector<const RunSpec*>& todo, 
   fs::remove(list);
   fs::remove(script);
   std::fprintf(stderr, "granseg-figure: Slurm array ended after %.1f s wall (sbatch status %d)\n", seconds_since(start), status);
-  std::vector<SlurmFailure> failures;
+  SlurmOutcome outcome{status, {}};
   for (const RunSpec* r : todo)
-    if (!is_cached(paths, *r)) failures.push_back({r, resumed.count(r) > 0, last_line(run_log_path(paths, *r))});
-  if (failures.empty() && status != 0)
-    throw PlanError("Slurm runs failed (sbatch status " + std::to_string(status) + ") though every run file is there");
-  return failures;
+    if (!is_cached(paths, *r)) outcome.failures.push_back({r, resumed.count(r) > 0, last_line(run_log_path(paths, *r))});
+  return outcome;
 }
 
 // The Slurm array, and a second one for the runs whose resume failed, from the start (as the
 // local runner does).
 void run_all_on_slurm(const std::vector<const RunSpec*>& todo, const PlanPaths& paths, const RunnerOptions& options) {
   std::set<const RunSpec*> afresh;
-  std::vector<SlurmFailure> failures = run_on_slurm(todo, paths, options, afresh);
+  SlurmOutcome outcome = run_on_slurm(todo, paths, options, afresh);
+  std::vector<SlurmFailure>& failures = outcome.failures;
   std::vector<const RunSpec*> again;
   for (const SlurmFailure& f : failures)
     if (f.resumed) {
@@ -125,12 +126,15 @@ void run_all_on_slurm(const std::vector<const RunSpec*>& todo, const PlanPaths& 
       afresh.insert(f.run);
     }
   if (!again.empty()) {
-    std::vector<SlurmFailure> rest = run_on_slurm(again, paths, options, afresh);
+    const SlurmOutcome rest = run_on_slurm(again, paths, options, afresh);
     std::erase_if(failures, [](const SlurmFailure& f) { return f.resumed; });
-    failures.insert(failures.end(), rest.begin(), rest.end());
+    failures.insert(failures.end(), rest.failures.begin(), rest.failures.end());
+    if (failures.empty()) return;  // the first array's failures were all resumes, now run
+    if (rest.sbatch_status != 0) outcome.sbatch_status = rest.sbatch_status;
   }
-  if (failures.empty()) return;
-  std::string m = "Slurm runs failed:";
+  if (failures.empty() && outcome.sbatch_status == 0) return;
+  std::string m = "Slurm runs failed (sbatch status " + std::to_string(outcome.sbatch_status) + ")" +
+                  (failures.empty() ? " though every run file is there" : ":");
   for (const SlurmFailure& f : failures) m += "\n  " + f.run->label + ": " + f.why;
   throw PlanError(m);
 }
