@@ -61,6 +61,11 @@ bool resumable(const std::string& out) {
   return fs::exists(H5mdWriter::part_path(out)) && fs::exists(H5mdWriter::checkpoint_path(out));
 }
 
+// A run whose resume failed (`why`: its log's last line) is run once more from the start.
+void report_rerun_from_start(const RunSpec& r, const std::string& why) {
+  std::fprintf(stderr, "granseg-figure: resuming %s failed (%s); running it from the start\n", r.label.c_str(), why.c_str());
+}
+
 // The run's command line. A .part left by a killed run is continued where its last checkpoint
 // stopped, unless `afresh`; one killed before its first checkpoint starts afresh (which
 // replaces the .part).
@@ -120,8 +125,7 @@ void run_all_on_slurm(const std::vector<const RunSpec*>& todo, const PlanPaths& 
   std::vector<const RunSpec*> again;
   for (const SlurmFailure& f : failures)
     if (f.resumed) {
-      std::fprintf(stderr, "granseg-figure: resuming %s failed (%s); running it from the start\n", f.run->label.c_str(),
-                   f.why.c_str());
+      report_rerun_from_start(*f.run, f.why);
       again.push_back(f.run);
       afresh.insert(f.run);
     }
@@ -205,6 +209,7 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
     if (pid > 0 && running.count(pid)) {
       const Running done_run = running[pid];
       running.erase(pid);
+      const bool succeeded = WIFEXITED(status) && WEXITSTATUS(status) == 0;
       if (WIFEXITED(status) && WEXITSTATUS(status) == RunLock::kBusyExitCode) {
         std::fprintf(stderr, "granseg-figure: %s is being simulated by another granseg-figure; waiting for it\n",
                      done_run.run->label.c_str());
@@ -213,19 +218,18 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
       }
       // A failure may be a late view of the same: told to resume a .part that another
       // granseg-figure's granseg finished just before this one's started.
-      if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) && is_cached(paths, *done_run.run)) {
+      if (!succeeded && is_cached(paths, *done_run.run)) {
         finished_elsewhere(done_run.run);
         continue;
       }
-      if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) && done_run.resumed && afresh.insert(done_run.run).second) {
-        std::fprintf(stderr, "granseg-figure: resuming %s failed (%s); running it from the start\n",
-                     done_run.run->label.c_str(), last_line(run_log_path(paths, *done_run.run)).c_str());
+      if (!succeeded && done_run.resumed && afresh.insert(done_run.run).second) {
+        report_rerun_from_start(*done_run.run, last_line(run_log_path(paths, *done_run.run)));
         todo.push_back(done_run.run);
         continue;
       }
       ++done;
       const double wall = seconds_since(done_run.start);
-      if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+      if (succeeded) {
         std::fprintf(stderr, "granseg-figure: [%zu/%zu] finished %s in %.1f s wall\n", done, total,
                      done_run.run->label.c_str(), wall);
       } else {
