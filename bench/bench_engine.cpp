@@ -66,6 +66,25 @@ EngineOptions with_loop(EngineOptions::ForceFreeLoop loop) {
   o.force_free_loop = loop;
   return o;
 }
+
+// The medians of `rounds` runs of each scene (durations[k] simulated s after `warm_up`), the
+// scenes taking turns round by round, each round starting one scene later: a spell of the
+// machine's load then falls on all of them alike rather than on one scene's runs whole, and
+// their ratios are measured in one run.
+std::vector<Measure> alternated_medians(const std::vector<Scene>& scenes, const std::vector<double>& durations,
+                                        double warm_up, int rounds) {
+  std::vector<ParticleState> starts;
+  for (const Scene& s : scenes) starts.push_back(make_initial_state(s));
+  std::vector<std::vector<Measure>> runs(scenes.size());
+  for (int r = 0; r < rounds; ++r)
+    for (std::size_t k0 = 0; k0 < scenes.size(); ++k0) {
+      const std::size_t k = (k0 + static_cast<std::size_t>(r)) % scenes.size();
+      runs[k].push_back(run_once(scenes[k], starts[k], fast_path(), durations[k], warm_up));
+    }
+  std::vector<Measure> medians;
+  for (const auto& of_scene : runs) medians.push_back(median_of(of_scene));
+  return medians;
+}
 EngineOptions scalar_scan() {
   EngineOptions o;
   o.vector_scan = false;
@@ -227,59 +246,36 @@ int main(int argc, char** argv) {
     std::printf("standard scene, 1/36 tray (N=%d): fast/reference speed ratio %.1f\n", tiny.particle_count(), tr.wall / tf.wall);
   }
   if (wanted("scaling")) {
-    // The sizes take turns round by round (each round starting one size later), so that a spell
-    // of the machine's load falls on all of them alike rather than on one size's runs whole;
-    // each figure is the median of its rounds, and the ratios to N = 10^4 are measured in one run.
+    const int rounds = std::max(3, repeats);
     std::printf("# cost per particle: standard scene at C=0.60, tray scaled to hold N particles, timed after 0.02 s,"
-                " sizes alternated over %d rounds\n", std::max(3, repeats));
-    const std::vector<int> sizes = {1000, 3000, 10000, 30000, 100000};
+                " sizes alternated over %d rounds\n", rounds);
     std::vector<Scene> scenes;
-    std::vector<ParticleState> starts;
-    for (int n : sizes) {
+    std::vector<double> durations;
+    for (int n : {1000, 3000, 10000, 30000, 100000}) {
       scenes.push_back(testing::standard_scene_holding(n));
-      starts.push_back(make_initial_state(scenes.back()));
+      durations.push_back(std::max(0.04, 0.3 * 1000.0 / n));
     }
-    std::vector<std::vector<Measure>> runs(sizes.size());
-    for (int r = 0; r < std::max(3, repeats); ++r)
-      for (std::size_t k0 = 0; k0 < sizes.size(); ++k0) {
-        const std::size_t k = (k0 + static_cast<std::size_t>(r)) % sizes.size();
-        const double duration = std::max(0.04, 0.3 * 1000.0 / sizes[k]);
-        runs[k].push_back(run_once(scenes[k], starts[k], fast_path(), duration, 0.02));
-      }
-    std::vector<double> cost(sizes.size());
-    for (std::size_t k = 0; k < sizes.size(); ++k) {
-      const Measure m = median_of(runs[k]);
-      cost[k] = 1e6 * m.wall / (scenes[k].particle_count() * m.simulated * 1e3);
-    }
+    const std::vector<Measure> medians = alternated_medians(scenes, durations, 0.02, rounds);
+    std::vector<double> cost;
+    for (std::size_t k = 0; k < scenes.size(); ++k)
+      cost.push_back(1e6 * medians[k].wall / (scenes[k].particle_count() * medians[k].simulated * 1e3));
     const double at_10k = cost[2];
-    for (std::size_t k = 0; k < sizes.size(); ++k)
+    for (std::size_t k = 0; k < scenes.size(); ++k)
       std::printf("N=%6d: %.3g microseconds of wall time per particle per simulated ms, %.2fx N=10^4\n",
                   scenes[k].particle_count(), cost[k], cost[k] / at_10k);
     // Elastic disks at 10^4 and 10^5, alternated: the figure to set beside another event-driven
     // code's at the two sizes (docs/performance.md compares EDMD's), whose ratio shows what the
-    // memory, not the work, costs at 10^5.
-    // Timed after 0.5 simulated s, for about 1.3 million collisions at each size.
-    const std::vector<int> elastic_sizes = {10000, 100000};
-    const std::vector<double> elastic_durations = {20.0, 2.0};
+    // memory, not the work, costs at 10^5. Timed after 0.5 simulated s, for about 1.3 million
+    // collisions at each size.
     const double elastic_warm_up = 0.5;
-    std::vector<Scene> elastic;
-    std::vector<ParticleState> elastic_starts;
-    for (std::size_t k = 0; k < elastic_sizes.size(); ++k) {
-      elastic.push_back(testing::elastic_gas(elastic_sizes[k], 0.6, elastic_warm_up + elastic_durations[k], 0.05));
-      elastic_starts.push_back(make_initial_state(elastic.back()));
-    }
-    std::vector<std::vector<Measure>> elastic_runs(elastic_sizes.size());
-    for (int r = 0; r < std::max(3, repeats); ++r)
-      for (std::size_t k = 0; k < elastic_sizes.size(); ++k)
-        elastic_runs[k].push_back(run_once(elastic[k], elastic_starts[k], fast_path(), elastic_durations[k], elastic_warm_up));
-    std::vector<double> per_second;
-    for (const auto& runs_of_size : elastic_runs) {
-      const Measure m = median_of(runs_of_size);
-      per_second.push_back(m.collisions / m.wall);
-    }
+    const std::vector<double> elastic_durations = {20.0, 2.0};
+    const std::vector<Scene> elastic = {testing::elastic_gas(10000, 0.6, elastic_warm_up + elastic_durations[0], 0.05),
+                                        testing::elastic_gas(100000, 0.6, elastic_warm_up + elastic_durations[1], 0.05)};
+    const std::vector<Measure> elastic_medians = alternated_medians(elastic, elastic_durations, elastic_warm_up, rounds);
+    const double at_10k_per_s = elastic_medians[0].collisions / elastic_medians[0].wall;
+    const double at_100k_per_s = elastic_medians[1].collisions / elastic_medians[1].wall;
     std::printf("elastic disks phi=0.6, alternated over %d rounds: N=10^4 %.3g, N=10^5 %.3g collisions per wall s; "
-                "time per collision at 10^5 %.2fx 10^4\n", std::max(3, repeats), per_second[0], per_second[1],
-                per_second[0] / per_second[1]);
+                "time per collision at 10^5 %.2fx 10^4\n", rounds, at_10k_per_s, at_100k_per_s, at_10k_per_s / at_100k_per_s);
   }
   return 0;
 }
