@@ -7,7 +7,8 @@ PROFILE ?= quick
 LAUNCHER ?= local
 # Seed of each point's first run: FIRST_SEED=11 gives another realisation of every figure.
 FIRST_SEED ?= 1
-FIGURES := fig1 fig2 fig3 fig4 fig5 fig6 fig7 fig8 fig9 fig10 fig11 fig12 fig13 fig14 fig15
+# The figures: the [figN] tables of paper_params/figures.toml (CMake and the tests read the same list).
+FIGURES := $(shell sed -n 's/^\[\(fig[0-9]*\)\]$$/\1/p' paper_params/figures.toml)
 
 .PHONY: all deps build test bench clean figures nightly $(FIGURES)
 

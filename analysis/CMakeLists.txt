@@ -2,9 +2,9 @@
 # for Frame/Observer/H5mdWriter; the engine never depends on it. CGAL lives in voronoi.cpp
 # only, because one CGAL translation unit takes ~17 s to compile.
 add_library(granseg_analysis STATIC
-  stripe_width.cpp polygon.cpp voronoi.cpp temperature.cpp histogram.cpp fits.cpp
-  measures.cpp run_file.cpp tables.cpp insitu.cpp commands.cpp)
+  stripe_width.cpp polygon.cpp voronoi.cpp domains.cpp temperature.cpp histogram.cpp fits.cpp
+  measures.cpp run_file.cpp tables.cpp insitu.cpp commands.cpp reference_states.cpp)
 target_include_directories(granseg_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(granseg_analysis
   PUBLIC granseg_sim GSL::gsl hdf5::hdf5 CLI11::CLI11
-  PRIVATE CGAL::CGAL granseg_warnings)
+  PRIVATE CGAL::CGAL Boost::headers granseg_warnings)

@@ -21,6 +21,25 @@ const FitParameter& FitResult::parameter(const std::string& name) const {
   throw std::out_of_range("fit has no parameter '" + name + "'");
 }
 
+double FitResult::covariance_of(const std::string& a, const std::string& b) const {
+  std::size_t i = parameters.size(), j = parameters.size();
+  for (std::size_t k = 0; k < parameters.size(); ++k) {
+    if (parameters[k].name == a) i = k;
+    if (parameters[k].name == b) j = k;
+  }
+  if (i == parameters.size() || j == parameters.size() || covariance.size() != parameters.size())
+    throw std::out_of_range("fit has no covariance of '" + a + "' and '" + b + "'");
+  return covariance[i][j];
+}
+
+FitParameter sigmoid_half_slope_onset(const FitResult& sigmoid) {
+  const double k = 2.0 * std::acosh(std::sqrt(2.0));
+  const double ct = sigmoid.parameter("C_t").value, width = sigmoid.parameter("width").value;
+  const double var = sigmoid.covariance_of("C_t", "C_t") + k * k * sigmoid.covariance_of("width", "width") -
+                     2.0 * k * sigmoid.covariance_of("C_t", "width");
+  return {"onset_half_slope", ct - k * width, std::sqrt(std::max(0.0, var))};
+}
+
 RunMean combine_runs(const std::vector<double>& values) {
   const double n = static_cast<double>(values.size());
   if (values.empty()) return {NAN, NAN};
@@ -163,6 +182,13 @@ FitResult least_squares(const Model& m, const std::vector<double>& x, const std:
       fpar.value = m.log_scale[k] ? std::exp(qf[k]) : qf[k];
       fpar.error = m.log_scale[k] ? fpar.value * sd : sd;
       r.parameters.push_back(fpar);
+    }
+    if (r.converged) {
+      r.covariance.assign(p, std::vector<double>(p, 0.0));
+      auto jacobian_of = [&](std::size_t k) { return m.log_scale[k] ? std::exp(qf[k]) : 1.0; };
+      for (std::size_t k = 0; k < p; ++k)
+        for (std::size_t l = 0; l < p; ++l)
+          r.covariance[k][l] = gsl_matrix_get(covar, k, l) * scale * jacobian_of(k) * jacobian_of(l);
     }
     gsl_matrix_free(covar);
     if (!r.converged) r.parameters.clear();

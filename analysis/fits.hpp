@@ -24,6 +24,10 @@ struct FitResult {
   // weighted fits trust the given error bars and do not scale (DEBIAN12-NOTES.md: GSL's
   // example scales by max(1, chi2/dof), which overstates errors of unweighted fits).
   const FitParameter& parameter(const std::string& name) const;
+  // Covariance of the reported parameters (same order; log-scaled ones by the delta method),
+  // for quantities derived from several parameters, such as an onset C_t - k width.
+  std::vector<std::vector<double>> covariance;
+  double covariance_of(const std::string& a, const std::string& b) const;
 };
 
 // y(t) = y_sat - (y_sat - y_0) exp(-t / tau), tau > 0 (fitted as log tau). Unweighted.
@@ -39,6 +43,11 @@ FitResult fit_sqrt_transition(const std::vector<double>& c, const std::vector<do
 // Parameters "B", "D", "C_t", "width".
 FitResult fit_sigmoid_transition(const std::vector<double>& c, const std::vector<double>& w,
                                  const std::vector<double>& error);
+
+// Where a fitted sigmoid's slope first reaches half its maximum, C_t - k width with
+// k = 2 acosh(sqrt 2) (the slope is proportional to sech^2((C - C_t) / (2 width))), and its
+// standard error from the fit's covariance.
+FitParameter sigmoid_half_slope_onset(const FitResult& sigmoid);
 
 // Several runs per point (Figs. 5 and 6): their mean, and its standard error from their scatter,
 // s / sqrt(n) with s the sample standard deviation; for two runs that is the paper's bar, half

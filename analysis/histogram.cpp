@@ -83,4 +83,24 @@ std::vector<Peak> find_peaks(const Histogram& h, double min_relative_height) {
   return peaks;
 }
 
+double peak_prominence_significance(const Histogram& h, const Peak& peak, double variance_inflation) {
+  const auto& d = h.density;
+  if (d.empty() || h.samples == 0) return 0;
+  const auto k = static_cast<std::size_t>(
+      std::clamp<long>(std::lround((peak.position - h.low) / h.bin_width() - 0.5), 0, static_cast<long>(d.size()) - 1));
+  auto lowest_towards = [&](int step) {
+    double lowest = d[k];
+    for (long i = static_cast<long>(k) + step;; i += step) {
+      if (i < 0 || i >= static_cast<long>(d.size())) return 0.0;  // past the range's end
+      if (d[i] > d[k]) return lowest;
+      lowest = std::min(lowest, d[i]);
+    }
+  };
+  const double col = std::max(lowest_towards(-1), lowest_towards(+1));
+  // density = count / (samples * bin width), so var(density) = density / (samples * bin width).
+  const double per_count = 1.0 / (static_cast<double>(h.samples) * h.bin_width());
+  const double error = std::sqrt(variance_inflation * per_count * (d[k] + col));
+  return error > 0 ? (d[k] - col) / error : 0.0;
+}
+
 }  // namespace granseg::analysis

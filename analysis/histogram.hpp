@@ -37,4 +37,11 @@ struct Peak {
 // rises above the peak; a shoulder that never dips to 3/4 is part of the higher peak.
 std::vector<Peak> find_peaks(const Histogram& h, double min_relative_height = 0.05);
 
+// How far a peak stands out of its histogram, in standard errors: its height above the key col
+// (the higher of the lowest bins reached walking left and right until a higher bin or the range's
+// end, beyond which the density is zero: rho lies in [0, 1]), over the combined Poisson error of
+// the peak bin and that bin. `variance_inflation` (>= 1) scales the Poisson variance for samples
+// that are not independent (the same cells seen in correlated frames).
+double peak_prominence_significance(const Histogram& h, const Peak& peak, double variance_inflation);
+
 }  // namespace granseg::analysis

@@ -8,9 +8,17 @@ namespace granseg::analysis {
 
 // Normalised local density of each c (Sec. III): rho_i = 2 sqrt(3) R_c^2 / A_i, with A_i the
 // area of its Voronoi cell among the c's; 2 sqrt(3) R_c^2 is the cell of hexagonal close
-// packing, so rho_i <= 1 for non-overlapping disks. NaN for a discarded cell: unbounded (on
-// the convex hull) or with a vertex outside the box (it touches the box edge).
+// packing, so rho_i <= 1 for non-overlapping disks. The paper's rule: "Polygonal cells on the
+// edge of the system which are not bounded are discarded", so NaN exactly for the unbounded
+// cells (c's on the convex hull); a bounded cell is kept whole even where it reaches past a
+// wall, which keeps the low-density cells next to the walls. The box is not used.
 std::vector<double> voronoi_densities(const CDisks& c, const Box& box);
+
+// The same density with every cell (bounded or not) clipped to the box, so each c inside the
+// box gets a finite rho_i and the cell areas 2 sqrt(3) R_c^2 / rho_i tile the box exactly; it
+// shows how much the paper's rule depends on what it discards. NaN only for a c whose clipped
+// cell is empty (centre outside the box).
+std::vector<double> voronoi_densities_clipped(const CDisks& c, const Box& box);
 
 // Area (m^2) of the Voronoi cell of each c, clipped to the box, intersected with the disk of
 // radius `exclusion_radius` about it. The cells clipped to the box tile it, so these areas

@@ -1,13 +1,22 @@
 # The figure pipeline (granseg-figure) and one CMake target per figure: fig1 ... fig15 and
 # `figures`. PROFILE (quick, paper) and JOBS come from the environment at build time, so the
 # top-level Makefile can pass them without reconfiguring.
-add_executable(granseg-figure
-  pipeline/main.cpp pipeline/plan.cpp pipeline/runner.cpp pipeline/figure_data.cpp pipeline/claims.cpp)
-target_link_libraries(granseg-figure PRIVATE granseg_analysis granseg_sim tomlplusplus::tomlplusplus CLI11::CLI11 granseg_warnings)
+# The pipeline's parts as a library, so that the claim tests (tests/test_claims.cpp) run the
+# same checks on their control tables; the executable adds the command line.
+add_library(granseg_figures STATIC
+  pipeline/plan.cpp pipeline/runner.cpp pipeline/figure_data.cpp pipeline/claims.cpp)
+target_include_directories(granseg_figures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/pipeline PRIVATE ${PROJECT_BINARY_DIR}/sim)
+target_link_libraries(granseg_figures PUBLIC granseg_analysis granseg_sim tomlplusplus::tomlplusplus PRIVATE granseg_warnings)
+add_executable(granseg-figure pipeline/main.cpp)
+target_link_libraries(granseg-figure PRIVATE granseg_figures CLI11::CLI11 granseg_warnings)
 target_compile_definitions(granseg-figure PRIVATE GRANSEG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_include_directories(granseg-figure PRIVATE ${PROJECT_BINARY_DIR}/sim)
 
-set(figure_ids fig1 fig2 fig3 fig4 fig5 fig6 fig7 fig8 fig9 fig10 fig11 fig12 fig13 fig14 fig15)
+# The figures are the [figN] tables of paper_params/figures.toml, the one list of them (the
+# Makefile and the claim tests read it too).
+file(STRINGS ${PROJECT_SOURCE_DIR}/paper_params/figures.toml figure_headers REGEX "^\\[fig[0-9]+\\]")
+string(REGEX REPLACE "[][]" "" figure_ids "${figure_headers}")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/paper_params/figures.toml)
+set(GRANSEG_FIGURE_IDS ${figure_ids} CACHE INTERNAL "figures of paper_params/figures.toml")
 foreach(fig IN ITEMS ${figure_ids} figures)
   set(id ${fig})
   if(fig STREQUAL "figures")

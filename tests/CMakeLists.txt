@@ -26,8 +26,8 @@ add_test(NAME cli_run_without_locks
                  $<TARGET_FILE:flock_unsupported> ${CMAKE_CURRENT_SOURCE_DIR}/data/small.toml)
 set_tests_properties(cli_run_without_locks PROPERTIES LABELS "engine;reliability")
 
-# Analysis (issue 4): measures on exactly known configurations, fits, and the run-file paths.
-foreach(t test_analysis_measures test_analysis_fits test_analysis_io)
+# Analysis: measures on exactly known configurations, fits, and the run-file paths.
+foreach(t test_analysis_measures test_analysis_fits test_analysis_io test_analysis_domains)
   granseg_test(${t} analysis)
   target_link_libraries(${t} PRIVATE granseg_analysis)
 endforeach()
@@ -47,13 +47,20 @@ set(test_figures ${CMAKE_BINARY_DIR}/figures-out)
 add_test(NAME figures_quick_data
          COMMAND granseg-figure make all --profile quick --jobs 2 --granseg $<TARGET_FILE:granseg> --out ${test_figures})
 set_tests_properties(figures_quick_data PROPERTIES FIXTURES_SETUP quick_figures LABELS figures TIMEOUT 1800)
-foreach(n RANGE 1 15)
-  add_test(NAME figure_claim_fig${n} COMMAND granseg-figure check fig${n} --profile quick --out ${test_figures})
+foreach(fig IN LISTS GRANSEG_FIGURE_IDS)
+  add_test(NAME figure_claim_${fig} COMMAND granseg-figure check ${fig} --profile quick --out ${test_figures})
   # 77: the profile marks the claim realisation-dependent at its size; reported, not judged.
-  set_tests_properties(figure_claim_fig${n} PROPERTIES FIXTURES_REQUIRED quick_figures LABELS figures SKIP_RETURN_CODE 77)
-  add_test(NAME figure_claim_fig${n}_paper COMMAND granseg-figure check fig${n} --profile paper --skip-missing)
-  set_tests_properties(figure_claim_fig${n}_paper PROPERTIES LABELS figures SKIP_RETURN_CODE 77)
+  set_tests_properties(figure_claim_${fig} PROPERTIES FIXTURES_REQUIRED quick_figures LABELS figures SKIP_RETURN_CODE 77)
+  add_test(NAME figure_claim_${fig}_paper COMMAND granseg-figure check ${fig} --profile paper --skip-missing)
+  set_tests_properties(figure_claim_${fig}_paper PROPERTIES LABELS figures SKIP_RETURN_CODE 77)
 endforeach()
+
+# Every claim's negative controls (tables without the paper's mechanism, on which it must fail)
+# and a positive control each (it can pass).
+add_executable(test_claims test_claims.cpp)
+target_link_libraries(test_claims PRIVATE granseg_figures GTest::gtest_main granseg_warnings)
+target_compile_definitions(test_claims PRIVATE GRANSEG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_claims PROPERTIES LABELS figures DISCOVERY_TIMEOUT 60)
 
 # The same figure target through a Slurm job array (skipped without a Slurm controller).
 add_test(NAME figure_pipeline_on_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_slurm.sh $<TARGET_FILE:granseg-figure>)

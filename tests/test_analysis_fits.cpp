@@ -150,6 +150,35 @@ TEST(FitTransition, BadErrorBarsAndUndeterminedTransitionAreRefused) {
   EXPECT_FALSE(flat.reason.empty());
 }
 
+TEST(FitTransition, HalfSlopeOnsetIsExactAndItsErrorCoversTheScatter) {
+  // Exact logistic data: the onset is C_t - 2 acosh(sqrt 2) width = 0.58 - 1.7627 x 0.025.
+  const auto c = grid(0.40, 0.785, 10);
+  std::vector<double> w;
+  for (double x : c) w.push_back(sigmoid(x, 2.0, 6.0, 0.62, 0.025));
+  const FitResult exact = fit_sigmoid_transition(c, w, std::vector<double>(c.size(), 0.1));
+  ASSERT_TRUE(exact.converged) << exact.reason;
+  const double k = 2 * std::acosh(std::sqrt(2.0));
+  EXPECT_NEAR(k, 1.762747, 1e-6);
+  EXPECT_NEAR(sigmoid_half_slope_onset(exact).value, 0.62 - k * 0.025, 1e-9);
+  // With Gaussian noise of the stated error bars, the onset's error from the covariance (C_t and
+  // width are correlated) must cover the true value as a standard error does: within 1 error in
+  // 68.3 % of 300 realisations, binomial sd 2.7 %, tolerance 4 sd.
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.15);
+  int covered = 0, fitted = 0;
+  for (int r = 0; r < 300; ++r) {
+    std::vector<double> y;
+    for (double x : c) y.push_back(sigmoid(x, 2.0, 6.0, 0.62, 0.025) + noise(rng));
+    const FitResult f = fit_sigmoid_transition(c, y, std::vector<double>(c.size(), 0.15));
+    if (!f.converged) continue;
+    ++fitted;
+    const FitParameter on = sigmoid_half_slope_onset(f);
+    covered += std::abs(on.value - (0.62 - k * 0.025)) < on.error;
+  }
+  ASSERT_GT(fitted, 290);
+  EXPECT_NEAR(static_cast<double>(covered) / fitted, 0.683, 4 * 0.027);
+}
+
 TEST(CombineRuns, TwoRunsGiveMeanAndHalfDifference) {
   const RunMean p = combine_runs({3.0, 4.0});
   EXPECT_DOUBLE_EQ(p.mean, 3.5);

@@ -2,9 +2,11 @@
 // the stored frames; tables round-trip; the command refuses bad input cleanly.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "commands.hpp"
@@ -135,6 +137,36 @@ TEST(AnalysisIo, TablesRoundTrip) {
   ASSERT_NE(r.key("compacity"), nullptr);
   EXPECT_EQ(*r.key("compacity"), "0.717");
   EXPECT_THROW(r.column("nope", "t.dat"), std::invalid_argument);
+}
+
+TEST(AnalysisIo, SeveralTablesInOneFileRoundTripAsGnuplotBlocks) {
+  // Two blocks, the second keys-only, with NaN and infinity (a missing width, a domain spanning
+  // the box): each comes back with its own comments, keys, columns and rows, and the file has the
+  // two blank lines between blocks that gnuplot's `index` counts.
+  TempDir dir;
+  Table a, b;
+  a.comments = {"block 0: C = 0.401"};
+  a.keys = {{"holds", "curve"}, {"C", "0.401"}};
+  a.columns = {"time_s", "available_area", "width"};
+  a.rows = {{0.0, 0.55, NAN}, {0.838, 0.551, std::numeric_limits<double>::infinity()}};
+  b.comments = {"block 1: fits"};
+  b.keys = {{"sqrt_C_t", "0.58"}, {"sigmoid_failure", "no convergence"}};
+  write_tables(dir / "f.dat", {a, b});
+  const std::vector<Table> r = read_tables(dir / "f.dat");
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(r[0].columns, a.columns);
+  ASSERT_EQ(r[0].rows.size(), 2u);
+  EXPECT_TRUE(std::isnan(r[0].rows[0][2]));
+  EXPECT_TRUE(std::isinf(r[0].rows[1][2]));
+  EXPECT_EQ(r[0].rows[1][1], 0.551);
+  EXPECT_EQ(r[0].comments, a.comments);
+  EXPECT_DOUBLE_EQ(r[1].number("sqrt_C_t", "f.dat"), 0.58);
+  EXPECT_THROW(r[1].number("sigmoid_failure", "f.dat"), std::invalid_argument);
+  EXPECT_THROW(r[1].number("absent", "f.dat"), std::invalid_argument);
+  EXPECT_TRUE(r[1].rows.empty());
+  std::ifstream in(dir / "f.dat");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\n\n\n# block 1"), std::string::npos);
 }
 
 TEST(AnalysisIo, CommandWritesTablesAndRefusesBadInput) {

@@ -2,6 +2,7 @@
 #include <gsl/gsl_cdf.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <random>
@@ -9,6 +10,7 @@
 #include "test_analysis_configs.hpp"
 #include "histogram.hpp"
 #include "polygon.hpp"
+#include "reference_states.hpp"
 #include "stripe_width.hpp"
 #include "temperature.hpp"
 #include "voronoi.hpp"
@@ -175,7 +177,7 @@ TEST(VoronoiDensity, SquareLatticeHasRhoSqrt3Over2) {
   EXPECT_EQ(kept, (n - 2) * (n - 2));
 }
 
-TEST(VoronoiDensity, CellsReachingOutsideTheBoxAreDiscarded) {
+TEST(VoronoiDensity, BoundedCellsReachingOutsideTheBoxAreKept) {
   // 3 x 3 square lattice: only the centre's cell is bounded; it spans +-R_c about the centre.
   const Box box{0.01, 0.01};
   CDisks c = granseg::testing::square_lattice(0.004, 0.004, 3, 3, 2 * kRc, kRc);
@@ -183,9 +185,96 @@ TEST(VoronoiDensity, CellsReachingOutsideTheBoxAreDiscarded) {
   EXPECT_NEAR(rho[4], std::sqrt(3.0) / 2, 1e-12);
   EXPECT_EQ(std::count_if(rho.begin(), rho.end(), [](double r) { return std::isnan(r); }), 8);
   // Shift the lattice so the centre cell pokes through the left wall (centre at x = 0.5 R_c).
+  // The old rule also dropped it for that; the paper's drops only unbounded cells.
   c = granseg::testing::square_lattice(0.5 * kRc - 2 * kRc, 0.004, 3, 3, 2 * kRc, kRc);
   rho = voronoi_densities(c, box);
-  EXPECT_TRUE(std::isnan(rho[4]));
+  EXPECT_NEAR(rho[4], std::sqrt(3.0) / 2, 1e-12);
+  EXPECT_EQ(std::count_if(rho.begin(), rho.end(), [](double r) { return std::isnan(r); }), 8);
+}
+
+namespace {
+
+// A c near the left wall whose cell is closed by c's on both sides of it (all inside the box,
+// none overlapping): A = (0.8, 7), B = (0.8, 13), C = (8, 10) form the hull, P = (3, 10) lies
+// inside it. P's cell is the triangle of the circumcentres of PAB, PBC, PCA:
+//   PAB on y = 10 with (x - 3)^2 = (x - 0.8)^2 + 9, so x = -8/55 (outside the box);
+//   PBC on x = 5.5 (bisector of PC) with 2.5^2 + (y - 10)^2 = 4.7^2 + (y - 13)^2, so y = 14.14;
+//   PCA by symmetry at (5.5, 5.86).
+// Area = 8.28 (5.5 + 8/55) / 2 mm^2. Clipped at x = 0 it loses the tip of base
+// 8.28 (8/55) / (5.5 + 8/55) and height 8/55.
+constexpr double kMm = 1e-3;
+const Box kWallBox{20 * kMm, 20 * kMm};
+CDisks cell_past_the_wall() {
+  CDisks c;
+  c.radius = kRc;
+  c.x = {0.8 * kMm, 0.8 * kMm, 8 * kMm, 3 * kMm};
+  c.y = {7 * kMm, 13 * kMm, 10 * kMm, 10 * kMm};
+  return c;
+}
+const double kApexX = -8.0 / 55 * kMm, kBase = 8.28 * kMm, kDepth = 5.5 * kMm - kApexX;
+const double kHexagon = 2 * std::sqrt(3.0) * kRc * kRc;
+
+}  // namespace
+
+TEST(VoronoiDensity, PaperRuleKeepsABoundedCellWithAVertexPastTheWall) {
+  ASSERT_LT(kApexX, 0.0);  // the old vertex-in-box rule would have dropped P
+  const auto rho = voronoi_densities(cell_past_the_wall(), kWallBox);
+  EXPECT_NEAR(rho[3], kHexagon / (0.5 * kBase * kDepth), 1e-12 * rho[3]);
+  for (int k : {0, 1, 2}) EXPECT_TRUE(std::isnan(rho[static_cast<std::size_t>(k)])) << k;  // hull: unbounded
+}
+
+TEST(VoronoiDensity, ClippedRuleGivesEveryCellAFiniteDensityTilingTheBox) {
+  const auto rho = voronoi_densities_clipped(cell_past_the_wall(), kWallBox);
+  const double tip = 0.5 * (kBase * -kApexX / kDepth) * -kApexX;
+  EXPECT_NEAR(rho[3], kHexagon / (0.5 * kBase * kDepth - tip), 1e-12 * rho[3]);
+  double area = 0;
+  for (double r : rho) {
+    EXPECT_TRUE(std::isfinite(r));
+    area += kHexagon / r;
+  }
+  EXPECT_NEAR(area, kWallBox.area(), 1e-12 * kWallBox.area());
+}
+
+TEST(VoronoiDensity, RulesOnAGasUnboundedCellsAreTheHullAndClippedCellsTileTheBox) {
+  const CDisks c = granseg::testing::random_gas(kTray, 400, kRc, 11);
+  // Hull vertices by Andrew's monotone chain, independent of CGAL (random points: no three collinear).
+  std::vector<std::size_t> order(c.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return c.x[a] < c.x[b] || (c.x[a] == c.x[b] && c.y[a] < c.y[b]);
+  });
+  auto cross = [&](std::size_t o, std::size_t a, std::size_t b) {
+    return (c.x[a] - c.x[o]) * (c.y[b] - c.y[o]) - (c.y[a] - c.y[o]) * (c.x[b] - c.x[o]);
+  };
+  std::vector<std::size_t> hull;
+  for (int pass = 0; pass < 2; ++pass) {
+    const std::size_t floor = hull.size();
+    for (std::size_t k : order) {
+      while (hull.size() >= floor + 2 && cross(hull[hull.size() - 2], hull.back(), k) <= 0) hull.pop_back();
+      hull.push_back(k);
+    }
+    hull.pop_back();  // the last point starts the other chain
+    std::reverse(order.begin(), order.end());
+  }
+  std::vector<bool> on_hull(c.size(), false);
+  for (std::size_t k : hull) on_hull[k] = true;
+
+  const auto paper = voronoi_densities(c, kTray);
+  const auto clipped = voronoi_densities_clipped(c, kTray);
+  double area = 0;
+  int past_a_wall = 0;
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    EXPECT_EQ(std::isnan(paper[k]), on_hull[k]) << k;
+    ASSERT_TRUE(std::isfinite(clipped[k])) << k;
+    area += kHexagon / clipped[k];
+    // Clipping only shrinks a cell: equal where the whole cell is in the box, denser where not.
+    if (!on_hull[k]) {
+      EXPECT_LE(paper[k], clipped[k] * (1 + 1e-12)) << k;
+      past_a_wall += paper[k] < clipped[k] * (1 - 1e-12);
+    }
+  }
+  EXPECT_NEAR(area, kTray.area(), 1e-12 * kTray.area());
+  EXPECT_GT(past_a_wall, 0);  // the gas does have kept cells that reach past a wall
 }
 
 // ---------------- area available to the p's ----------------
@@ -311,6 +400,44 @@ std::vector<double> values_with_counts(const std::vector<int>& counts) {
   return v;
 }
 }  // namespace
+
+TEST(Histogram, ProminenceOfALonePeakIsItsCountsSquareRoot) {
+  // Every sample in one bin: the key col is the zero density beyond the range, so the peak
+  // stands sqrt(count / inflation) standard errors out (Poisson, variance times the inflation).
+  const Histogram h = normalized_histogram(std::vector<double>(400, 0.3), 0.0, 1.0, 25);
+  const auto peaks = find_peaks(h);
+  ASSERT_EQ(peaks.size(), 1u);
+  EXPECT_NEAR(peak_prominence_significance(h, peaks[0], 1.0), 20.0, 1e-9);
+  EXPECT_NEAR(peak_prominence_significance(h, peaks[0], 4.0), 10.0, 1e-9);
+  // Two bins of 100 and 300 samples next to each other at the low end: the smaller is a shoulder
+  // of the larger, not a peak; the larger's col is the zero beyond the range on its far side.
+  std::vector<double> v(100, 0.01);
+  v.insert(v.end(), 300, 0.05);
+  const Histogram g = normalized_histogram(v, 0.0, 1.0, 25);
+  const auto gp = find_peaks(g);
+  ASSERT_EQ(gp.size(), 1u);
+  EXPECT_NEAR(gp[0].position, 0.06, 1e-12);
+  EXPECT_NEAR(peak_prominence_significance(g, gp[0], 1.0), std::sqrt(300.0), 1e-9);
+}
+
+TEST(ReferenceStates, OneClusterOfOneAndTwoCsExcludesTheirDisksExactly) {
+  // One c: one disk of radius R_c + R_p excluded. Two touching c's (2 R_c apart): the union of two
+  // such disks, 2 pi a^2 minus their lens, 2 a^2 acos(d / 2a) - (d / 2) sqrt(4 a^2 - d^2).
+  const double a = kRc + kRp, d = 2 * kRc;
+  EXPECT_NEAR(one_cluster_available_area(1, kRc, kRp, kTray), 1 - M_PI * a * a / kTray.area(), 1e-12);
+  const double lens = 2 * a * a * std::acos(d / (2 * a)) - 0.5 * d * std::sqrt(4 * a * a - d * d);
+  EXPECT_NEAR(one_cluster_available_area(2, kRc, kRp, kTray), 1 - (2 * M_PI * a * a - lens) / kTray.area(), 1e-12);
+  // A large cluster approaches the hexagon limit 1 - N 2 sqrt(3) R_c^2 / area from above (its rim
+  // excludes more than a cell), and all its c's are at least 2 R_c apart.
+  const CDisks c = close_packed_cluster(400, kRc, kTray);
+  for (std::size_t i = 0; i < c.size(); ++i)
+    for (std::size_t j = i + 1; j < c.size(); ++j) ASSERT_GE(std::hypot(c.x[i] - c.x[j], c.y[i] - c.y[j]), d * (1 - 1e-12));
+  const double hexagon_limit = 1 - 400 * 2 * std::sqrt(3.0) * kRc * kRc / kTray.area();
+  const double area = one_cluster_available_area(400, kRc, kRp, kTray);
+  EXPECT_LT(area, hexagon_limit);
+  EXPECT_GT(area, hexagon_limit - 0.02);
+  EXPECT_THROW(close_packed_cluster(100000, kRc, kTray), std::invalid_argument);
+}
 
 TEST(Histogram, NormalisedToUnitAreaWithOutOfRangeCounted) {
   std::vector<double> v = values_with_counts({1, 2, 4, 8, 4, 2, 1, 0, 0, 0});

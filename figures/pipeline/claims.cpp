@@ -1,394 +1,622 @@
 #include "claims.hpp"
 
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <map>
-#include <sstream>
-#include <vector>
+#include <set>
+#include <stdexcept>
+
+#include "figure_tables.hpp"
+#include "tables.hpp"
 
 namespace granseg::figures {
 namespace {
 
-// A data table as written by figure_data.cpp: blocks of numeric rows (non-numeric tokens NaN).
-struct Block {
-  std::string title;
-  std::vector<std::vector<double>> rows;
-  std::vector<double> column(std::size_t c) const {
-    std::vector<double> out;
-    for (const auto& r : rows) out.push_back(c < r.size() ? r[c] : NAN);
-    return out;
-  }
-};
+using analysis::Table;
 
-struct TableError : std::runtime_error {
+struct ClaimsFileError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
-
-std::vector<Block> read_table(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw TableError("no data table " + path + " (run `make " + std::filesystem::path(path).stem().string() + "` first)");
-  std::vector<Block> blocks;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("# block", 0) == 0) { blocks.push_back({line.substr(line.find(':') + 2), {}}); continue; }
-    if (line.empty() || line[0] == '#') continue;
-    if (blocks.empty()) blocks.push_back({"", {}});
-    std::istringstream s(line);
-    std::vector<double> row;
-    std::string tok;
-    while (s >> tok) {
-      char* end = nullptr;
-      const double v = std::strtod(tok.c_str(), &end);
-      row.push_back(end && *end == 0 ? v : NAN);
-    }
-    blocks.back().rows.push_back(row);
-  }
-  return blocks;
-}
-
-std::map<std::string, double> read_fits(const std::string& path) {
-  std::ifstream in(path);
-  std::map<std::string, double> out;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    const auto eq = line.find(" = ");
-    if (eq != std::string::npos) out[line.substr(0, eq)] = std::strtod(line.c_str() + eq + 3, nullptr);
-  }
-  return out;
-}
-
-double mean(const std::vector<double>& v, std::size_t from, std::size_t to) {
-  double s = 0;
-  for (std::size_t i = from; i < to; ++i) s += v[i];
-  return s / static_cast<double>(to - from);
-}
-
-// Standard error of the mean of v[from, to) from its scatter, counting blocks of `corr`
-// consecutive samples as one independent sample (the series are time-correlated).
-double standard_error(const std::vector<double>& v, std::size_t from, std::size_t to, std::size_t corr) {
-  const double m = mean(v, from, to);
-  double var = 0;
-  for (std::size_t i = from; i < to; ++i) var += (v[i] - m) * (v[i] - m);
-  var /= static_cast<double>(to - from - 1);
-  const double independent = std::max(1.0, static_cast<double>(to - from) / static_cast<double>(corr));
-  return std::sqrt(var / independent);
-}
+struct DataError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 std::string fmt(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.4g", v);
   return b;
 }
+std::string pm(double v, double e) { return fmt(v) + " +- " + fmt(e); }
 
-struct Late {
-  double early, late, late_error;
+// A figure's data: the blocks of one file, found by their kind and keys.
+struct Data {
+  std::string path;
+  std::vector<Table> tables;
+
+  static Data load(const std::string& path) {
+    if (!std::filesystem::exists(path))
+      throw DataError("no data table " + path + " (run `make " + std::filesystem::path(path).stem().stem().string() + "` first)");
+    return {path, analysis::read_tables(path)};
+  }
+  std::vector<const Table*> blocks(const std::string& kind) const {
+    std::vector<const Table*> out;
+    for (const auto& t : tables)
+      if (const std::string* k = t.key(layout::kBlock); k && *k == kind) out.push_back(&t);
+    return out;
+  }
+  const Table& block(const std::string& kind) const {
+    const auto all = blocks(kind);
+    if (all.empty()) throw DataError(path + ": no block '" + kind + "'");
+    return *all.front();
+  }
+  // The block of a kind whose key C is nearest c (within 1e-3, the tables' rounding).
+  const Table& block_at(const std::string& kind, double c) const {
+    for (const Table* t : blocks(kind))
+      if (std::abs(t->number(layout::kC, path) - c) < 1e-3) return *t;
+    throw DataError(path + ": no block '" + kind + "' at C = " + fmt(c));
+  }
+  const Table& series(const std::string& name) const {
+    for (const Table* t : blocks(layout::kSeriesBlock))
+      if (const std::string* s = t->key(layout::kSeries); s && *s == name) return *t;
+    throw DataError(path + ": no series '" + name + "'");
+  }
 };
 
-// Early: 5-15 % of the run, after the first relaxation from the replica initial condition
-// (the tiles' wall layering dissolves within about a second); late: the last 25 %. The error
-// of the late mean treats 1 s of series as one independent sample (W and the area relax over
-// seconds). A block of several runs (columns 2... after their mean in column 1) adds the
-// standard error of the runs' late means: at 1/16 of the tray the pattern a run ends in
-// scatters its late value by more than its own time series shows.
-Late early_and_late(const Block& b) {
-  const auto t = b.column(0), y = b.column(1);
-  const std::size_t n = y.size();
-  const std::size_t e0 = n / 20, e1 = std::max(e0 + 1, 3 * n / 20), l = n - std::max<std::size_t>(2, n / 4);
-  const double dt = n > 1 ? (t.back() - t.front()) / static_cast<double>(n - 1) : 1.0;
-  const auto corr = static_cast<std::size_t>(std::max(1.0, 1.0 / dt));
-  Late out{mean(y, e0, e1), mean(y, l, n), standard_error(y, l, n, corr)};
-  const std::size_t columns = b.rows.empty() ? 0 : b.rows.front().size();
-  if (columns >= 4) {
-    std::vector<double> lates;
-    for (std::size_t c = 2; c < columns; ++c) lates.push_back(mean(b.column(c), l, n));
-    out.late_error = std::hypot(out.late_error, standard_error(lates, 0, lates.size(), 1));  // s / sqrt(runs)
-  }
-  return out;
-}
-
-using Check = std::function<ClaimResult(const std::string& dir)>;
-
-// Saturation table rows: x, mean, error, initial, per-run values.
-struct SatRow {
-  double x, sat, error, initial;
+// A row of a saturation series, by column name.
+struct SatPoint {
+  double x, late, late_error, start, start_error, index, index_error;
 };
-std::vector<SatRow> saturation_rows(const Block& b) {
-  std::vector<SatRow> out;
-  for (const auto& r : b.rows) out.push_back({r[0], r[1], r[2], r[3]});
+std::vector<SatPoint> points(const Table& t, const std::string& source) {
+  const auto x = t.column("x", source), late = t.column("late", source), le = t.column("late_error", source),
+             start = t.column("start", source), se = t.column("start_error", source),
+             index = t.column("segregation_index", source), ie = t.column("segregation_index_error", source);
+  std::vector<SatPoint> out;
+  for (std::size_t i = 0; i < x.size(); ++i) out.push_back({x[i], late[i], le[i], start[i], se[i], index[i], ie[i]});
+  if (out.empty()) throw DataError(source + ": a series without points");
   return out;
 }
-
-// A rise counts as segregation when it exceeds three error bars of the late-time value.
-bool segregated(const SatRow& r) { return r.sat - r.initial > 3 * r.error; }
-
-ClaimResult claim_coarsening(const std::string& dir, const std::string& id) {
-  const auto blocks = read_table(dir + "/" + id + ".summary.dat");
-  // The snapshots' own W is one frame each, set by chance contacts of a few c's (the first
-  // ranged over 1.0-1.8 mm between realisations at 1/16 of the tray): the claim reads the
-  // whole run's series of W (in situ) and of the available area instead.
-  const Late area = early_and_late(blocks.at(1)), w = early_and_late(blocks.at(2));
-  ClaimResult r;
-  r.claim = "the c's coarsen into domains: W and the available area grow (late means above their values at 5-15 % "
-            "of the run by 3 errors)";
-  r.passed = w.late > w.early + 3 * w.late_error && area.late > area.early + 3 * area.late_error;
-  r.measured = "W " + fmt(w.early) + " -> " + fmt(w.late) + " +- " + fmt(w.late_error) + " m, available area " +
-               fmt(area.early) + " -> " + fmt(area.late) + " +- " + fmt(area.late_error);
-  return r;
+const SatPoint& point_at(const std::vector<SatPoint>& ps, double x, const std::string& source) {
+  for (const auto& p : ps)
+    if (std::abs(p.x - x) < 1e-3) return p;
+  throw DataError(source + ": no point at " + fmt(x));
 }
 
-ClaimResult claim_fig2(const std::string& dir) {
-  const auto blocks = read_table(dir + "/fig2.summary.dat");
-  const auto& p = blocks.at(0).rows;
-  ClaimResult r;
-  r.claim = "gas (C = 0.446), liquid (0.582), stripes (0.717): W and the available area rise in that order";
-  r.passed = p.at(0)[3] < p.at(2)[3] && p.at(0)[4] < p.at(1)[4] && p.at(1)[4] < p.at(2)[4];
-  r.measured = "W " + fmt(p[0][3]) + ", " + fmt(p[1][3]) + ", " + fmt(p[2][3]) + " m; area " + fmt(p[0][4]) + ", " +
-               fmt(p[1][4]) + ", " + fmt(p[2][4]);
-  return r;
-}
-
-ClaimResult claim_flat_then_rise(const std::string& dir, const std::string& id, const std::string& what) {
-  const auto blocks = read_table(dir + "/" + id + ".dat");
-  const Late low = early_and_late(blocks.front()), high = early_and_late(blocks.back());
-  ClaimResult r;
-  r.claim = what + " stays flat at the lowest C (late - early within 3 errors or 20 %) and rises at the highest "
-            "(late > early + 3 errors)";
-  const bool flat = std::abs(low.late - low.early) < std::max(3 * low.late_error, 0.2 * low.early);
-  const bool rises = high.late > high.early + 3 * high.late_error;
-  r.passed = flat && rises;
-  r.measured = "lowest C: " + fmt(low.early) + " -> " + fmt(low.late) + " +- " + fmt(low.late_error) +
-               "; highest C: " + fmt(high.early) + " -> " + fmt(high.late) + " +- " + fmt(high.late_error);
-  return r;
-}
-
-ClaimResult claim_fig4(const std::string& dir) {
-  ClaimResult r = claim_flat_then_rise(dir, "fig4", "the available area");
-  const auto blocks = read_table(dir + "/fig4.dat");
-  // Order: each curve's late mean above the next lower C's, allowing 3 combined errors (seven
-  // comparisons, several of them between gas states of nearly equal area: at 2 errors one of
-  // the seven would fail by chance about once in seven realisations).
-  int inversions = 0;
-  std::string lates;
-  for (std::size_t i = 0; i < blocks.size(); ++i) {
-    const Late li = early_and_late(blocks[i]);
-    lates += (i ? ", " : "") + fmt(li.late);
-    if (i == 0) continue;
-    const Late lp = early_and_late(blocks[i - 1]);
-    if (li.late < lp.late - 3 * std::hypot(li.late_error, lp.late_error)) ++inversions;
-  }
-  r.claim += "; the late-time curves keep the order of C";
-  r.passed = r.passed && inversions == 0;
-  r.measured += "; late values by C: " + lates + " (" + std::to_string(inversions) + " inversions)";
-  return r;
-}
-
-ClaimResult claim_fig5(const std::string& dir) {
-  const auto rows = saturation_rows(read_table(dir + "/fig5.dat").at(0));
-  const auto fits = read_fits(dir + "/fig5.fits");
-  ClaimResult r;
-  r.claim = "W_sat(C) rises sigmoidally, steepest between C = 0.52 and 0.66 (sigmoid C_t within 2 errors of that range)";
-  const bool ok = fits.count("sigmoid_ok") && fits.at("sigmoid_ok") == 1;
-  const double ct = ok ? fits.at("sigmoid_C_t") : NAN, err = ok ? fits.at("sigmoid_C_t_err") : NAN;
-  const bool rises = rows.back().sat > rows.front().sat + 3 * std::hypot(rows.back().error, rows.front().error);
-  r.passed = ok && rises && ct > 0.52 - 2 * err && ct < 0.66 + 2 * err;
-  r.measured = "W_sat " + fmt(rows.front().sat) + " +- " + fmt(rows.front().error) + " m (C = " + fmt(rows.front().x) +
-               ") -> " + fmt(rows.back().sat) + " +- " + fmt(rows.back().error) + " m (C = " + fmt(rows.back().x) +
-               "); sigmoid C_t = " + (ok ? fmt(ct) + " +- " + fmt(err) : "fit failed") +
-               (fits.count("sqrt_C_t") ? "; sqrt-form C_t = " + fmt(fits.at("sqrt_C_t")) + " +- " + fmt(fits.at("sqrt_C_t_err")) : "");
-  return r;
-}
-
-ClaimResult claim_fig6(const std::string& dir) {
-  const auto blocks = read_table(dir + "/fig6.dat");
-  const auto rows = saturation_rows(blocks.at(0));
-  const auto still = saturation_rows(blocks.at(1)).at(0);
-  const auto& same_c = rows.back();
-  ClaimResult r;
-  r.claim = "the late-time available area rises with C (highest above lowest by 3 errors); without oscillatory "
-            "driving it stays mixed: below the driven value by 3 errors, rising less than half as much";
-  // A hard-disk mixture clusters its large disks a little even without the drive (depletion,
-  // and the species' different bath temperatures), so "no segregation" is a rise small against
-  // the driven one, not zero. At 1/16 of the tray that rise scatters between realisations: 0.06
-  // to 0.37 of the driven one over six of them (docs/profiles.md), so the limit is a half.
-  const bool rises = same_c.sat > rows.front().sat + 3 * std::hypot(same_c.error, rows.front().error);
-  const double still_rise = still.sat - still.initial, driven_rise = same_c.sat - same_c.initial;
-  const bool still_mixed = still.sat < same_c.sat - 3 * std::hypot(still.error, same_c.error) &&
-                           still_rise < 0.5 * driven_rise;
-  r.passed = rises && still_mixed;
-  r.measured = "area_sat " + fmt(rows.front().sat) + " (C = " + fmt(rows.front().x) + ") -> " + fmt(same_c.sat) +
-               " +- " + fmt(same_c.error) + " (C = " + fmt(same_c.x) + ", rise " + fmt(driven_rise) +
-               "); no oscillation: " + fmt(still.initial) + " -> " + fmt(still.sat) + " +- " + fmt(still.error) +
-               " (rise " + fmt(still_rise) + ")";
-  return r;
-}
-
-// Peaks are listed in the histogram block's comment line; read them from the .dat header.
-std::vector<std::pair<double, double>> peaks_of_block(const std::string& path, int block) {
-  std::ifstream in(path);
-  std::string line;
-  int current = -1;
-  std::vector<std::pair<double, double>> out;  // position, height
-  while (std::getline(in, line)) {
-    if (line.rfind("# block", 0) == 0) ++current;
-    if (current != block || line.rfind("# samples", 0) != 0) continue;
-    std::size_t at = 0;
-    while ((at = line.find("[position ", at)) != std::string::npos) {
-      const double pos = std::strtod(line.c_str() + at + 10, nullptr);
-      const auto h = line.find("height ", at);
-      out.emplace_back(pos, std::strtod(line.c_str() + h + 7, nullptr));
-      ++at;
+// One figure's claim being judged: its entry of claims.toml and the results so far.
+class Judge {
+ public:
+  Judge(const toml::table& file, const std::string& id, const std::string& profile, const std::string& claims_file)
+      : id_(id), profile_(profile), file_(claims_file) {
+    const toml::table* d = file["defaults"].as_table();
+    const toml::table* f = file[id].as_table();
+    if (!d) throw ClaimsFileError(claims_file + ": no [defaults] table");
+    if (!f) throw ClaimsFileError(claims_file + ": no claim for " + id);
+    defaults_ = *d;
+    result.claim = (*f)["quote"].value_or(std::string());
+    const toml::array* conds = (*f)["conditions"].as_array();
+    if (!conds) throw ClaimsFileError(claims_file + ": " + id + " has no conditions");
+    for (const auto& c : *conds) {
+      const toml::table* t = c.as_table();
+      const auto name = t ? (*t)["id"].value<std::string>() : std::nullopt;
+      if (!name) throw ClaimsFileError(claims_file + ": a condition of " + id + " without an id");
+      conditions_[*name] = *t;
+      order_.push_back(*name);
     }
   }
+
+  // A number of the condition's entry, else of [defaults].
+  double param(const std::string& condition, const std::string& name) const {
+    const auto& c = condition_table(condition);
+    if (auto v = c[name].value<double>()) return *v;
+    if (auto v = defaults_[name].value<double>()) return *v;
+    throw ClaimsFileError(file_ + ": " + id_ + "." + condition + " has no number '" + name + "' (nor [defaults])");
+  }
+
+  // Whether the condition applies at this profile (its `profiles` list, when it has one).
+  bool applies(const std::string& condition) const {
+    const toml::array* p = condition_table(condition)["profiles"].as_array();
+    if (!p) return true;
+    for (const auto& e : *p)
+      if (e.value<std::string>() == profile_) return true;
+    return false;
+  }
+
+  void record(const std::string& condition, bool passed, const std::string& measured) {
+    if (!applies(condition)) return;
+    evaluated_.insert(condition);
+    result.conditions.push_back(
+        {condition, condition_table(condition)["reading"].value_or(std::string()), passed, measured});
+  }
+
+  ClaimResult finish() {
+    for (const auto& name : order_)
+      if (applies(name) && !evaluated_.count(name))
+        throw ClaimsFileError(file_ + ": " + id_ + "." + name + " is not a condition the code checks");
+    result.passed = !result.conditions.empty();
+    for (const auto& c : result.conditions) {
+      result.passed = result.passed && c.passed;
+      result.measured += (result.measured.empty() ? "" : "; ") + c.id + " " + (c.passed ? "ok" : "FAILS") + ": " + c.measured;
+    }
+    return result;
+  }
+
+  ClaimResult result;
+
+ private:
+  const toml::table& condition_table(const std::string& condition) const {
+    const auto it = conditions_.find(condition);
+    if (it == conditions_.end())
+      throw ClaimsFileError(file_ + ": " + id_ + " has no condition '" + condition + "' (the code checks it)");
+    return it->second;
+  }
+  std::string id_, profile_, file_;
+  toml::table defaults_;
+  std::map<std::string, toml::table> conditions_;
+  std::vector<std::string> order_;
+  std::set<std::string> evaluated_;
+};
+
+// The error models of claims.toml's header.
+bool rises(double late, double late_error, double start, double start_error, double z) {
+  return late - start > z * std::hypot(late_error, start_error);
+}
+bool flat(double late, double late_error, double start, double start_error, double z) {
+  return std::abs(late - start) < z * std::hypot(late_error, start_error);
+}
+bool agrees(double ours, double error, double paper, double paper_error, double z) {
+  return std::abs(ours - paper) < z * std::hypot(error, paper_error);
+}
+
+// Segregation on the scale from the mixed start (0) to one close-packed cluster (1).
+struct Segregation {
+  double index, error;
+  bool segregated(double threshold, double z) const { return index >= threshold && index > z * error; }
+  bool mixed(double threshold) const { return index < threshold; }
+  std::string text() const { return "segregation index " + pm(index, error); }
+};
+Segregation segregation_of(const SatPoint& p) { return {p.index, p.index_error}; }
+Segregation segregation_of(const Table& domains, const std::string& source) {
+  const double start = domains.number(layout::kStart, source), late = domains.number(layout::kLate, source);
+  const double range = domains.number(layout::kOneCluster, source) - start;
+  return {(late - start) / range,
+          std::hypot(domains.number(layout::kLateError, source), domains.number(layout::kStartError, source)) / std::abs(range)};
+}
+
+void segregated_condition(Judge& j, const std::string& id, const Segregation& s) {
+  j.record(id, s.segregated(j.param(id, "segregation_index"), j.param(id, "z_rise")),
+           s.text() + " (segregated from " + fmt(j.param(id, "segregation_index")) + ")");
+}
+void mixed_condition(Judge& j, const std::string& id, const Segregation& s) {
+  j.record(id, s.mixed(j.param(id, "segregation_index")),
+           s.text() + " (mixed below " + fmt(j.param(id, "segregation_index")) + ")");
+}
+
+// A domain measure's start and late window means from a run's domain block.
+struct Window {
+  double start, start_error, late, late_error;
+};
+Window window(const Table& t, const std::string& measure, const std::string& source) {
+  return {t.number(measure + "_start", source), t.number(measure + "_start_error", source),
+          t.number(measure + "_late", source), t.number(measure + "_late_error", source)};
+}
+
+// --- the figures ---------------------------------------------------------------------------
+
+void fig1(Judge& j, const std::string& dir) {
+  const Data d = Data::load(dir + "/fig1.summary.dat");
+  const Table& w = d.block(layout::kWBlock);
+  const Table& dom = d.block(layout::kDomainsBlock);
+  auto est = [&](const Table& t) {
+    return Window{t.number(layout::kStart, d.path), t.number(layout::kStartError, d.path), t.number(layout::kLate, d.path),
+                  t.number(layout::kLateError, d.path)};
+  };
+  const Window wv = est(w), av = est(dom);
+  j.record("W_grows", rises(wv.late, wv.late_error, wv.start, wv.start_error, j.param("W_grows", "z_rise")),
+           "W " + fmt(wv.start) + " -> " + pm(wv.late, std::hypot(wv.late_error, wv.start_error)) + " m");
+  j.record("area_grows", rises(av.late, av.late_error, av.start, av.start_error, j.param("area_grows", "z_rise")),
+           "available area " + fmt(av.start) + " -> " + pm(av.late, std::hypot(av.late_error, av.start_error)));
+  segregated_condition(j, "segregated", segregation_of(dom, d.path));
+}
+
+void fig2(Judge& j, const std::string& dir) {
+  const Data d = Data::load(dir + "/fig2.summary.dat");
+  const Table& gas = d.block_at(layout::kDomainsBlock, j.param("gas_mixed", "C"));
+  mixed_condition(j, "gas_mixed", segregation_of(gas, d.path));
+  const Table& liquid = d.block_at(layout::kDomainsBlock, j.param("liquid_domains", "C"));
+  segregated_condition(j, "liquid_domains", segregation_of(liquid, d.path));
+  const Window la = window(liquid, "anisotropy", d.path);
+  const double z = j.param("liquid_slightly_anisotropic", "z_rise"), stripe = j.param("liquid_slightly_anisotropic", "stripe_anisotropy");
+  j.record("liquid_slightly_anisotropic", la.late > 1 + z * la.late_error && la.late < stripe,
+           "late anisotropy " + pm(la.late, la.late_error) + " (start " + fmt(la.start) + ")");
+  const Table& stripes = d.block_at(layout::kDomainsBlock, j.param("stripes", "C"));
+  const Window sa = window(stripes, "anisotropy", d.path);
+  const Segregation ss = segregation_of(stripes, d.path);
+  j.record("stripes",
+           ss.segregated(j.param("stripes", "segregation_index"), j.param("stripes", "z_rise")) &&
+               sa.late >= j.param("stripes", "stripe_anisotropy"),
+           ss.text() + ", late anisotropy " + pm(sa.late, sa.late_error) + " (stripes from " +
+               fmt(j.param("stripes", "stripe_anisotropy")) + ")");
+}
+
+struct Curve {
+  double c, start, start_error, late, late_error;
+};
+std::vector<Curve> curves(const Data& d) {
+  std::vector<Curve> out;
+  for (const Table* t : d.blocks(layout::kCurveBlock))
+    out.push_back({t->number(layout::kC, d.path), t->number(layout::kStart, d.path), t->number(layout::kStartError, d.path),
+                   t->number(layout::kLate, d.path), t->number(layout::kLateError, d.path)});
+  if (out.empty()) throw DataError(d.path + ": no curves");
+  std::sort(out.begin(), out.end(), [](const Curve& a, const Curve& b) { return a.c < b.c; });
   return out;
 }
+std::string curve_text(const Curve& c) {
+  return "C = " + fmt(c.c) + ": " + pm(c.start, c.start_error) + " -> " + pm(c.late, c.late_error);
+}
 
-// The peak that holds most c's: each peak owns the histogram between the lowest bins that
-// separate it from its neighbours. Height alone would pick the narrow peak of the few isolated
-// c's at high C (the paper's "small fraction of isolated c's"), which at 1/16 of the tray is
-// taller than the broad peak of the clustered ones in about half the realisations.
-struct MainPeak {
-  double position = NAN, share = NAN;  // share: fraction of the histogram's weight
+void flat_then_rise(Judge& j, const std::vector<Curve>& cs) {
+  const Curve &low = cs.front(), &high = cs.back();
+  j.record("lowest_flat", flat(low.late, low.late_error, low.start, low.start_error, j.param("lowest_flat", "z_rise")),
+           curve_text(low));
+  j.record("highest_rises", rises(high.late, high.late_error, high.start, high.start_error, j.param("highest_rises", "z_rise")),
+           curve_text(high));
+}
+
+void fig3(Judge& j, const std::string& dir) { flat_then_rise(j, curves(Data::load(dir + "/fig3.dat"))); }
+
+void fig4(Judge& j, const std::string& dir) {
+  const auto cs = curves(Data::load(dir + "/fig4.dat"));
+  flat_then_rise(j, cs);
+  int inversions = 0;
+  std::string lates;
+  const double z = j.param("ordered", "z_rise");
+  for (std::size_t i = 0; i < cs.size(); ++i) {
+    lates += (i ? ", " : "") + fmt(cs[i].late);
+    if (i > 0 && cs[i].late < cs[i - 1].late - z * std::hypot(cs[i].late_error, cs[i - 1].late_error)) ++inversions;
+  }
+  j.record("ordered", inversions == 0, "late values by C: " + lates + " (" + std::to_string(inversions) + " inversions)");
+  if (j.applies("rise_at_0.717")) {
+    const double c = j.param("rise_at_0.717", "C");
+    const auto it = std::find_if(cs.begin(), cs.end(), [c](const Curve& k) { return std::abs(k.c - c) < 1e-3; });
+    if (it == cs.end()) throw DataError("fig4: no curve at C = " + fmt(c));
+    const double rise = it->late - it->start, error = std::hypot(it->late_error, it->start_error);
+    j.record("rise_at_0.717",
+             agrees(rise, error, j.param("rise_at_0.717", "paper_rise"), j.param("rise_at_0.717", "paper_error"),
+                    j.param("rise_at_0.717", "z_agree")),
+             "rise " + pm(rise, error) + " against the paper's " + pm(j.param("rise_at_0.717", "paper_rise"),
+                                                                      j.param("rise_at_0.717", "paper_error")));
+  }
+}
+
+double key_or_nan(const Table& t, const std::string& name, const std::string& source) {
+  return t.key(name) ? t.number(name, source) : NAN;
+}
+
+void fig5(Judge& j, const std::string& dir) {
+  const Data d = Data::load(dir + "/fig5.dat");
+  const Table& s = d.series(layout::kMainSeries);
+  const auto ps = points(s, d.path);
+  const SatPoint &low = ps.front(), &high = ps.back();
+  j.record("rises", rises(high.late, high.late_error, low.late, low.late_error, j.param("rises", "z_rise")),
+           "W_sat " + pm(low.late, low.late_error) + " m (C = " + fmt(low.x) + ") -> " + pm(high.late, high.late_error) +
+               " m (C = " + fmt(high.x) + ")");
+  const bool sqrt_ok = key_or_nan(s, "sqrt_ok", d.path) == 1, sig_ok = key_or_nan(s, "sigmoid_ok", d.path) == 1;
+  {
+    const double ct = sqrt_ok ? s.number("sqrt_C_t", d.path) : NAN, e = sqrt_ok ? s.number("sqrt_C_t_err", d.path) : NAN;
+    j.record("sqrt_onset",
+             sqrt_ok && agrees(ct, e, j.param("sqrt_onset", "paper"), j.param("sqrt_onset", "paper_error"),
+                               j.param("sqrt_onset", "z_agree")),
+             sqrt_ok ? "square-root C_t = " + pm(ct, e) : std::string("square-root fit failed"));
+  }
+  {
+    const double on = sig_ok ? s.number("sigmoid_onset", d.path) : NAN, e = sig_ok ? s.number("sigmoid_onset_err", d.path) : NAN;
+    j.record("half_slope_onset",
+             sig_ok && agrees(on, e, j.param("half_slope_onset", "paper"), j.param("half_slope_onset", "paper_error"),
+                              j.param("half_slope_onset", "z_agree")),
+             sig_ok ? "half-slope onset " + pm(on, e) + " (sigmoid C_t = " + pm(s.number("sigmoid_C_t", d.path), s.number("sigmoid_C_t_err", d.path)) +
+                          ", width " + fmt(s.number("sigmoid_width", d.path)) + ")"
+                    : std::string("sigmoid fit failed"));
+  }
+  {
+    // Slopes between points at least `baseline` apart in C (a scan step; a closer pair is
+    // joined with the next), with their errors from the points'.
+    const double baseline = j.param("slow_fast_slow", "baseline");
+    struct Slope {
+      double value, error, from, to;
+    };
+    std::vector<Slope> slopes;
+    for (std::size_t i = 0; i + 1 < ps.size();) {
+      std::size_t k = i + 1;
+      while (k + 1 < ps.size() && ps[k].x - ps[i].x < baseline - 1e-9) ++k;
+      const double dx = ps[k].x - ps[i].x;
+      slopes.push_back({(ps[k].late - ps[i].late) / dx, std::hypot(ps[k].late_error, ps[i].late_error) / dx, ps[i].x, ps[k].x});
+      i = k;
+    }
+    // A last pair closer than the baseline: the last slope runs from the last point down to the
+    // nearest point at least a baseline below it.
+    if (!slopes.empty() && slopes.back().to - slopes.back().from < baseline - 1e-9 && ps.size() > 2) {
+      std::size_t i = ps.size() - 2;
+      while (i > 0 && ps.back().x - ps[i].x < baseline - 1e-9) --i;
+      const double dx = ps.back().x - ps[i].x;
+      slopes.back() = {(ps.back().late - ps[i].late) / dx, std::hypot(ps.back().late_error, ps[i].late_error) / dx, ps[i].x,
+                       ps.back().x};
+    }
+    const auto top = static_cast<std::size_t>(
+        std::max_element(slopes.begin(), slopes.end(), [](const Slope& a, const Slope& b) { return a.value < b.value; }) -
+        slopes.begin());
+    const double z = j.param("slow_fast_slow", "z_rise");
+    auto below = [&](std::size_t k) {
+      return slopes[top].value - slopes[k].value > z * std::hypot(slopes[top].error, slopes[k].error);
+    };
+    const bool ok = slopes.size() >= 3 && top > 0 && top + 1 < slopes.size() && below(0) && below(slopes.size() - 1);
+    auto text = [&](const Slope& sl) { return pm(sl.value, sl.error) + " (C = " + fmt(sl.from) + "-" + fmt(sl.to) + ")"; };
+    j.record("slow_fast_slow", ok,
+             "slopes (m per unit C): first " + text(slopes.front()) + ", steepest " + text(slopes[top]) + ", last " +
+                 text(slopes.back()));
+  }
+  {
+    const double margin = j.param("sigmoid_better", "aic_margin");
+    const double aic_sqrt = sqrt_ok ? s.number("sqrt_chi2", d.path) + 2 * 3 : NAN;
+    const double aic_sig = sig_ok ? s.number("sigmoid_chi2", d.path) + 2 * 4 : NAN;
+    j.record("sigmoid_better", sqrt_ok && sig_ok && aic_sqrt - aic_sig > margin,
+             "chi^2 sqrt " + (sqrt_ok ? fmt(s.number("sqrt_chi2", d.path)) + " / " + fmt(s.number("sqrt_dof", d.path)) : "(failed)") +
+                 ", sigmoid " + (sig_ok ? fmt(s.number("sigmoid_chi2", d.path)) + " / " + fmt(s.number("sigmoid_dof", d.path)) : "(failed)") +
+                 ": AIC difference " + fmt(aic_sqrt - aic_sig) + " (pooled relative scatter " +
+                 fmt(key_or_nan(s, layout::kPooledLateScatter, d.path)) + ", " + fmt(key_or_nan(s, layout::kPooledDof, d.path)) + " dof)");
+  }
+}
+
+void fig6(Judge& j, const std::string& dir) {
+  const Data d = Data::load(dir + "/fig6.dat");
+  const auto ps = points(d.series(layout::kMainSeries), d.path);
+  const SatPoint &low = ps.front(), &high = ps.back();
+  j.record("rises", rises(high.late, high.late_error, low.late, low.late_error, j.param("rises", "z_rise")),
+           "area_sat " + pm(low.late, low.late_error) + " (C = " + fmt(low.x) + ") -> " + pm(high.late, high.late_error) +
+               " (C = " + fmt(high.x) + ")");
+  const SatPoint& driven = point_at(ps, j.param("segregated_driven", "C"), d.path);
+  segregated_condition(j, "segregated_driven", segregation_of(driven));
+  const auto undriven = points(d.series("no oscillation"), d.path);
+  const SatPoint& still = point_at(undriven, j.param("still_mixed", "C"), d.path);
+  const Segregation st = segregation_of(still);
+  j.record("still_mixed",
+           st.mixed(j.param("still_mixed", "segregation_index")) &&
+               rises(driven.late, driven.late_error, still.late, still.late_error, j.param("still_mixed", "z_rise")),
+           "no oscillation: " + fmt(still.start) + " -> " + pm(still.late, still.late_error) + ", " + st.text() +
+               "; driven " + pm(driven.late, driven.late_error));
+}
+
+struct PeakRow {
+  double c, position, height, width, significance;
 };
-MainPeak main_peak(const Block& histogram, std::vector<std::pair<double, double>> peaks) {
-  const auto rho = histogram.column(0), density = histogram.column(1);
-  if (peaks.empty() || rho.size() < 2) return {};
-  std::sort(peaks.begin(), peaks.end());
-  auto bin_of = [&](double x) {
-    return static_cast<std::size_t>(std::min_element(rho.begin(), rho.end(), [x](double a, double b) {
-                                      return std::abs(a - x) < std::abs(b - x);
-                                    }) - rho.begin());
-  };
-  std::vector<std::size_t> edges{0};  // first bin of each peak's basin
-  for (std::size_t k = 1; k < peaks.size(); ++k) {
-    const std::size_t a = bin_of(peaks[k - 1].first), b = bin_of(peaks[k].first);
-    edges.push_back(static_cast<std::size_t>(std::min_element(density.begin() + a, density.begin() + b + 1) - density.begin()));
-  }
-  edges.push_back(density.size());
-  double total = 0;
-  for (double d : density) total += d;
-  MainPeak best;
-  for (std::size_t k = 0; k < peaks.size(); ++k) {
-    double weight = 0;
-    for (std::size_t i = edges[k]; i < edges[k + 1]; ++i) weight += density[i];
-    if (!(weight / total <= best.share)) best = {peaks[k].first, weight / total};
-  }
-  return best;
+// The peaks of one cell rule (0 the paper's, 1 clipped to the box) that stand out of the
+// histogram by layout::kPeakSignificance standard errors.
+std::vector<PeakRow> significant_peaks(const Data& d, int rule) {
+  const Table& t = d.block(layout::kPeaksBlock);
+  const auto c = t.column("C", d.path), r = t.column("rule", d.path), pos = t.column("position", d.path),
+             h = t.column("height", d.path), w = t.column("width_3/4", d.path), sig = t.column("significance", d.path);
+  std::vector<PeakRow> out;
+  for (std::size_t i = 0; i < c.size(); ++i)
+    if (r[i] == rule && sig[i] >= layout::kPeakSignificance) out.push_back({c[i], pos[i], h[i], w[i], sig[i]});
+  return out;
 }
-
-ClaimResult claim_fig7(const std::string& dir) {
-  const std::string path = dir + "/fig7.dat";
-  const auto blocks = read_table(path);
-  const int last = static_cast<int>(blocks.size()) - 1;
-  const MainPeak low = main_peak(blocks.front(), peaks_of_block(path, 0));
-  const MainPeak high = main_peak(blocks.back(), peaks_of_block(path, last));
-  ClaimResult r;
-  r.claim = "crossover: the histogram peaks at low density for the lowest C and at high density for the highest "
-            "(the peak holding most c's moves up by more than 0.2 in rho, 5 bins)";
-  r.passed = std::isfinite(low.position) && std::isfinite(high.position) && high.position > low.position + 0.2;
-  auto text = [](const MainPeak& p) {
-    return std::isfinite(p.position) ? "rho = " + fmt(p.position) + " (" + fmt(100 * p.share) + " % of the c's)" : std::string("none");
-  };
-  r.measured = "main peak at " + text(low) + " for the lowest C, " + text(high) + " for the highest";
-  return r;
+std::vector<double> compacities_of(const Data& d) {
+  std::vector<double> cs;
+  for (const Table* t : d.blocks(layout::kHistogramBlock)) cs.push_back(t->number(layout::kC, d.path));
+  if (cs.empty()) throw DataError(d.path + ": no histograms");
+  std::sort(cs.begin(), cs.end());
+  return cs;
 }
-
-ClaimResult claim_fig8(const std::string& dir) {
-  const auto rows = read_table(dir + "/fig8.dat").at(0).rows;
-  // Rows: C, index, position, height, width. Rightmost peak position per C.
-  std::map<double, double> rightmost, leftmost;
-  for (const auto& row : rows) {
-    rightmost[row[0]] = std::max(rightmost.count(row[0]) ? rightmost[row[0]] : -1.0, row[2]);
-    leftmost[row[0]] = std::min(leftmost.count(row[0]) ? leftmost[row[0]] : 2.0, row[2]);
-  }
-  ClaimResult r;
-  r.claim = "the most probable density moves from the low-density peak to a high-density peak as C rises "
-            "(rightmost peak at the highest C above the leftmost at the lowest by > 0.2)";
-  r.passed = !rows.empty() && rightmost.rbegin()->second > leftmost.begin()->second + 0.2;
-  r.measured = "leftmost peak " + fmt(leftmost.begin()->second) + " at C = " + fmt(leftmost.begin()->first) +
-               ", rightmost " + fmt(rightmost.rbegin()->second) + " at C = " + fmt(rightmost.rbegin()->first);
-  return r;
+std::vector<PeakRow> peaks_at(const std::vector<PeakRow>& all, double c) {
+  std::vector<PeakRow> out;
+  for (const auto& p : all)
+    if (std::abs(p.c - c) < 1e-3) out.push_back(p);
+  return out;
 }
-
-std::string rises_text(const std::vector<SatRow>& rows) {
+std::string peaks_text(const std::vector<PeakRow>& ps) {
   std::string s;
-  for (const auto& r : rows) s += (s.empty() ? "" : ", ") + fmt(r.x) + ": " + fmt(r.initial) + " -> " + fmt(r.sat) + " +- " + fmt(r.error);
+  for (const auto& p : ps) s += (s.empty() ? "" : ", ") + fmt(p.position) + " (" + fmt(p.significance) + " sigma)";
+  return s.empty() ? "none" : s;
+}
+bool any_below(const std::vector<PeakRow>& ps, double x) {
+  return std::any_of(ps.begin(), ps.end(), [x](const PeakRow& p) { return p.position < x; });
+}
+bool any_above(const std::vector<PeakRow>& ps, double x) {
+  return std::any_of(ps.begin(), ps.end(), [x](const PeakRow& p) { return p.position >= x; });
+}
+
+// Figs. 7 and 8 are judged on the paper's cell rule; each condition's text also gives the verdict
+// with the cells clipped to the box, so that a result resting on the cells that reach past the
+// walls shows as such.
+std::string with_clipped(bool paper, bool clipped, const std::string& text) {
+  return text + (paper == clipped ? " (the same with clipped cells)" : clipped ? " (passes with clipped cells)" : " (fails with clipped cells)");
+}
+
+void fig7(Judge& j, const std::string& dir) {
+  const Data d = Data::load(dir + "/fig7.dat");
+  const auto cs = compacities_of(d);
+  const double low_density = j.param("lowest_low_peak_only", "low_density");
+  bool verdict[2][3];
+  std::string text[3];
+  for (int rule = 0; rule < 2; ++rule) {
+    const auto all = significant_peaks(d, rule);
+    const auto lowest = peaks_at(all, cs.front());
+    verdict[rule][0] = !lowest.empty() && !any_above(lowest, low_density);
+    std::string both;
+    for (std::size_t k = 1; k + 1 < cs.size(); ++k) {
+      const auto ps = peaks_at(all, cs[k]);
+      if (any_below(ps, low_density) && any_above(ps, low_density)) both += (both.empty() ? "" : ", ") + fmt(cs[k]);
+    }
+    verdict[rule][1] = !both.empty();
+    const Table& top = d.block_at(layout::kHistogramBlock, cs.back());
+    const std::string suffix = rule == 0 ? "" : "_clipped";
+    const double main = top.number(std::string(layout::kMainPeak) + suffix, d.path);
+    const double share = top.number(std::string(layout::kMainPeakShare) + suffix, d.path);
+    verdict[rule][2] = main >= j.param("highest_main_peak_high", "low_density");
+    if (rule == 0) {
+      text[0] = "C = " + fmt(cs.front()) + ": peaks at " + peaks_text(lowest);
+      text[1] = both.empty() ? "no intermediate C has both" : "both at C = " + both;
+      text[2] = "C = " + fmt(cs.back()) + ": main peak at rho = " + fmt(main) + " (" + fmt(100 * share) + " % of the c's)";
+    }
+  }
+  j.record("lowest_low_peak_only", verdict[0][0], with_clipped(verdict[0][0], verdict[1][0], text[0]));
+  j.record("crossover_two_peaks", verdict[0][1], with_clipped(verdict[0][1], verdict[1][1], text[1]));
+  j.record("highest_main_peak_high", verdict[0][2], with_clipped(verdict[0][2], verdict[1][2], text[2]));
+}
+
+void fig8(Judge& j, const std::string& dir) {
+  const Data d = Data::load(dir + "/fig8.dat");
+  const auto cs = compacities_of(d);
+  const double low_density = j.param("low_peak_always", "low_density");
+  bool verdict[2][3];
+  std::string text[3];
+  for (int rule = 0; rule < 2; ++rule) {
+    const auto all = significant_peaks(d, rule);
+    std::string missing;
+    for (double c : cs)
+      if (!any_below(peaks_at(all, c), low_density)) missing += (missing.empty() ? "" : ", ") + fmt(c);
+    verdict[rule][0] = missing.empty();
+    const auto top = peaks_at(all, cs.back());
+    double rightmost = NAN;
+    for (const auto& p : top) rightmost = std::isnan(rightmost) ? p.position : std::max(rightmost, p.position);
+    verdict[rule][1] = rightmost >= j.param("high_peak_at_high_C", "low_density");
+    verdict[rule][2] = any_below(top, low_density) && any_above(top, low_density);
+    if (rule == 0) {
+      std::string lows;
+      for (double c : cs) {
+        double lowest = NAN;
+        for (const auto& p : peaks_at(all, c))
+          if (p.position < low_density) lowest = std::isnan(lowest) ? p.position : std::min(lowest, p.position);
+        lows += (lows.empty() ? "" : ", ") + fmt(lowest);
+      }
+      text[0] = missing.empty() ? "low-density peak at rho = " + lows + " (C = " + fmt(cs.front()) + " ... " + fmt(cs.back()) + ")"
+                                : "none at C = " + missing;
+      text[1] = "C = " + fmt(cs.back()) + ": rightmost peak at " + fmt(rightmost);
+      text[2] = "C = " + fmt(cs.back()) + ": peaks at " + peaks_text(top);
+    }
+  }
+  j.record("low_peak_always", verdict[0][0], with_clipped(verdict[0][0], verdict[1][0], text[0]));
+  j.record("high_peak_at_high_C", verdict[0][1], with_clipped(verdict[0][1], verdict[1][1], text[1]));
+  j.record("two_peaks_at_high_C", verdict[0][2], with_clipped(verdict[0][2], verdict[1][2], text[2]));
+}
+
+std::string points_text(const std::vector<SatPoint>& ps) {
+  std::string s;
+  for (const auto& p : ps)
+    s += (s.empty() ? "" : ", ") + fmt(p.x) + ": " + fmt(p.start) + " -> " + pm(p.late, p.late_error) + " (index " + fmt(p.index) + ")";
   return s;
 }
 
-ClaimResult claim_fig9(const std::string& dir) {
-  const auto blocks = read_table(dir + "/fig9.dat");
-  const auto low = saturation_rows(blocks.at(0)), standard = saturation_rows(blocks.at(1));
-  ClaimResult r;
-  r.claim = "with sigma -> 0.1 sigma every compacity segregates (late available area above the homogeneous start "
-            "by 3 errors)";
-  r.passed = std::all_of(low.begin(), low.end(), segregated);
-  r.measured = "low noise " + rises_text(low) + "; standard " + rises_text(standard);
-  return r;
+void fig9(Judge& j, const std::string& dir) {
+  const Data d = Data::load(dir + "/fig9.dat");
+  const auto low = points(d.series("sigma -> 0.1 sigma"), d.path), standard = points(d.series("standard"), d.path);
+  bool all = true;
+  for (const auto& p : low)
+    all = all && segregation_of(p).segregated(j.param("all_segregated", "segregation_index"), j.param("all_segregated", "z_rise"));
+  j.record("all_segregated", all, "low noise " + points_text(low));
+  bool above = true;
+  for (const auto& s : standard) {
+    const SatPoint& l = point_at(low, s.x, d.path);
+    above = above && rises(l.late, l.late_error, s.late, s.late_error, j.param("noise_prevents", "z_rise"));
+  }
+  j.record("noise_prevents", above, "standard noise " + points_text(standard));
 }
 
-ClaimResult claim_mixed_then_segregated(const std::string& dir, const std::string& id) {
-  const auto rows = saturation_rows(read_table(dir + "/" + id + ".dat").at(0));
-  ClaimResult r;
-  r.claim = "mixed at the lowest C, segregated at the highest: the rise of the available area over the start is "
-            "larger at the highest C by 3 errors, and significant there";
-  const double low = rows.front().sat - rows.front().initial, high = rows.back().sat - rows.back().initial;
-  r.passed = segregated(rows.back()) && high > low + 3 * std::hypot(rows.front().error, rows.back().error);
-  r.measured = rises_text(rows);
-  return r;
+void mixed_then_segregated(Judge& j, const std::string& dir, const std::string& id) {
+  const Data d = Data::load(dir + "/" + id + ".dat");
+  const auto ps = points(d.series(layout::kMainSeries), d.path);
+  mixed_condition(j, "mixed_low", segregation_of(ps.front()));
+  segregated_condition(j, "segregated_high", segregation_of(ps.back()));
+  j.result.conditions.back().measured += "; " + points_text(ps);
 }
 
-ClaimResult claim_fig11(const std::string& dir) {
-  const auto rows = saturation_rows(read_table(dir + "/fig11.dat").at(0));
-  ClaimResult r;
-  r.claim = "the late-time available area falls with the noise strength (lowest sigma above highest by 3 errors)";
-  r.passed = rows.front().sat > rows.back().sat + 3 * std::hypot(rows.front().error, rows.back().error);
-  r.measured = rises_text(rows);
-  return r;
+void fig11(Judge& j, const std::string& dir) {
+  const Data d = Data::load(dir + "/fig11.dat");
+  const auto ps = points(d.series(layout::kMainSeries), d.path);
+  segregated_condition(j, "segregated_low_noise", segregation_of(ps.front()));
+  mixed_condition(j, "mixed_high_noise", segregation_of(ps.back()));
+  j.record("falls", rises(ps.front().late, ps.front().late_error, ps.back().late, ps.back().late_error, j.param("falls", "z_rise")),
+           points_text(ps));
 }
 
-ClaimResult claim_snapshot_segregates(const std::string& dir, const std::string& id, const std::string& what) {
-  const auto blocks = read_table(dir + "/" + id + ".summary.dat");
-  const Block& series = blocks.at(1);
-  const Late l = early_and_late(series);
-  ClaimResult r;
-  r.claim = what + ": the available area rises (late mean above its value at 5-15 % of the run by 3 errors)";
-  r.passed = l.late > l.early + 3 * l.late_error;
-  r.measured = "available area " + fmt(l.early) + " -> " + fmt(l.late) + " +- " + fmt(l.late_error);
-  return r;
+void fig13(Judge& j, const std::string& dir) {
+  const Data d = Data::load(dir + "/fig13.summary.dat");
+  const Table& dom = d.block(layout::kDomainsBlock);
+  segregated_condition(j, "segregated", segregation_of(dom, d.path));
+  const Window x = window(dom, "wall_density_x", d.path), y = window(dom, "wall_density_y", d.path);
+  const double level = j.param("at_walls", "wall_congregation"), z = j.param("at_walls", "z_rise");
+  auto congregated = [&](const Window& w) { return w.late >= level && rises(w.late, w.late_error, w.start, w.start_error, z); };
+  j.record("at_walls", congregated(x) || congregated(y),
+           "wall-strip density / bulk: x walls " + fmt(x.start) + " -> " + pm(x.late, x.late_error) + ", y walls " +
+               fmt(y.start) + " -> " + pm(y.late, y.late_error));
+}
+
+void fig14(Judge& j, const std::string& dir) {
+  const Data d = Data::load(dir + "/fig14.summary.dat");
+  const Table& dom = d.block(layout::kDomainsBlock);
+  segregated_condition(j, "segregated", segregation_of(dom, d.path));
+  const Window x = window(dom, "wall_density_x", d.path), y = window(dom, "wall_density_y", d.path);
+  j.record("not_at_y_walls", y.late < j.param("not_at_y_walls", "wall_congregation"),
+           "y walls " + fmt(y.start) + " -> " + pm(y.late, y.late_error));
+  j.record("not_at_x_walls", x.late < j.param("not_at_x_walls", "wall_congregation"),
+           "x walls " + fmt(x.start) + " -> " + pm(x.late, x.late_error));
+}
+
+void fig15(Judge& j, const std::string& dir) {
+  const Data d = Data::load(dir + "/fig15.summary.dat");
+  const Table& dom = d.block(layout::kDomainsBlock);
+  segregated_condition(j, "segregated", segregation_of(dom, d.path));
+  const Window g = window(dom, "groups", d.path), a = window(dom, "wall_attached_fraction", d.path);
+  j.record("groups", g.late >= 2, "late groups of " + fmt(dom.number(layout::kGroupSizeKey, d.path)) + "+ c's: " + pm(g.late, g.late_error));
+  const double z = j.param("some_at_walls", "z_rise");
+  j.record("some_at_walls", a.late - z * a.late_error > 0 && a.late + z * a.late_error < 1,
+           "late fraction of grouped c's in wall-attached groups " + pm(a.late, a.late_error));
+}
+
+using Check = std::function<void(Judge&, const std::string&)>;
+
+const std::map<std::string, Check>& checks() {
+  static const std::map<std::string, Check> all = {
+      {"fig1", fig1}, {"fig2", fig2}, {"fig3", fig3}, {"fig4", fig4}, {"fig5", fig5},
+      {"fig6", fig6}, {"fig7", fig7}, {"fig8", fig8}, {"fig9", fig9},
+      {"fig10", [](Judge& j, const std::string& d) { mixed_then_segregated(j, d, "fig10"); }},
+      {"fig11", fig11},
+      {"fig12", [](Judge& j, const std::string& d) { mixed_then_segregated(j, d, "fig12"); }},
+      {"fig13", fig13}, {"fig14", fig14}, {"fig15", fig15},
+  };
+  return all;
+}
+
+toml::table parse_claims(const std::string& path) {
+  try {
+    return toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw ClaimsFileError(path + ":" + std::to_string(e.source().begin.line) + ": " + std::string(e.description()));
+  }
 }
 
 }  // namespace
 
-ClaimResult check_claim(const std::string& id, const std::string& dir) {
-  static const std::map<std::string, Check> checks = {
-      {"fig1", [](const std::string& d) { return claim_coarsening(d, "fig1"); }},
-      {"fig2", claim_fig2},
-      {"fig3", [](const std::string& d) { return claim_flat_then_rise(d, "fig3", "W"); }},
-      {"fig4", claim_fig4},
-      {"fig5", claim_fig5},
-      {"fig6", claim_fig6},
-      {"fig7", claim_fig7},
-      {"fig8", claim_fig8},
-      {"fig9", claim_fig9},
-      {"fig10", [](const std::string& d) { return claim_mixed_then_segregated(d, "fig10"); }},
-      {"fig11", claim_fig11},
-      {"fig12", [](const std::string& d) { return claim_mixed_then_segregated(d, "fig12"); }},
-      {"fig13", [](const std::string& d) { return claim_snapshot_segregates(d, "fig13", "the cold c's segregate without driving"); }},
-      {"fig14", [](const std::string& d) { return claim_snapshot_segregates(d, "fig14", "asymmetric noise segregates the c's"); }},
-      {"fig15", [](const std::string& d) { return claim_snapshot_segregates(d, "fig15", "T_p = 1600 T_c coagulates the c's"); }},
-  };
-  const auto it = checks.find(id);
-  if (it == checks.end()) return {false, "no claim defined for " + id, ""};
+ClaimResult check_claim(const std::string& id, const std::string& dir, const std::string& profile,
+                        const std::string& claims_file) {
+  const auto it = checks().find(id);
+  if (it == checks().end()) return {false, "no claim defined for " + id, "", {}};
+  const toml::table file = parse_claims(claims_file);
+  Judge judge(file, id, profile, claims_file);
   try {
-    return it->second(dir);
+    it->second(judge, dir);
+  } catch (const ClaimsFileError&) {
+    throw;
   } catch (const std::exception& e) {
-    return {false, "data table unreadable", e.what()};
+    ClaimResult r = judge.result;
+    r.passed = false;
+    r.measured = std::string("data table unreadable: ") + e.what();
+    return r;
   }
+  return judge.finish();
 }
 
 }  // namespace granseg::figures

@@ -153,7 +153,8 @@ struct Judgement {
 };
 
 Judgement judge(const std::string& id, const Options& o) {
-  return {check_claim(id, data_dir(o)), profile_notes(id, o.profile, paths_of(o))};
+  return {check_claim(id, data_dir(o), o.profile, paths_of(o).params_dir + "/claims.toml"),
+          profile_notes(id, o.profile, paths_of(o))};
 }
 
 int check(const Options& o) {
@@ -165,7 +166,10 @@ int check(const Options& o) {
       return kSkipped;
     }
     const Judgement j = judge(id, o);
-    std::printf("%s: %s: %s\n  %s\n", id.c_str(), j.verdict(false).c_str(), j.claim.claim.c_str(), j.claim.measured.c_str());
+    std::printf("%s: %s\n  paper: \"%s\"\n", id.c_str(), j.verdict(false).c_str(), j.claim.claim.c_str());
+    for (const auto& c : j.claim.conditions)
+      std::printf("  %-5s %s: %s\n        %s\n", c.passed ? "ok" : "FAIL", c.id.c_str(), c.reading.c_str(), c.measured.c_str());
+    if (j.claim.conditions.empty()) std::printf("  %s\n", j.claim.measured.c_str());
     if (!j.notes.known_discrepancy.empty()) std::printf("  known discrepancy: %s\n", j.notes.known_discrepancy.c_str());
     if (!j.judged()) std::printf("  realisation-dependent: %s\n", j.notes.realisation_dependent.c_str());
     failed += j.as_expected() ? 0 : 1;
@@ -180,7 +184,7 @@ int report(const Options& o) {
   std::ofstream f(path + ".tmp");
   f << "# Figure report (profile " << o.profile << ", commit " << git_commit(o.source) << ")\n\n"
     << "Each figure's data table (" << data_dir(o) << "/figN.dat) against the paper's claim; "
-    << "tolerances are stated and justified in figures/pipeline/claims.cpp.\n\n"
+    << "each condition's reading, tolerance and error model are in paper_params/claims.toml.\n\n"
     << "| figure | claim | result | measured |\n|---|---|---|---|\n";
   int failed = 0;
   for (const auto& id : figure_ids(paths_of(o))) {
