@@ -218,8 +218,8 @@ TEST_F(Controls, Fig4PaperRiseAtTheTopIsJudgedAtThePaperProfileOnly) {
 // W_sat (m) at the scan's points and two more above, from a given shape, with a 3 % error.
 Table w_sat(const std::function<double(double)>& shape) {
   std::vector<double> xs = kScan;
+  xs.push_back(0.740);
   xs.push_back(0.762);
-  xs.push_back(0.785);
   std::vector<Point> ps;
   for (double x : xs) ps.push_back({x, shape(x), 0.03 * shape(x), 1.2e-3, 5e-5, NAN});
   Table t = series(layout::kMainSeries, ps);
@@ -364,9 +364,14 @@ TEST_F(Controls, Fig9FailsWhenLowNoiseChangesNothing) {
   write("fig9.dat", {series("sigma -> 0.1 sigma", {area_point(0.401, 0.0), area_point(0.491, 0.05), area_point(0.582, 0.15),
                                                    area_point(0.672, 0.25)}),
                      series("standard", {area_point(0.401, 0.0), area_point(0.672, 0.25)})});
-  const auto r = check("fig9");
-  EXPECT_FALSE(condition(r, "all_segregated"));
-  EXPECT_FALSE(condition(r, "noise_prevents"));
+  EXPECT_FALSE(condition(check("fig9"), "all_segregated"));
+}
+TEST_F(Controls, Fig9FailsWhenTheStandardNoiseSegregatesToo) {
+  // Noise without effect: the standard parameters segregate at the lowest C as well.
+  write("fig9.dat", {series("sigma -> 0.1 sigma", {area_point(0.401, 0.25), area_point(0.491, 0.35), area_point(0.582, 0.45),
+                                                   area_point(0.672, 0.55)}),
+                     series("standard", {area_point(0.401, 0.25), area_point(0.672, 0.55)})});
+  EXPECT_FALSE(condition(check("fig9"), "noise_prevents"));
 }
 
 std::vector<Table> scan(const std::vector<double>& rises) {

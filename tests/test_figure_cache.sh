@@ -29,24 +29,40 @@ grep -q '^noise_x = 0.5e-8' "$work/paper_params/fig09_low_noise.toml" || fail "t
 # the default realisation's runs is reused.
 plan fig5 | awk '/#/ {print $1}' | sort > "$work/keys.default"
 plan fig5 --first-seed 11 | awk '/#/ {print $1}' | sort > "$work/keys.seed11"
-# quick profile: 3 runs at each of 8 compacities
-[ "$(wc -l < "$work/keys.seed11")" -eq 24 ] || fail "fig5 should plan 24 runs with --first-seed 11"
+# quick profile: 3 runs at each of 10 compacities
+[ "$(wc -l < "$work/keys.seed11")" -eq 30 ] || fail "fig5 should plan 30 runs with --first-seed 11"
 [ -z "$(comm -12 "$work/keys.default" "$work/keys.seed11")" ] || fail "--first-seed 11 reused default runs"
 plan fig5 --first-seed 11 | grep -q 'C=0.401 #12' || fail "the second run of a point should have seed 12"
 
-# Judging a claim against a profile's notes, on a hand-made Fig. 10 table whose rise is zero
-# (the claim fails): plain, it fails (1); as a known discrepancy, the failure is expected (0);
-# as realisation-dependent, it is reported and not judged (77, CTest's skip).
+# Judging a claim against a profile's notes, on a hand-made Fig. 10 table that stays mixed at
+# every C (its condition segregated_high fails, mixed_low passes): plain, it fails (1); with
+# segregated_high a known discrepancy, the failure is expected (0); realisation-dependent, it is
+# reported and not judged while mixed_low is still judged (0); a known discrepancy noted for the
+# passing condition fails (1); a note naming no condition of the claim is refused (2).
 mkdir -p "$work/out/judging"
-printf '# block 0: test\n0.35 0.68 0.001 0.68 0.68\n0.65 0.68 0.001 0.68 0.68\n' > "$work/out/judging/fig10.dat"
+cat > "$work/out/judging/fig10.dat" <<'TABLE'
+# block 0: test
+# holds = series
+# series = main
+# x late late_error start start_error one_cluster segregation_index segregation_index_error
+0.35 0.68 0.001 0.68 0.001 0.75 0 0.02
+0.65 0.68 0.001 0.68 0.001 0.75 0 0.02
+TABLE
 judge() {
   printf 'description = "test"\n%s\n' "$1" > "$work/paper_params/profiles/judging.toml"
-  set +e; out=$("$figure" check fig10 --profile judging --source "$work" --out "$work/out"); rc=$?; set -e
+  set +e; out=$("$figure" check fig10 --profile judging --source "$work" --out "$work/out" 2>&1); rc=$?; set -e
 }
-judge ''; [ $rc -eq 1 ] && echo "$out" | grep -q '^fig10: FAIL:' || fail "plain failing claim: rc $rc, $out"
-judge $'[fig10]\nknown_discrepancy = "test"'; [ $rc -eq 0 ] || fail "known discrepancy: rc $rc, $out"
-judge $'[fig10]\nrealisation_dependent = "test"'
-[ $rc -eq 77 ] && echo "$out" | grep -q 'not judged' || fail "realisation-dependent: rc $rc, $out"
+judge ''; [ $rc -eq 1 ] && echo "$out" | grep -q '^fig10: FAIL' || fail "plain failing claim: rc $rc, $out"
+judge $'[fig10.known_discrepancy]\nsegregated_high = "test"'
+[ $rc -eq 0 ] && echo "$out" | grep -q 'fails, known: test' || fail "known discrepancy: rc $rc, $out"
+judge $'[fig10.realisation_dependent]\nsegregated_high = "test"'
+[ $rc -eq 0 ] && echo "$out" | grep -q 'not judged' || fail "realisation-dependent: rc $rc, $out"
+judge $'[fig10.realisation_dependent]\nsegregated_high = "test"\nmixed_low = "test"'
+[ $rc -eq 77 ] || fail "nothing judged should be skipped: rc $rc, $out"
+judge $'[fig10.known_discrepancy]\nsegregated_high = "test"\nmixed_low = "test"'
+[ $rc -eq 1 ] && echo "$out" | grep -q 'remove' || fail "a passing known discrepancy: rc $rc, $out"
+judge $'[fig10.known_discrepancy]\nsegregated = "test"'
+[ $rc -eq 2 ] && echo "$out" | grep -q "names 'segregated', not a condition" || fail "a note on no condition: rc $rc, $out"
 
 set +e
 msg=$("$figure" make fig99 --source "$work" --cache "$work/cache" 2>&1); rc=$?

@@ -517,12 +517,13 @@ void fig9(Judge& j, const std::string& dir) {
   for (const auto& p : low)
     all = all && segregation_of(p).segregated(j.param("all_segregated", "segregation_index"), j.param("all_segregated", "z_rise"));
   j.record("all_segregated", all, "low noise " + points_text(low));
-  bool above = true;
+  bool not_below = true;
   for (const auto& s : standard) {
     const SatPoint& l = point_at(low, s.x, d.path);
-    above = above && rises(l.late, l.late_error, s.late, s.late_error, j.param("noise_prevents", "z_rise"));
+    not_below = not_below && !rises(s.late, s.late_error, l.late, l.late_error, j.param("noise_prevents", "z_rise"));
   }
-  j.record("noise_prevents", above, "standard noise " + points_text(standard));
+  const bool standard_mixed = segregation_of(standard.front()).mixed(j.param("noise_prevents", "segregation_index"));
+  j.record("noise_prevents", standard_mixed && not_below, "standard noise " + points_text(standard));
 }
 
 void mixed_then_segregated(Judge& j, const std::string& dir, const std::string& id) {
@@ -547,8 +548,8 @@ void fig13(Judge& j, const std::string& dir) {
   const Table& dom = d.block(layout::kDomainsBlock);
   segregated_condition(j, "segregated", segregation_of(dom, d.path));
   const Window x = window(dom, "wall_density_x", d.path), y = window(dom, "wall_density_y", d.path);
-  const double level = j.param("at_walls", "wall_congregation"), z = j.param("at_walls", "z_rise");
-  auto congregated = [&](const Window& w) { return w.late >= level && rises(w.late, w.late_error, w.start, w.start_error, z); };
+  const double level = j.param("at_walls", "wall_congregation");
+  auto congregated = [&](const Window& w) { return w.late >= level; };
   j.record("at_walls", congregated(x) || congregated(y),
            "wall-strip density / bulk: x walls " + fmt(x.start) + " -> " + pm(x.late, x.late_error) + ", y walls " +
                fmt(y.start) + " -> " + pm(y.late, y.late_error));

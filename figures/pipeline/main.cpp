@@ -14,6 +14,7 @@
 #include "figure_data.hpp"
 #include "plan.hpp"
 #include "runner.hpp"
+#include "verdict.hpp"
 
 namespace {
 
@@ -117,42 +118,7 @@ int show_plan(const Options& o) {
 // CTest's SKIP_RETURN_CODE: the paper-profile checks skip where no paper data exists yet.
 constexpr int kSkipped = 77;
 
-// One figure's claim against its data, judged with the profile's notes. A known discrepancy
-// is expected to fail there, so its failure passes and its passing fails (the note is then to
-// be removed). A realisation-dependent claim is reported and not judged.
-struct Judgement {
-  ClaimResult claim;
-  ProfileNotes notes;
-  enum class Outcome { kPass, kFail, kKnownFail, kPassDespiteKnown, kNotJudged };
-  Outcome outcome() const {
-    if (!notes.realisation_dependent.empty()) return Outcome::kNotJudged;
-    if (notes.known_discrepancy.empty()) return claim.passed ? Outcome::kPass : Outcome::kFail;
-    return claim.passed ? Outcome::kPassDespiteKnown : Outcome::kKnownFail;
-  }
-  bool judged() const { return outcome() != Outcome::kNotJudged; }
-  bool as_expected() const {
-    const Outcome k = outcome();
-    return k == Outcome::kPass || k == Outcome::kKnownFail || k == Outcome::kNotJudged;
-  }
-  // For the check's terminal lines (markdown = false) or REPORT.md's table.
-  std::string verdict(bool markdown) const {
-    switch (outcome()) {
-      case Outcome::kPass: return markdown ? "pass" : "PASS";
-      case Outcome::kFail: return markdown ? "**FAIL**" : "FAIL";
-      case Outcome::kKnownFail:
-        return markdown ? "fail (known: " + notes.known_discrepancy + ")" : "FAIL (known discrepancy of this profile)";
-      case Outcome::kPassDespiteKnown:
-        return markdown ? "**pass, remove the known discrepancy**" : "PASS, but the profile lists a known discrepancy: remove it";
-      case Outcome::kNotJudged:
-        return std::string(claim.passed ? "passes" : "fails") +
-               (markdown ? ", not judged (realisation-dependent: " + notes.realisation_dependent + ")"
-                         : " here, not judged (realisation-dependent at this profile)");
-    }
-    return "";
-  }
-};
-
-Judgement judge(const std::string& id, const Options& o) {
+Verdict judge(const std::string& id, const Options& o) {
   return {check_claim(id, data_dir(o), o.profile, paths_of(o).params_dir + "/claims.toml"),
           profile_notes(id, o.profile, paths_of(o))};
 }
@@ -165,13 +131,12 @@ int check(const Options& o) {
                   data_dir(o).c_str(), id.c_str(), o.profile.c_str());
       return kSkipped;
     }
-    const Judgement j = judge(id, o);
-    std::printf("%s: %s\n  paper: \"%s\"\n", id.c_str(), j.verdict(false).c_str(), j.claim.claim.c_str());
+    const Verdict j = judge(id, o);
+    std::printf("%s: %s\n  paper: \"%s\"\n", id.c_str(), j.summary(false).c_str(), j.claim.claim.c_str());
     for (const auto& c : j.claim.conditions)
-      std::printf("  %-5s %s: %s\n        %s\n", c.passed ? "ok" : "FAIL", c.id.c_str(), c.reading.c_str(), c.measured.c_str());
+      std::printf("  %s: %s\n    %s\n    measured: %s\n", c.id.c_str(), j.condition_line(c).c_str(), c.reading.c_str(),
+                  c.measured.c_str());
     if (j.claim.conditions.empty()) std::printf("  %s\n", j.claim.measured.c_str());
-    if (!j.notes.known_discrepancy.empty()) std::printf("  known discrepancy: %s\n", j.notes.known_discrepancy.c_str());
-    if (!j.judged()) std::printf("  realisation-dependent: %s\n", j.notes.realisation_dependent.c_str());
     failed += j.as_expected() ? 0 : 1;
     judged += j.judged() ? 1 : 0;
   }
@@ -188,9 +153,12 @@ int report(const Options& o) {
     << "| figure | claim | result | measured |\n|---|---|---|---|\n";
   int failed = 0;
   for (const auto& id : figure_ids(paths_of(o))) {
-    const Judgement j = judge(id, o);
-    f << "| [" << id << "](" << id << ".png) | " << j.claim.claim << " | " << j.verdict(true) << " | "
-      << j.claim.measured << " |\n";
+    const Verdict j = judge(id, o);
+    std::string measured;
+    for (const auto& c : j.claim.conditions)
+      measured += (measured.empty() ? "" : "<br>") + c.id + " (" + j.condition_line(c) + "): " + c.measured;
+    f << "| [" << id << "](" << id << ".png) | " << j.claim.claim << " | " << j.summary(true) << " | "
+      << (measured.empty() ? j.claim.measured : measured) << " |\n";
     failed += j.as_expected() ? 0 : 1;
   }
   f.close();

@@ -145,8 +145,25 @@ std::string profile_path(const std::string& profile, const PlanPaths& paths) {
 }  // namespace
 
 ProfileNotes profile_notes(const std::string& id, const std::string& profile, const PlanPaths& paths) {
-  const toml::table prof = parse_file(profile_path(profile, paths));
-  return {prof[id]["known_discrepancy"].value_or(std::string()), prof[id]["realisation_dependent"].value_or(std::string())};
+  ProfileNotes notes;
+  notes.file = profile_path(profile, paths);
+  const toml::table prof = parse_file(notes.file);
+  auto read = [&](const char* kind, std::map<std::string, std::string>& out) {
+    const toml::node_view<const toml::node> node = prof[id][kind];
+    if (!node) return;
+    const toml::table* t = node.as_table();
+    if (!t)
+      throw PlanError(notes.file + ": key '" + id + "." + kind + "' must be a table of condition = \"why\" (conditions in "
+                      "paper_params/claims.toml)");
+    for (const auto& [condition, why] : *t) {
+      const auto text = why.value<std::string>();
+      if (!text) throw PlanError(notes.file + ": key '" + id + "." + kind + "." + std::string(condition.str()) + "' must be a string");
+      out[std::string(condition.str())] = *text;
+    }
+  };
+  read("known_discrepancy", notes.known_discrepancy);
+  read("realisation_dependent", notes.realisation_dependent);
+  return notes;
 }
 
 FigurePlan plan_figure(const std::string& id, const std::string& profile, const PlanPaths& paths,

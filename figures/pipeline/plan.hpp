@@ -3,6 +3,7 @@
 // (paper_params/profiles/<name>.toml); knows nothing of running or plotting.
 #pragma once
 #include <cstdint>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -63,11 +64,14 @@ std::vector<std::string> figure_ids(const PlanPaths& paths);  // fig1 ... fig15,
 // first_seed picks the realisation: run k of each point gets seed first_seed + k - 1.
 FigurePlan plan_figure(const std::string& id, const std::string& profile, const PlanPaths& paths,
                        std::int64_t first_seed = 1);
-// What the profile notes about a figure's claim ("" where it notes nothing). Reads the profile only.
+// What a profile notes about a figure's claim conditions, each note naming the condition and why
+// (measured, over the realisations tried): a known discrepancy is expected to fail at this
+// profile; a realisation-dependent condition holds for some realisations at this size and not
+// others, and is reported, not judged. In the profile: [figN.known_discrepancy] cond = "why".
 struct ProfileNotes {
-  std::string known_discrepancy;      // this profile is known not to reproduce the claim
-  std::string realisation_dependent;  // at this size the claim holds for some realisations and not
-                                      // others (measured with `--first-seed`): reported, not judged
+  std::map<std::string, std::string> known_discrepancy;
+  std::map<std::string, std::string> realisation_dependent;
+  std::string file;  // the profile, for messages
 };
 ProfileNotes profile_notes(const std::string& id, const std::string& profile, const PlanPaths& paths);
 
