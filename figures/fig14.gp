@@ -4,5 +4,7 @@ title_text = 'Fig. 14: {/Symbol s}_{cx} -> 0.05 {/Symbol s}_{cx}, {/Symbol s}_{p
 times = system("grep '^# block' '".data."' | sed -E 's/.*t = ([0-9.e+-]+) s.*/\\1/'")
 panel_title(k) = sprintf('t = %.1f s', word(times, k+1) + 0)
 rows = 1
-cols = 1
+cols = 2
+panels = 1
+domain_panel = 'walls'
 load dir.'snapshots.gp'

@@ -7,4 +7,5 @@ panel_title(k) = sprintf('C = %.3f, t = %.0f s', word(compacities, k+1) + 0, wor
 rows = 2
 panels = 3
 cols = 2
+domain_panel = 'anisotropy'
 load dir.'snapshots.gp'

@@ -11,4 +11,5 @@ do for [k=0:panel_count-1] {
   plot data index k using ($1*1e3):($2*1e3):($3*1e3):($4 == 1 ? p_colour : c_colour) \
        with circles fill solid noborder lc rgb variable
 }
+if (exists("domain_panel")) { load dir.'domains_panel.gp' }
 unset multiplot
