@@ -1,10 +1,10 @@
 cmake_minimum_required(VERSION 3.25)
 project(granseg VERSION 0.2.0 LANGUAGES C CXX)
 
-# The physics model version enters the run cache key (issue 5): bump it whenever a change
-# alters trajectories for the same scene and seed. (Scenes without Langevin forces, which no
-# figure runs, also carry their loop in the key: figures/pipeline/plan.cpp.)
-set(GRANSEG_MODEL_VERSION 4)  # 2: the paper's replica initial conditions; 3: compression relaxes up to 10 000 sweeps a step; 4: Boost random stream by default, series for sin, cos, exp within a window
+# The physics model version enters the run cache key: bump it whenever a change alters
+# trajectories for the same scene and seed, and say what changed in CHANGELOG.md. (Scenes without
+# Langevin forces, which no figure runs, also carry their loop in the key: figures/pipeline/plan.cpp.)
+set(GRANSEG_MODEL_VERSION 4)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

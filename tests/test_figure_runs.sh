@@ -52,7 +52,7 @@ paste <(awk '!/^#/ && NF {print $2}' "$work/out/one/fig4.dat") <(awk '!/^#/ && N
 grep -q '#1, fig4 C=0.401 #2' "$work/out/two/fig4.dat" || fail "fig4 block does not name both runs"
 
 # Voronoi: the two-run histogram counts the frames of both runs.
-samples() { sed -n 's/^# samples \([0-9]*\);.*/\1/p' "$1"; }
+samples() { sed -n 's/^# samples = \([0-9]*\)$/\1/p' "$1"; }
 s1=$(samples "$work/out/one/fig7.dat"); s2=$(samples "$work/out/two/fig7.dat")
 [ -n "$s1" ] && [ "$s1" -gt 0 ] || fail "no Voronoi samples with one run"
 [ "$s2" -gt "$s1" ] && [ "$s2" -lt $((3 * s1)) ] || fail "two runs pooled $s2 samples against $s1 for one"
