@@ -71,7 +71,11 @@ RunFile::RunFile(const std::string& path) : path_(path) {
       int complete = 0;
       const h5::ReadStatus compacity_status = h5::read_scalar_attribute(g, "compacity", H5T_NATIVE_DOUBLE, &compacity_);
       const h5::ReadStatus complete_status = h5::read_scalar_attribute(g, "complete", H5T_NATIVE_INT, &complete);
+      const h5::ReadStatus version_status = h5::read_scalar_attribute(g, "model_version", H5T_NATIVE_INT, &model_version_);
+      const h5::ReadStatus scene_status = h5::read_string_attribute(g, "scene", &scene_text_);
       H5Gclose(g);
+      if (version_status != h5::ReadStatus::kOk) model_version_ = 0;
+      if (scene_status != h5::ReadStatus::kOk) scene_text_.clear();
       if (compacity_status == h5::ReadStatus::kFailed) throw RunFileError(path + ": /parameters compacity is not one number");
       if (complete_status == h5::ReadStatus::kFailed) throw RunFileError(path + ": /parameters complete is not one integer");
       if (compacity_status != h5::ReadStatus::kOk) compacity_ = std::numeric_limits<double>::quiet_NaN();

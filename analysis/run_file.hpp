@@ -34,6 +34,10 @@ class RunFile {
   const std::array<double, 2>& mass() const { return mass_; }
   double compacity() const { return compacity_; }  // NaN if the file does not record it
   bool complete() const { return complete_; }
+  // The resolved scene the run was made from and the model version that made it ("" and 0 for
+  // files of other programs).
+  const std::string& scene_text() const { return scene_text_; }
+  int model_version() const { return model_version_; }
   // Stored frames (positions and velocities share them).
   const std::vector<std::int64_t>& steps() const { return steps_; }
   const std::vector<double>& times() const { return times_; }
@@ -55,6 +59,8 @@ class RunFile {
   std::vector<std::uint8_t> species_;
   std::array<double, 2> radius_{}, mass_{};
   double compacity_ = 0;
+  std::string scene_text_;
+  int model_version_ = 0;
   bool complete_ = false;
   std::vector<std::int64_t> steps_;
   std::vector<double> times_;

@@ -80,6 +80,24 @@ grep -q "resuming fig4 C=0.401 #1 failed (.*); running it from the start" "$work
 [ -f "$run" ] && [ ! -e "$run.part" ] && [ ! -e "$run.checkpoint" ] || fail "a .part that cannot be resumed was not run afresh"
 h5diff -q "$run" "$work/fresh.h5" /particles /particles || fail "the run from the start differs from the first one"
 
+# A file at a run's key that is not that run is not trusted: another run copied over it (the
+# same scene with another seed), or a file that is no run file, is moved aside with a warning
+# naming it, and the run is simulated again, the same as ever.
+two=$(sed -n 's/^# source \([^ ]*\) .*fig4 C=0.401 #2.*/\1/p' "$work/out/two/fig4.dat" | head -1)
+[ -f "$two" ] && [ "$two" != "$run" ] || fail "no second run to copy: '$two'"
+cp "$two" "$run"
+"$figure" plan fig4 --profile one --source "$work" --cache "$work/cache" | grep -q "stale .*another scene or seed" ||
+  fail "plan does not show the copied run as stale"
+make one
+grep -q "warning: $run: its stored scene is not the one of fig4 C=0.401 #1.*running fig4 C=0.401 #1 again" "$work/one.log" ||
+  { cat "$work/one.log"; fail "a run of another seed at the key was used without a warning"; }
+h5diff -q "$run" "$work/fresh.h5" /particles /particles || fail "the rerun differs from the run"
+[ -f "$run.stale" ] || fail "the untrusted file was not kept aside"
+echo "not HDF5" > "$run"
+make one
+grep -q "warning: $run: it cannot be read as a run file" "$work/one.log" || { cat "$work/one.log"; fail "a garbage file at the key was used"; }
+h5diff -q "$run" "$work/fresh.h5" /particles /particles || fail "the rerun after a garbage file differs"
+
 # Another granseg-figure on the same cache simulating the same run holds its lock (flock(1)
 # stands in for its granseg here). This make waits for it: if the other stops without the run
 # file, this one runs it; if the other finishes it, this one takes it from the cache.

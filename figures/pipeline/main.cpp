@@ -109,8 +109,12 @@ int show_plan(const Options& o) {
     const FigurePlan plan = plan_figure(id, o.profile, paths_of(o), o.first_seed);
     std::printf("%s: %s (%s)\n", id.c_str(), plan.title.c_str(), kind_name(plan.kind));
     for (const RunSpec* r : plan.all_runs())
-      std::printf("  %s  %-8s  C = %.4f  %s\n", r->hash.c_str(), is_cached(paths_of(o), *r) ? "cached" : "missing",
-                  r->compacity, r->label.c_str());
+    {
+      const std::string stale = stale_reason(paths_of(o), *r);
+      std::printf("  %s  %-8s  C = %.4f  %s%s\n", r->hash.c_str(),
+                  !stale.empty() ? "stale" : is_cached(paths_of(o), *r) ? "cached" : "missing", r->compacity,
+                  r->label.c_str(), stale.empty() ? "" : ("  (" + stale + ")").c_str());
+    }
   }
   return 0;
 }

@@ -282,6 +282,7 @@ FigurePlan plan_figure(const std::string& id, const std::string& profile, const 
         }
         fs::remove(scratch);
         run.hash = cache_key(resolved);
+        run.resolved_scene = scene_to_toml(resolved);
         run.compacity = resolved.compacity();
         point.runs.push_back(run);
       }

@@ -22,6 +22,7 @@ struct RunSpec {
   std::string label;        // e.g. "fig5 C=0.401 #1", for progress lines
   std::string scene_text;   // TOML that extends the family scene with the overrides
   std::string hash;         // cache key: resolved scene + model version (16 hex digits)
+  std::string resolved_scene;  // the resolved scene as a run file stores it (scene_to_toml)
   double value = 0;         // the scanned value (compacity or noise scale; 0 if no scan)
   int replica = 1;          // run number within the point, from 1
   std::int64_t seed = 1;    // first_seed + replica - 1

@@ -1,5 +1,7 @@
 #include "runner.hpp"
 
+#include "run_file.hpp"
+
 #include <sys/wait.h>
 #include <unistd.h>
 #include <fcntl.h>
@@ -11,9 +13,12 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <thread>
 
+#include "granseg_version.hpp"
 #include "h5md_writer.hpp"
+#include "run_file.hpp"
 #include "run_lock.hpp"
 
 namespace granseg::figures {
@@ -147,13 +152,46 @@ void run_all_on_slurm(const std::vector<const RunSpec*>& todo, const PlanPaths& 
 
 bool is_cached(const PlanPaths& paths, const RunSpec& run) { return fs::exists(run_file_path(paths, run)); }
 
+namespace {
+std::string without_comments(const std::string& text) {
+  std::istringstream in(text);
+  std::string line, out;
+  while (std::getline(in, line))
+    if (!line.empty() && line[0] != '#') out += line + "\n";
+  return out;
+}
+}  // namespace
+
+std::string stale_reason(const PlanPaths& paths, const RunSpec& run) {
+  const std::string path = run_file_path(paths, run);
+  if (!fs::exists(path)) return "";
+  try {
+    const analysis::RunFile f(path);
+    if (!f.complete()) return "the run is not complete (parameters/complete is not 1)";
+    if (f.model_version() != GRANSEG_MODEL_VERSION)
+      return "made by model version " + std::to_string(f.model_version()) + ", not this program's " +
+             std::to_string(GRANSEG_MODEL_VERSION);
+    if (without_comments(f.scene_text()) != without_comments(run.resolved_scene))
+      return "its stored scene is not the one of " + run.label + " (another scene or seed)";
+  } catch (const std::exception& e) {
+    return std::string("it cannot be read as a run file (") + e.what() + ")";
+  }
+  return "";
+}
+
 int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths, const RunnerOptions& options) {
   fs::create_directories(paths.cache_dir);
   std::vector<const RunSpec*> todo;
   std::set<std::string> seen;
   for (const RunSpec* r : runs) {
-    if (!seen.insert(r->hash).second || is_cached(paths, *r)) continue;
-    todo.push_back(r);
+    if (!seen.insert(r->hash).second) continue;
+    if (const std::string why = stale_reason(paths, *r); !why.empty()) {
+      const std::string file = run_file_path(paths, *r);
+      std::fprintf(stderr, "granseg-figure: warning: %s: %s; moved to %s.stale, running %s again\n", file.c_str(), why.c_str(),
+                   file.c_str(), r->label.c_str());
+      fs::rename(file, file + ".stale");
+    }
+    if (!is_cached(paths, *r)) todo.push_back(r);
   }
   const std::size_t total = todo.size(), cached = seen.size() - todo.size();
   if (total == 0) {

@@ -22,7 +22,12 @@ struct RunnerOptions {
 // the run and its log when a run fails.
 int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths, const RunnerOptions& options);
 
-// True when the cache holds a complete run file for `run`.
+// True when the cache holds a run file at `run`'s key (see stale_reason for whether it is one).
 bool is_cached(const PlanPaths& paths, const RunSpec& run);
+// Why the file at `run`'s key cannot stand for the run ("" when it can, or when there is none):
+// unreadable, not complete, made by another model version, or of another scene (another seed,
+// say: a file copied over the key). run_missing moves such a file aside (<file>.stale) with a
+// warning naming it and runs the run again.
+std::string stale_reason(const PlanPaths& paths, const RunSpec& run);
 
 }  // namespace granseg::figures
