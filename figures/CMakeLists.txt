@@ -10,6 +10,7 @@ target_link_libraries(granseg_figures PUBLIC granseg_analysis granseg_sim tomlpl
 add_executable(granseg-figure pipeline/main.cpp)
 target_link_libraries(granseg-figure PRIVATE granseg_figures CLI11::CLI11 granseg_warnings)
 target_compile_definitions(granseg-figure PRIVATE GRANSEG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(granseg-figure PRIVATE ${PROJECT_BINARY_DIR}/sim)
 
 # The figures are the [figN] tables of paper_params/figures.toml, the one list of them (the
 # Makefile and the claim tests read it too).

@@ -1,6 +1,9 @@
 // The `granseg` command: configuration and files at the edge, the engine in the middle.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
+#include <cstdlib>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -52,11 +55,25 @@ bool claim_output(const std::string& out, RunLock& lock) {
   return false;
 }
 
+// A command line that cannot be carried out (exit 2, as a bad scene).
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The run file must be a file: found out before simulating, not when it is renamed at the end.
+void check_output_path(const std::string& out) {
+  if (out.empty() || out.back() == '/')
+    throw UsageError("-o " + out + ": the run file needs a file name, not a directory");
+  std::error_code ec;
+  if (std::filesystem::is_directory(out, ec)) throw UsageError("-o " + out + ": is a directory; give the run file's name");
+}
+
 int run(const RunArgs& a) {
   Scene scene = load_scene(a.scene_path);
   if (a.seed >= 0) scene.seed = static_cast<std::uint64_t>(a.seed);
   if (a.duration > 0) scene.timing.duration = a.duration;
   const std::string out = a.output.empty() ? std::filesystem::path(a.scene_path).stem().string() + ".h5" : a.output;
+  check_output_path(out);
   // Held until the run file is complete or the run has failed.
   RunLock lock;
   if (!claim_output(out, lock)) return RunLock::kBusyExitCode;
@@ -119,6 +136,51 @@ int info(const std::string& path) {
   return 0;
 }
 
+// CLI11's own PositiveNumber names its bound as 309 digits; this says what is allowed.
+CLI::Validator positive(const std::string& unit) {
+  return CLI::Validator(
+      [unit](std::string& text) {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != 0 || !(v > 0) || !std::isfinite(v))
+          return "'" + text + "' is not allowed (a positive number of " + unit + ")";
+        return std::string();
+      },
+      "POSITIVE");
+}
+
+CLI::Validator seed_range() {
+  return CLI::Validator(
+      [](std::string& text) {
+        const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+        if (!digits || text.size() > 19 || std::stoull(text) > (1ull << 62))
+          return "'" + text + "' is not allowed (integers 0 ... 4611686018427387904, as the scene's seed)";
+        return std::string();
+      },
+      "SEED");
+}
+
+// Command-line errors exit 2, as bad scenes do (CLI11's own codes are 100 and up); a word that
+// is no subcommand is named.
+int parse_error(const CLI::App& app, const CLI::ParseError& e, int argc, char** argv) {
+  if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string word = argv[1];
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+      known = known || sub->get_name() == word;
+    }
+    if (!known) {
+      std::fprintf(stderr, "granseg: error: unknown command '%s' (commands: %s)\n", word.c_str(), names.c_str());
+      return 2;
+    }
+  }
+  app.exit(e);
+  return 2;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -129,10 +191,11 @@ int main(int argc, char** argv) {
   auto* run_cmd = app.add_subcommand("run", "simulate a scene and write an H5MD run file");
   run_cmd->add_option("scene", ra.scene_path, "scene file (TOML), e.g. paper_params/table1.toml")->required()->check(CLI::ExistingFile);
   run_cmd->add_option("-o,--output", ra.output, "run file (default: <scene>.h5)");
-  run_cmd->add_option("--seed", ra.seed, "override the scene's seed")->check(CLI::NonNegativeNumber);
-  run_cmd->add_option("--duration", ra.duration, "override timing.duration, s")->check(CLI::PositiveNumber);
-  run_cmd->add_option("--checkpoint-every", ra.checkpoint_every, "simulated s between checkpoints/progress lines")->check(CLI::PositiveNumber);
-  run_cmd->add_option("--skin", ra.skin, "neighbour-list skin, m (tuning; results do not depend on it)")->check(CLI::PositiveNumber);
+  // The scene file's range for seeds; a larger number is refused, not clamped.
+  run_cmd->add_option("--seed", ra.seed, "override the scene's seed (0 ... 2^62)")->check(seed_range());
+  run_cmd->add_option("--duration", ra.duration, "override timing.duration, s")->check(positive("s"));
+  run_cmd->add_option("--checkpoint-every", ra.checkpoint_every, "simulated s between checkpoints/progress lines")->check(positive("s"));
+  run_cmd->add_option("--skin", ra.skin, "neighbour-list skin, m (tuning; results do not depend on it)")->check(positive("m"));
   run_cmd->add_option("--measure", ra.measure, "measure on every frame into /observables: comma list of W, area, temperature")
       ->check(analysis::insitu_measure_validator());
   run_cmd->add_flag("--reference", ra.reference, "use the slow reference path (all pairs, sorted list)");
@@ -142,12 +205,19 @@ int main(int argc, char** argv) {
   auto* info_cmd = app.add_subcommand("info", "print the resolved scene and derived quantities");
   info_cmd->add_option("scene", info_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
   analysis::AnalysisCommands analysis_cmds(app);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return parse_error(app, e, argc, argv);
+  }
   try {
     if (*run_cmd) return run(ra);
     if (*info_cmd) return info(info_path);
     if (analysis_cmds.parsed()) return analysis_cmds.run();
   } catch (const SceneError& e) {
+    std::fprintf(stderr, "granseg: error: %s\n", e.what());
+    return 2;
+  } catch (const UsageError& e) {
     std::fprintf(stderr, "granseg: error: %s\n", e.what());
     return 2;
   } catch (const CollapseError& e) {

@@ -25,6 +25,11 @@ std::string where(const toml::node& node, const std::string& fallback) {
 
 toml::table load_with_extends(const fs::path& path, int depth) {
   if (depth > 8) throw SceneError(path.string() + ": 'extends' chain deeper than 8 files");
+  // A directory or a device would parse as an empty table and hide the mistake.
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec))
+    throw SceneError(path.string() + ": " + (fs::exists(path, ec) ? "not a regular file" : "no such file") +
+                     " (a scene, or the target of 'extends', must be a TOML file)");
   toml::table own;
   try {
     own = toml::parse_file(path.string());
@@ -109,7 +114,11 @@ class Reader {
  private:
   static std::string range(double lo, double hi, bool lo_open, const char* unit) {
     std::ostringstream s;
-    s << (lo_open ? "(" : "[") << lo << ", " << (std::isinf(hi) ? "inf)" : std::to_string(hi) + "]");
+    // Numbers as numbers (1e-06, not 0.000001), to enough digits to tell a bound from a value.
+    s.precision(6);
+    s << (lo_open ? "(" : "[") << lo << ", ";
+    if (std::isinf(hi)) s << "inf)";
+    else s << hi << "]";
     if (unit && *unit) s << " " << unit;
     return s.str();
   }
@@ -160,6 +169,13 @@ Scene scene_from_table(const toml::table& root, const std::string& source) {
       std::ostringstream m;
       m << r.place("composition.compacity") << ": key 'composition.compacity' = " << c
         << " is out of range: the c's alone already cover C = " << area_c / s.box.area();
+      throw SceneError(m.str());
+    }
+    // A derived count obeys the same limit as a given one (and must not wrap when cast to int).
+    if (!(np <= 10'000'000.5)) {
+      std::ostringstream m;
+      m << r.place("composition.compacity") << ": key 'composition.compacity' = " << c << " needs N_p = " << np
+        << " p's in this box, beyond the limit of species.p.count (allowed integers 0 ... 10000000)";
       throw SceneError(m.str());
     }
     s.species[kP].count = static_cast<int>(std::lround(std::max(0.0, np)));

@@ -15,6 +15,25 @@ echo "$msg" | grep -q "bad_mass.toml" || fail "message lacks the file: $msg"
 echo "$msg" | grep -q "'species.c.mass' = -1 is out of range: allowed (0, inf) kg" || fail "message lacks key/range: $msg"
 [ ! -e "$work/bad.h5" ] && [ ! -e "$work/bad.h5.part" ] || fail "bad scene left output"
 
+# Command-line mistakes: exit code 2 (as a bad scene), a message that names the mistake and
+# what is allowed, and nothing simulated or written.
+refused() {  # EXPECTED-TEXT ARGS...
+  local expected=$1; shift
+  set +e; msg=$("$granseg" "$@" 2>&1); rc=$?; set -e
+  [ $rc -eq 2 ] || fail "granseg $*: exit code $rc (expected 2): $msg"
+  echo "$msg" | grep -qF -- "$expected" || fail "granseg $*: message lacks '$expected': $msg"
+  [ "${#msg}" -lt 400 ] || fail "granseg $*: a message of ${#msg} characters: $msg"
+}
+refused "unknown command 'runn' (commands: run, info, analyze, fit)" runn "$data/small.toml"
+refused "(integers 0 ... 4611686018427387904" run "$data/small.toml" --seed 18446744073709551615 -o "$work/s.h5"
+refused "(integers 0 ... 4611686018427387904" run "$data/small.toml" --seed 4611686018427387905 -o "$work/s.h5"
+refused "'-3' is not allowed (a positive number of s)" run "$data/small.toml" --duration -3 -o "$work/s.h5"
+refused "not expected: --bogus" run "$data/small.toml" --bogus
+mkdir -p "$work/adir"
+refused "is a directory" run "$data/small.toml" -o "$work/adir" -q
+refused "needs a file name, not a directory" run "$data/small.toml" -o "$work/adir/" -q
+[ -z "$(ls -A "$work/adir")" ] && [ ! -e "$work/s.h5" ] || fail "a refused command line wrote output"
+
 # A complete run: H5MD layout readable by the HDF5 tools, marked complete, no .part left.
 summary=$("$granseg" run "$data/small.toml" -o "$work/whole.h5" -q --checkpoint-every 0.1 2>&1)
 [ -f "$work/whole.h5" ] && [ ! -e "$work/whole.h5.part" ] || fail "complete run did not produce whole.h5"

@@ -16,14 +16,16 @@ plan() { "$figure" plan "$@" --source "$work" --cache "$work/cache"; }
 # its runs with Fig. 5: equal scenes get equal keys.
 a=$(plan fig3 | awk '/C=0.401 #1/ {print $1}'); b=$(plan fig5 | awk '/C=0.401 #1/ {print $1}')
 [ "$a" = "$b" ] || fail "fig3 and fig5 do not share the run at C = 0.401 ($a vs $b)"
+# Empty files at the keys stand in for runs: plan finds a file at every key (and calls it stale,
+# since an empty file is no run; test_figure_runs.sh shows such files are run again).
 for k in $(plan fig9 | awk '/missing/ {print $1}'); do touch "$work/cache/$k.h5"; done
-[ "$(plan fig9 | grep -c cached)" -eq 6 ] || fail "fig9 not fully cached after its runs exist"
+[ "$(plan fig9 | grep -cE ' (cached|stale) ')" -eq 6 ] || fail "fig9 has no file at some key after its runs exist"
 
 # Halve the low noise of Fig. 9: its 4 low-noise runs change, its 2 standard runs do not.
 sed -i 's/^noise_x = 1.0e-8 /noise_x = 0.5e-8 /' "$work/paper_params/fig09_low_noise.toml"
 grep -q '^noise_x = 0.5e-8' "$work/paper_params/fig09_low_noise.toml" || fail "test edit did not apply"
 [ "$(plan fig9 | grep -c missing)" -eq 4 ] || fail "editing fig09_low_noise.toml should invalidate exactly its 4 runs"
-[ "$(plan fig9 | grep 'fig9 standard' | grep -c cached)" -eq 2 ] || fail "the standard series lost its cache"
+[ "$(plan fig9 | grep 'fig9 standard' | grep -cE ' (cached|stale) ')" -eq 2 ] || fail "the standard series lost its cache"
 
 # Another realisation (--first-seed): every run gets other seeds, so other keys, and none of
 # the default realisation's runs is reused.
@@ -68,6 +70,17 @@ set +e
 msg=$("$figure" make fig99 --source "$work" --cache "$work/cache" 2>&1); rc=$?
 set -e
 [ $rc -eq 2 ] && echo "$msg" | grep -q "figures.toml: no figure 'fig99'" || fail "bad figure: rc $rc, $msg"
+# check and plan refuse a figure that make refuses, with the same message and exit code.
+for cmd in check plan; do
+  for bad in fig99 FIG5; do
+    set +e; msg=$("$figure" $cmd $bad --source "$work" --out "$work/out" 2>&1); rc=$?; set -e
+    [ $rc -eq 2 ] && echo "$msg" | grep -q "figures.toml: no figure '$bad' (allowed: fig1 ... fig15, or all)" ||
+      fail "$cmd $bad: rc $rc, $msg"
+  done
+done
+set +e; msg=$("$figure" check fig5 --bogus 2>&1); rc=$?; set -e
+[ $rc -eq 2 ] || fail "a bad option: rc $rc, $msg"
+"$figure" --version | grep -q "(model [0-9]*)" || fail "granseg-figure --version"
 set +e
 msg=$("$figure" make fig5 --profile bogus --source "$work" --cache "$work/cache" 2>&1); rc=$?
 set -e

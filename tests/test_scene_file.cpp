@@ -2,6 +2,7 @@
 // the key and the allowed range.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 
 #include "scene.hpp"
@@ -65,12 +66,36 @@ TEST(SceneFile, RefusesBadInputNamingFileKeyAndRange) {
       {"velocity_update = \"exact\"", "velocity_update = \"rk4\"", "must be one of \"exact\", \"first_order\""},
       {"count = 1600", "count = 1600.5", "'species.c.count' must be an integer"},
       {"seed = 1", "seed = 1\nrandom_stream = \"mt19937\"", "'random_stream' must be one of \"boost_mt19937_64\", \"gsl_mt19937\""},
+      // Bounds print as numbers: tau_p = 0.052 s bounds t_minupdate, not "0.052000".
+      {"t_minupdate_tau_fraction = 0.01", "t_minupdate = 0.06", "allowed (0, 0.052] s"},
+      // A compacity that needs more p's than a count may hold is refused, not wrapped into an int.
+      {"length_x = 0.18 ", "length_x = 800.0 ", "needs N_p = "},
+      {"length_x = 0.18 ", "length_x = 800.0 ", "(allowed integers 0 ... 10000000)"},
   };
   for (const auto& c : cases) {
     const std::string msg = error_of(table1_with(c.from, c.to));
     EXPECT_NE(msg.find("bad.toml"), std::string::npos) << msg;
     EXPECT_NE(msg.find(c.must_contain), std::string::npos) << "got: " << msg;
   }
+}
+
+TEST(SceneFile, ExtendsRefusesADirectoryOrAMissingFile) {
+  // A directory parses as an empty table: it must be refused, naming it, as a missing file is.
+  const std::string dir = ::testing::TempDir() + "/granseg_extends_dir";
+  std::filesystem::create_directories(dir);
+  const std::string scene = ::testing::TempDir() + "/granseg_extends.toml";
+  for (const std::string& target : {dir, dir + "/absent.toml"}) {
+    { std::ofstream f(scene); f << "extends = \"" << target << "\"\n"; }
+    try {
+      load_scene(scene);
+      ADD_FAILURE() << "extends = " << target << " was accepted";
+    } catch (const SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find(target), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("must be a TOML file"), std::string::npos) << e.what();
+    }
+  }
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove(scene);
 }
 
 TEST(SceneFile, ResolvedSceneRoundTrips) {

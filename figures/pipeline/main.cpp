@@ -4,6 +4,7 @@
 // figures/out/REPORT.md.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +12,7 @@
 #include <memory>
 
 #include "claims.hpp"
+#include "granseg_version.hpp"
 #include "figure_data.hpp"
 #include "plan.hpp"
 #include "runner.hpp"
@@ -44,8 +46,14 @@ std::string data_dir(const Options& o) {
 }
 std::string plot_dir(const Options& o) { return o.first_seed == 1 ? out_dir(o) : data_dir(o); }
 
+// The figures named on the command line, each one of figures.toml's (as `make figN` needs).
 std::vector<std::string> expand(const Options& o) {
-  if (o.figures.size() == 1 && o.figures[0] == "all") return figure_ids(paths_of(o));
+  const std::vector<std::string> all = figure_ids(paths_of(o));
+  if (o.figures.size() == 1 && o.figures[0] == "all") return all;
+  for (const auto& id : o.figures)
+    if (std::find(all.begin(), all.end(), id) == all.end())
+      throw PlanError(paths_of(o).params_dir + "/figures.toml: no figure '" + id + "' (allowed: " + all.front() + " ... " +
+                      all.back() + ", or all)");
   return o.figures;
 }
 
@@ -176,6 +184,7 @@ int report(const Options& o) {
 
 int main(int argc, char** argv) {
   CLI::App app{"granseg-figure: regenerate the figures of Ehrhardt, Stephenson & Reis, PRE 71, 041301 (2005)"};
+  app.set_version_flag("--version", std::string(GRANSEG_VERSION) + " (model " + std::to_string(GRANSEG_MODEL_VERSION) + ")");
   app.require_subcommand(1);
   Options o;
   std::string granseg = (fs::path(argv[0]).parent_path() / "granseg").string();
@@ -206,7 +215,12 @@ int main(int argc, char** argv) {
   report_cmd->add_option("--source", o.source, "source tree");
   report_cmd->add_option("--out", o.out, "output folder");
   report_cmd->add_option("--first-seed", o.first_seed, "as for make")->check(CLI::Range(0, 1000000000));
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;  // command-line errors exit 2, as bad figures and profiles do
+  }
   try {
     if (*make_cmd) return make(o, granseg);
     if (*plan_cmd) return show_plan(o);
