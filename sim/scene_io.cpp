@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -23,7 +24,19 @@ std::string where(const toml::node& node, const std::string& fallback) {
   return s.str();
 }
 
-toml::table load_with_extends(const fs::path& path, int depth) {
+// Where each key of a merged scene was set ("file:line"): the nodes copied by the merge lose
+// their source, so each file's own keys are recorded before it is merged over its base.
+using Origins = std::map<std::string, std::string>;
+
+void record_origins(const toml::table& t, const std::string& prefix, const std::string& file, Origins* out) {
+  for (const auto& [k, node] : t) {
+    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (const auto* sub = node.as_table()) record_origins(*sub, key, file, out);
+    else (*out)[key] = where(node, file);
+  }
+}
+
+toml::table load_with_extends(const fs::path& path, int depth, Origins* origins) {
   if (depth > 8) throw SceneError(path.string() + ": 'extends' chain deeper than 8 files");
   // A directory or a device would parse as an empty table and hide the mistake.
   std::error_code ec;
@@ -39,10 +52,14 @@ toml::table load_with_extends(const fs::path& path, int depth) {
     throw SceneError(s.str());
   }
   const auto* ext = own.get("extends");
-  if (!ext) return own;
+  if (!ext) {
+    record_origins(own, "", path.string(), origins);
+    return own;
+  }
   if (!ext->is_string()) throw SceneError(where(*ext, path.string()) + ": key 'extends' must be a file name (string)");
-  toml::table base = load_with_extends(path.parent_path() / ext->value<std::string>().value(), depth + 1);
+  toml::table base = load_with_extends(path.parent_path() / ext->value<std::string>().value(), depth + 1, origins);
   own.erase("extends");
+  record_origins(own, "", path.string(), origins);
   merge_into(base, own);
   return base;
 }
@@ -51,15 +68,21 @@ toml::table load_with_extends(const fs::path& path, int depth) {
 // over can be reported as unknown.
 class Reader {
  public:
-  Reader(const toml::table& root, std::string source) : root_(root), source_(std::move(source)) {}
+  Reader(const toml::table& root, std::string source, Origins origins)
+      : root_(root), source_(std::move(source)), origins_(std::move(origins)) {}
 
   const toml::node* find(const std::string& key) {
     used_.insert(key);
     return root_.at_path(key).node();
   }
-  std::string place(const std::string& key) {
+  std::string place(const std::string& key) const {
     const toml::node* n = root_.at_path(key).node();
-    return n ? where(*n, source_) : source_;
+    return n ? at(key, *n) : source_;
+  }
+  // The file and line that set the key (through 'extends', the file that set it, not the top one).
+  std::string at(const std::string& key, const toml::node& n) const {
+    const auto it = origins_.find(key);
+    return it != origins_.end() ? it->second : where(n, source_);
   }
 
   double number(const std::string& key, double fallback, double lo, double hi, bool lo_open, const char* unit,
@@ -70,12 +93,12 @@ class Reader {
       return fallback;
     }
     if (!n->is_number())
-      throw SceneError(where(*n, source_) + ": key '" + key + "' must be a number (" + range(lo, hi, lo_open, unit) + ")");
+      throw SceneError(at(key, *n) + ": key '" + key + "' must be a number (" + range(lo, hi, lo_open, unit) + ")");
     const double v = n->value<double>().value();
     if (!(lo_open ? v > lo : v >= lo) || !(v <= hi) || !std::isfinite(v)) {
       std::ostringstream s;
       s.precision(10);
-      s << where(*n, source_) << ": key '" << key << "' = " << v << " is out of range: allowed "
+      s << at(key, *n) << ": key '" << key << "' = " << v << " is out of range: allowed "
         << range(lo, hi, lo_open, unit);
       throw SceneError(s.str());
     }
@@ -84,7 +107,7 @@ class Reader {
   bool boolean(const std::string& key, bool fallback) {
     const toml::node* n = find(key);
     if (!n) return fallback;
-    if (!n->is_boolean()) throw SceneError(where(*n, source_) + ": key '" + key + "' must be true or false");
+    if (!n->is_boolean()) throw SceneError(at(key, *n) + ": key '" + key + "' must be true or false");
     return n->value<bool>().value();
   }
   std::int64_t integer(const std::string& key, std::int64_t fallback, std::int64_t lo, std::int64_t hi, bool required) {
@@ -94,10 +117,10 @@ class Reader {
       if (required) throw SceneError(source_ + ": missing key '" + key + "' (" + allowed + ")");
       return fallback;
     }
-    if (!n->is_integer()) throw SceneError(where(*n, source_) + ": key '" + key + "' must be an integer (" + allowed + ")");
+    if (!n->is_integer()) throw SceneError(at(key, *n) + ": key '" + key + "' must be an integer (" + allowed + ")");
     const std::int64_t v = n->value<std::int64_t>().value();
     if (v < lo || v > hi)
-      throw SceneError(where(*n, source_) + ": key '" + key + "' = " + std::to_string(v) + " is out of range: " + allowed);
+      throw SceneError(at(key, *n) + ": key '" + key + "' = " + std::to_string(v) + " is out of range: " + allowed);
     return v;
   }
   std::string choice(const std::string& key, const std::string& fallback, const std::set<std::string>& allowed) {
@@ -106,7 +129,7 @@ class Reader {
     std::string list;
     for (const auto& a : allowed) list += (list.empty() ? "\"" : ", \"") + a + "\"";
     if (!n->is_string() || !allowed.count(n->value<std::string>().value()))
-      throw SceneError(where(*n, source_) + ": key '" + key + "' must be one of " + list);
+      throw SceneError(at(key, *n) + ": key '" + key + "' must be one of " + list);
     return n->value<std::string>().value();
   }
   void reject_unknown() const { walk(root_, ""); }
@@ -127,16 +150,17 @@ class Reader {
       const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
       if (const auto* sub = node.as_table(); sub && !used_.count(key)) { walk(*sub, key); continue; }
       if (!used_.count(key))
-        throw SceneError(where(node, source_) + ": unknown key '" + key + "' (see docs/scenes.md for the keys)");
+        throw SceneError(at(key, node) + ": unknown key '" + key + "' (see docs/scenes.md for the keys)");
     }
   }
   const toml::table& root_;
   std::string source_;
+  Origins origins_;
   std::set<std::string> used_;
 };
 
-Scene scene_from_table(const toml::table& root, const std::string& source) {
-  Reader r(root, source);
+Scene scene_from_table(const toml::table& root, const std::string& source, Origins origins = {}) {
+  Reader r(root, source, std::move(origins));
   Scene s;
   s.source = source;
   constexpr double inf = INFINITY;
@@ -291,7 +315,9 @@ void validate_scene(const Scene& s) {
 
 Scene load_scene(const std::string& path) {
   if (!fs::exists(path)) throw SceneError(path + ": no such scene file");
-  return scene_from_table(load_with_extends(fs::path(path), 0), path);
+  Origins origins;
+  toml::table merged = load_with_extends(fs::path(path), 0, &origins);
+  return scene_from_table(merged, path, std::move(origins));
 }
 
 Scene parse_scene(const std::string& toml_text, const std::string& source_name) {

@@ -18,7 +18,9 @@ std::string scene_path(const std::string& name) { return std::string(GRANSEG_SOU
 std::vector<std::string> scene_files() {
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(std::string(GRANSEG_SOURCE_DIR) + "/paper_params"))
-    if (e.path().extension() == ".toml" && e.path().filename() != "figures.toml") names.push_back(e.path().filename());
+    // Every scene; figures.toml and claims.toml describe the figures, not a scene.
+    if (e.path().extension() == ".toml" && e.path().filename() != "figures.toml" && e.path().filename() != "claims.toml")
+      names.push_back(e.path().filename());
   std::sort(names.begin(), names.end());
   return names;
 }

@@ -98,6 +98,38 @@ TEST(SceneFile, ExtendsRefusesADirectoryOrAMissingFile) {
   std::filesystem::remove(scene);
 }
 
+TEST(SceneFile, ErrorsThroughExtendsNameTheFileAndLineThatSetTheKey) {
+  // top.toml extends middle.toml, which extends Table I: a bad value and an unknown key set in
+  // the middle file are blamed on it, at their lines, not on the top file.
+  const std::string dir = ::testing::TempDir();
+  const std::string middle = dir + "/granseg_middle.toml", top = dir + "/granseg_top.toml";
+  auto error_with = [&](const std::string& middle_text) {
+    { std::ofstream f(middle); f << "extends = \"" << source_dir() << "/paper_params/table1.toml\"\n" << middle_text; }
+    { std::ofstream f(top); f << "extends = \"" << middle << "\"\n[box]\nlength_x = 0.2\n"; }
+    try {
+      load_scene(top);
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string bad = error_with("[species.c]\nmass = -1.0\n");
+  EXPECT_EQ(bad.rfind(middle + ":3: key 'species.c.mass' = -1 is out of range", 0), 0u) << bad;
+  const std::string unknown = error_with("\n[species.c]\nmasss = 1.0\n");
+  EXPECT_EQ(unknown.rfind(middle + ":4: unknown key 'species.c.masss'", 0), 0u) << unknown;
+  // A key the top file sets is still placed there.
+  { std::ofstream f(middle); f << "extends = \"" << source_dir() << "/paper_params/table1.toml\"\n"; }
+  { std::ofstream f(top); f << "extends = \"" << middle << "\"\n[box]\nlength_x = -0.2\n"; }
+  try {
+    load_scene(top);
+    ADD_FAILURE() << "a negative length was accepted";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(top + ":3: key 'box.length_x'", 0), 0u) << e.what();
+  }
+  std::filesystem::remove(middle);
+  std::filesystem::remove(top);
+}
+
 TEST(SceneFile, ResolvedSceneRoundTrips) {
   const Scene s = load_scene(source_dir() + "/paper_params/table1.toml");
   const Scene t = parse_scene(scene_to_toml(s), "resolved.toml");
