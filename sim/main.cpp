@@ -30,7 +30,7 @@ struct RunArgs {
   double duration = -1;
   double checkpoint_every = 0;  // simulated s; 0 = duration / 50
   double skin = 0;              // m; 0 = engine default
-  bool reference = false, resume = false, quiet = false;
+  bool reference = false, resume = false, quiet = false, force = false;
   std::string measure;          // in-situ measures, comma list (analysis/insitu.hpp)
 };
 
@@ -68,12 +68,40 @@ void check_output_path(const std::string& out) {
   if (std::filesystem::is_directory(out, ec)) throw UsageError("-o " + out + ": is a directory; give the run file's name");
 }
 
+// What a scene asks of the machine, refused beyond stated bounds unless --force: a value that is
+// valid on its own (a mass of 5e-324 kg, t_takedata = 1e-300 s) can ask for a run that never
+// ends or fills the disk. The bounds are far beyond every paper scene (the dearest, Fig. 15 at
+// the paper's interval, has 3.7e7 update windows).
+constexpr double kMaxWindows = 1e9, kMaxFrames = 1e8, kMaxOutputBytes = 1e11;
+
+void check_cost(const Scene& s) {
+  const double windows = s.timing.duration / (0.5 * s.timing.t_minupdate);
+  const double frames = s.timing.duration / s.timing.t_takedata;
+  const double bytes = frames / s.timing.position_every * s.particle_count() * 4 * sizeof(double);
+  char m[512];
+  if (!(windows <= kMaxWindows))
+    std::snprintf(m, sizeof m, "%s: timing.duration / (t_minupdate / 2) = %.3g update windows (t_minupdate = %.3g s), beyond %.0e; "
+                  "check the masses and dampings (tau = m / gamma), or run with --force", s.source.c_str(), windows,
+                  s.timing.t_minupdate, kMaxWindows);
+  else if (!(frames <= kMaxFrames))
+    std::snprintf(m, sizeof m, "%s: timing.duration / t_takedata = %.3g frames, beyond %.0e; raise timing.t_takedata, or run with --force",
+                  s.source.c_str(), frames, kMaxFrames);
+  else if (!(bytes <= kMaxOutputBytes))
+    std::snprintf(m, sizeof m, "%s: the run file would hold about %.3g GB of positions and velocities, beyond %.0f GB; raise "
+                  "timing.position_every or timing.t_takedata, or run with --force", s.source.c_str(), bytes / 1e9,
+                  kMaxOutputBytes / 1e9);
+  else
+    return;
+  throw UsageError(m);
+}
+
 int run(const RunArgs& a) {
   Scene scene = load_scene(a.scene_path);
   if (a.seed >= 0) scene.seed = static_cast<std::uint64_t>(a.seed);
   if (a.duration > 0) scene.timing.duration = a.duration;
   const std::string out = a.output.empty() ? std::filesystem::path(a.scene_path).stem().string() + ".h5" : a.output;
   check_output_path(out);
+  if (!a.force) check_cost(scene);
   // Held until the run file is complete or the run has failed.
   RunLock lock;
   if (!claim_output(out, lock)) return RunLock::kBusyExitCode;
@@ -201,6 +229,7 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--reference", ra.reference, "use the slow reference path (all pairs, sorted list)");
   run_cmd->add_flag("--resume", ra.resume, "continue from <output>.part");
   run_cmd->add_flag("-q,--quiet", ra.quiet, "no progress lines");
+  run_cmd->add_flag("--force", ra.force, "run a scene beyond the bounds on update windows (1e9), frames (1e8) and output (100 GB)");
   std::string info_path;
   auto* info_cmd = app.add_subcommand("info", "print the resolved scene and derived quantities");
   info_cmd->add_option("scene", info_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);

@@ -34,6 +34,14 @@ refused "is a directory" run "$data/small.toml" -o "$work/adir" -q
 refused "needs a file name, not a directory" run "$data/small.toml" -o "$work/adir/" -q
 [ -z "$(ls -A "$work/adir")" ] && [ ! -e "$work/s.h5" ] || fail "a refused command line wrote output"
 
+# Values valid one by one that ask for a run without end or a full disk are refused before the
+# set-up (a mass of 5e-324 kg: t_minupdate 1e-320 s; a frame every 1e-300 s), naming the bound.
+printf 'extends = "%s"\n[species.c]\nmass = 5e-324\n' "$(cd "$data" && pwd)/small.toml" > "$work/tiny_mass.toml"
+printf 'extends = "%s"\n[timing]\nt_takedata = 1e-300\n' "$(cd "$data" && pwd)/small.toml" > "$work/tiny_frames.toml"
+refused "update windows" run "$work/tiny_mass.toml" -o "$work/tm.h5" -q
+refused "beyond 1e+08; raise timing.t_takedata, or run with --force" run "$work/tiny_frames.toml" -o "$work/tf.h5" -q
+[ ! -e "$work/tm.h5" ] && [ ! -e "$work/tm.h5.part" ] && [ ! -e "$work/tf.h5.part" ] || fail "a refused scene left output"
+
 # A complete run: H5MD layout readable by the HDF5 tools, marked complete, no .part left.
 summary=$("$granseg" run "$data/small.toml" -o "$work/whole.h5" -q --checkpoint-every 0.1 2>&1)
 [ -f "$work/whole.h5" ] && [ ! -e "$work/whole.h5.part" ] || fail "complete run did not produce whole.h5"
