@@ -8,6 +8,7 @@
 
 #include "granseg_version.hpp"
 #include "hdf5_io.hpp"
+#include "storage.hpp"
 
 namespace granseg {
 namespace {
@@ -203,7 +204,14 @@ void H5mdWriter::write_observable(const std::string& name, std::int64_t step, do
   append_row(series(group, "value", H5T_NATIVE_DOUBLE, 0), &value, H5T_NATIVE_DOUBLE);
 }
 
+// Room asked for before each write: everything since the last flush (HDF5 may still hold it in
+// memory) and this frame, twice over (a chunk and its index entry), and a margin for metadata.
+constexpr std::uintmax_t kRoomMargin = 256u << 10;  // bytes
+
 void H5mdWriter::on_frame(const Frame& f) {
+  const bool positions = f.index % position_every_ == 0;
+  unflushed_ += (positions ? 4 * n_ * sizeof(double) : 0) + 32 * 2 * sizeof(double);  // vectors, ~30 scalar series
+  ensure_room(part_path(path_), 2 * unflushed_ + kRoomMargin);
   auto vec_element = [&](const std::string& name, const std::vector<double>& a, const std::vector<double>& b) {
     const std::string group = "/particles/all/" + name;
     H5Gclose(make_group(file_, group));
@@ -212,7 +220,7 @@ void H5mdWriter::on_frame(const Frame& f) {
     for (std::size_t i = 0; i < n_; ++i) { row[2 * i] = a[i]; row[2 * i + 1] = b[i]; }
     append_row(series(group, "value", H5T_NATIVE_DOUBLE, 2), row.data(), H5T_NATIVE_DOUBLE);
   };
-  if (f.index % position_every_ == 0) {
+  if (positions) {
     vec_element("position", *f.x, *f.y);
     vec_element("velocity", *f.vx, *f.vy);
   }
@@ -279,8 +287,12 @@ void write_checkpoint_file(const std::string& file_path, const std::string& scen
 // first, and the checkpoint is written whole under a temporary name and renamed over the last,
 // which POSIX makes atomic: a kill at any moment leaves the last checkpoint or the new one.
 void H5mdWriter::write_checkpoint(const Checkpoint& cp) {
+  ensure_room(part_path(path_), 2 * unflushed_ + kRoomMargin);
   check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing the frames before a checkpoint");
+  unflushed_ = 0;
   const std::string temporary = checkpoint_path(path_) + ".tmp";
+  // The checkpoint holds each particle's state and the random stream: a few hundred bytes each.
+  ensure_room(temporary, 512 * n_ + kRoomMargin);
   write_checkpoint_file(temporary, scene_text_, cp);
   std::filesystem::rename(temporary, checkpoint_path(path_));
 }

@@ -52,6 +52,7 @@ class H5mdWriter final : public Observer {
   std::string scene_text_;  // the .part's /parameters/scene, repeated in each checkpoint file
   hid_t file_ = -1;
   std::size_t n_ = 0;
+  std::uintmax_t unflushed_ = 0;  // bytes of frames since the last flush (HDF5 may hold them in memory)
   std::int64_t position_every_ = 1;
   std::map<std::string, hid_t> open_;  // dataset path -> id
 };

@@ -1,5 +1,6 @@
 // The `granseg` command: configuration and files at the edge, the engine in the middle.
 #include <CLI/CLI.hpp>
+#include <hdf5.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -18,6 +19,7 @@
 #include "insitu.hpp"
 #include "run_lock.hpp"
 #include "scene.hpp"
+#include "storage.hpp"
 
 namespace {
 
@@ -212,6 +214,9 @@ int parse_error(const CLI::App& app, const CLI::ParseError& e, int argc, char** 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // HDF5's own error stack (tens of kilobytes for one failed write) is not for users: each call
+  // that fails is reported by the code that made it, in a line.
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   CLI::App app{"granseg: event-driven simulation of Ehrhardt, Stephenson & Reis, PRE 71, 041301 (2005)"};
   app.set_version_flag("--version", std::string(GRANSEG_VERSION) + " (model " + std::to_string(GRANSEG_MODEL_VERSION) + ")");
   app.require_subcommand(1);
@@ -249,6 +254,13 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     std::fprintf(stderr, "granseg: error: %s\n", e.what());
     return 2;
+  } catch (const StorageError& e) {
+    const bool resumable = std::filesystem::exists(H5mdWriter::checkpoint_path(ra.output.empty()
+        ? std::filesystem::path(ra.scene_path).stem().string() + ".h5" : ra.output));
+    std::fprintf(stderr, "granseg: error: %s; %s\n", e.what(),
+                 resumable ? "the run is kept up to its last checkpoint: make room, then run the same command with --resume"
+                           : "no checkpoint was written yet: make room, then run it again");
+    return 1;
   } catch (const CollapseError& e) {
     std::fprintf(stderr, "granseg: error: %s\n", e.what());
     return 3;

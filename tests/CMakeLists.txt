@@ -20,6 +20,10 @@ add_test(NAME cli_run_resume_and_errors
 set_tests_properties(cli_run_resume_and_errors PROPERTIES LABELS "engine;reliability")
 # On a file system without locks (flock failing with ENOLCK, through a preloaded shim) a run warns
 # and goes on.
+# A full disk or a file-size limit stops a run cleanly and resumably (test_full_disk.sh).
+add_test(NAME cli_run_on_a_full_disk
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_full_disk.sh $<TARGET_FILE:granseg> ${CMAKE_CURRENT_SOURCE_DIR}/data/small.toml)
+set_tests_properties(cli_run_on_a_full_disk PROPERTIES LABELS "engine;reliability")
 add_library(flock_unsupported MODULE flock_unsupported.c)
 add_test(NAME cli_run_without_locks
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_no_locks.sh $<TARGET_FILE:granseg>
