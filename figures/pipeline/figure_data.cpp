@@ -109,27 +109,34 @@ std::pair<double, double> window_mean(const TimeSeries& ts, std::size_t from, st
   return {m, std::sqrt(var / independent)};
 }
 
-// The window that stands in for the start where the fit fails: the first second after the
-// replica initial condition's relaxation (its tiles' wall layering and the bath temperatures
-// settle within kRelaxation; docs/figures.md).
-constexpr double kRelaxation = 1.0;  // s
+// The start: the mixed state after the replica initial condition has relaxed. The initial
+// condition is an elastic, single-property equilibrium; under the scene's own dynamics its local
+// structure relaxes within a second (measured: in scenes that stay mixed the available area is at
+// its stationary level by the first stored frame after t = 0, 0.84 s at the paper's cadence, and
+// at the quick cadence back from its dip by 1.0 s; docs/figures.md), while the paper's
+// segregation takes seconds more (Fig. 1: domains by 4.18 s). The start is the mean of the frames
+// in the two seconds after kRelaxation, and the fit of the late value leaves out the frames
+// before it (at t = 0 the unrelaxed state would pass for a fast rise).
+constexpr double kRelaxation = 1.0;     // s
+constexpr double kStartWindow = 2.0;    // s
 
 std::pair<std::size_t, std::size_t> start_window(const TimeSeries& ts) {
   const double t0 = ts.t.front() + kRelaxation;
   std::size_t a = 0;
   while (a < ts.t.size() && ts.t[a] < t0) ++a;
   std::size_t b = a;
-  while (b < ts.t.size() && ts.t[b] < t0 + kCorrelationTime) ++b;
+  while (b < ts.t.size() && ts.t[b] < t0 + kStartWindow) ++b;
   return {std::min(a, ts.t.size() - 1), std::max(b, std::min(a + 2, ts.t.size()))};
 }
 
-// One run's start (t = 0) and late-time values, by the paper's method: the exponential fit's
-// y_0 and y_sat. The fit's errors assume independent residuals; neighbouring samples closer than
-// kCorrelationTime are not, so the errors are scaled by sqrt(kCorrelationTime / spacing).
+// One run's start (start_window) and late-time value, the latter by the paper's method: y_sat of
+// the exponential fit y_sat - (y_sat - y_0) exp(-t / tau) to the series after the relaxation. The
+// fit's errors assume independent residuals; neighbouring samples closer than kCorrelationTime are
+// not, so the errors are scaled by sqrt(kCorrelationTime / spacing).
 // Two cases are flagged, never silently replaced: a fit that does not converge (fit_ok = 0; the
-// start and late windows stand in), and a fit whose tau exceeds the run (saturated = 0): its
-// y_sat is an extrapolation beyond the data (the runs table keeps it), and the late value is the
-// fitted curve at the run's end, with the last quarter's standard error.
+// last quarter's mean stands in), and a fit whose tau exceeds the run (saturated = 0): its y_sat
+// is an extrapolation beyond the data (the runs table keeps it), and the late value is the fitted
+// curve at the run's end, with the last quarter's standard error.
 struct RunEstimate {
   double start = kNaN, start_error = kNaN, late = kNaN, late_error = kNaN;
   double y_sat = kNaN, tau = kNaN, tau_error = kNaN, rms_residual = kNaN, length = kNaN;
@@ -142,32 +149,33 @@ RunEstimate estimate_run(const TimeSeries& ts) {
   const std::size_t n = ts.y.size();
   if (n < 8) { e.reason = "too few samples (" + std::to_string(n) + ")"; return e; }
   e.length = ts.t.back() - ts.t.front();
-  const FitResult fit = fit_saturation(ts.t, ts.y);
-  if (fit.converged) {
-    const double spacing = e.length / static_cast<double>(n - 1);
-    const double inflation = std::sqrt(std::max(1.0, kCorrelationTime / spacing));
-    e.fit_ok = true;
-    e.y_sat = fit.parameter("y_sat").value;
-    e.start = fit.parameter("y_0").value;
-    e.start_error = fit.parameter("y_0").error * inflation;
-    e.tau = fit.parameter("tau").value;
-    e.tau_error = fit.parameter("tau").error * inflation;
-    e.rms_residual = std::sqrt(fit.chi2 / static_cast<double>(n));
-    e.saturated = e.tau < e.length;
-    if (e.saturated) {
-      e.late = e.y_sat;
-      e.late_error = fit.parameter("y_sat").error * inflation;
-    } else {
-      const double end = ts.t.back();
-      e.late = e.y_sat - (e.y_sat - e.start) * std::exp(-end / e.tau);
-      e.late_error = window_mean(ts, n - n / 4, n).second;
-    }
-    return e;
-  }
-  e.reason = fit.reason;
   const auto [a, b] = start_window(ts);
   std::tie(e.start, e.start_error) = window_mean(ts, a, b);
-  std::tie(e.late, e.late_error) = window_mean(ts, n - n / 4, n);
+  const auto [late, late_error] = window_mean(ts, n - n / 4, n);
+  TimeSeries relaxed{{ts.t.begin() + static_cast<long>(a), ts.t.end()}, {ts.y.begin() + static_cast<long>(a), ts.y.end()}};
+  const FitResult fit = fit_saturation(relaxed.t, relaxed.y);
+  if (!fit.converged) {
+    e.reason = fit.reason;
+    e.late = late;
+    e.late_error = late_error;
+    return e;
+  }
+  const double spacing = e.length / static_cast<double>(n - 1);
+  const double inflation = std::sqrt(std::max(1.0, kCorrelationTime / spacing));
+  e.fit_ok = true;
+  e.y_sat = fit.parameter("y_sat").value;
+  e.tau = fit.parameter("tau").value;
+  e.tau_error = fit.parameter("tau").error * inflation;
+  e.rms_residual = std::sqrt(fit.chi2 / static_cast<double>(relaxed.y.size()));
+  e.saturated = e.tau < e.length;
+  if (e.saturated) {
+    e.late = e.y_sat;
+    e.late_error = fit.parameter("y_sat").error * inflation;
+  } else {
+    const double y_0 = fit.parameter("y_0").value;
+    e.late = e.y_sat - (e.y_sat - y_0) * std::exp(-ts.t.back() / e.tau);
+    e.late_error = late_error;
+  }
   return e;
 }
 
@@ -259,9 +267,9 @@ void run_rows(Table& runs, double x, const PointEstimate& p) {
 
 Table runs_table(const std::string& title) {
   Table runs;
-  runs.comments.push_back(title + ": each run's exponential fit y_sat - (y_sat - y_0) exp(-t / tau); fit_ok 0: the fit "
-                          "did not converge and the start and late windows stand in; saturated 0: tau exceeds the run, "
-                          "late is the fitted curve at the run's end");
+  runs.comments.push_back(title + ": each run's start (mean of 1-3 s) and exponential fit y_sat - (y_sat - y_0) exp(-t / tau) "
+                          "after 1 s; fit_ok 0: the fit did not converge and the last quarter's mean stands in; saturated 0: "
+                          "tau exceeds the run, late is the fitted curve at the run's end");
   runs.columns = {"x", "run", "start", "start_error", "late", "late_error", "y_sat", "tau_s", "tau_error_s", "length_s",
                   "rms_residual", "fit_ok", "saturated"};
   return runs;
@@ -493,8 +501,9 @@ void saturation(const FigurePlan& plan, const PlanPaths& paths, std::vector<Tabl
     key(t, layout::kSeries, s.name.empty() ? std::string(layout::kMainSeries) : s.name);
     key(t, layout::kScan, s.scan == "noise_scale" ? "noise_scale" : "compacity");
     pool_keys(t, scan);
-    t.comments.push_back("late, start: the exponential fit's y_sat and y_0 (t = 0), mean of the runs; errors: one run's "
-                         "fit error, or the pooled scatter between runs (pooled_*); one_cluster: the available area "
+    t.comments.push_back("late: the exponential fit's y_sat; start: the mean of 1-3 s (after the initial condition's "
+                         "relaxation); both the mean of the runs; errors: one run's own, or the pooled scatter between runs "
+                         "(pooled_*); one_cluster: the available area "
                          "with every c in one close-packed cluster; segregation_index: (late - start) / (one_cluster - "
                          "start)");
     t.columns = {"x", "late", "late_error", "start", "start_error", "one_cluster", "fits_failed", "unsaturated"};
