@@ -9,6 +9,7 @@ namespace granseg::testing {
 
 inline constexpr double kRc = 7.5e-4;  // R_c, m (Table I)
 inline constexpr double kRp = 5.4e-4;  // R_p, m
+inline const Box kTray{0.18, 0.09};      // the experimental tray, m
 
 // Touching disks of radius r in columns along y: column i at x0 + i sqrt(3) r, disks at
 // y0 + 2 r j, odd columns shifted up by r. Each disk owns the hexagon 2 sqrt(3) r^2.

@@ -15,10 +15,10 @@ using namespace granseg;
 using namespace granseg::analysis;
 using granseg::testing::kRc;
 using granseg::testing::kRp;
+using granseg::testing::kTray;
 
 namespace {
 
-const Box kTray{0.18, 0.09};         // the experimental tray, m
 const double kBond = 2 * (kRc + kRp);  // 2.58 mm: c's whose excluded areas overlap
 
 CDisks join(CDisks a, const CDisks& b) {

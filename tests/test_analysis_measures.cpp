@@ -19,10 +19,10 @@ using namespace granseg;
 using namespace granseg::analysis;
 using granseg::testing::kRc;
 using granseg::testing::kRp;
+using granseg::testing::kTray;
 
 namespace {
 
-const Box kTray{0.18, 0.09};  // the experimental tray, m
 const double kHexDensity = M_PI / (2 * std::sqrt(3.0));  // area fraction of hexagonal close packing
 
 // Width of a uniform band of coverage kHexDensity after a Gaussian blur of sigma and a

@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -435,72 +436,73 @@ std::string with_clipped(bool paper, bool clipped, const std::string& text) {
   return text + (paper == clipped ? " (the same with clipped cells)" : clipped ? " (passes with clipped cells)" : " (fails with clipped cells)");
 }
 
+// Each condition's verdict and text under one cell rule (0 the paper's, 1 clipped).
+struct RuleVerdicts {
+  bool pass[3] = {false, false, false};
+  std::string text[3];
+};
+void record_both_rules(Judge& j, const std::array<const char*, 3>& ids, const std::function<RuleVerdicts(int)>& judge_rule) {
+  const RuleVerdicts paper = judge_rule(0), clipped = judge_rule(1);
+  for (int k = 0; k < 3; ++k) j.record(ids[k], paper.pass[k], with_clipped(paper.pass[k], clipped.pass[k], paper.text[k]));
+}
+
 void fig7(Judge& j, const std::string& dir) {
   const Data d = Data::load(dir + "/fig7.dat");
   const auto cs = compacities_of(d);
   const double low_density = j.param("lowest_low_peak_only", "low_density");
-  bool verdict[2][3];
-  std::string text[3];
-  for (int rule = 0; rule < 2; ++rule) {
+  const double high = j.param("highest_main_peak_high", "low_density");
+  record_both_rules(j, {"lowest_low_peak_only", "crossover_two_peaks", "highest_main_peak_high"}, [&](int rule) {
+    RuleVerdicts v;
     const auto all = significant_peaks(d, rule);
     const auto lowest = peaks_at(all, cs.front());
-    verdict[rule][0] = !lowest.empty() && !any_above(lowest, low_density);
+    v.pass[0] = !lowest.empty() && !any_above(lowest, low_density);
     std::string both;
     for (std::size_t k = 1; k + 1 < cs.size(); ++k) {
       const auto ps = peaks_at(all, cs[k]);
       if (any_below(ps, low_density) && any_above(ps, low_density)) both += (both.empty() ? "" : ", ") + fmt(cs[k]);
     }
-    verdict[rule][1] = !both.empty();
+    v.pass[1] = !both.empty();
     const Table& top = d.block_at(layout::kHistogramBlock, cs.back());
     const std::string suffix = rule == 0 ? "" : "_clipped";
     const double main = top.number(std::string(layout::kMainPeak) + suffix, d.path);
     const double share = top.number(std::string(layout::kMainPeakShare) + suffix, d.path);
-    verdict[rule][2] = main >= j.param("highest_main_peak_high", "low_density");
-    if (rule == 0) {
-      text[0] = "C = " + fmt(cs.front()) + ": peaks at " + peaks_text(lowest);
-      text[1] = both.empty() ? "no intermediate C has both" : "both at C = " + both;
-      text[2] = "C = " + fmt(cs.back()) + ": main peak at rho = " + fmt(main) + " (" + fmt(100 * share) + " % of the c's)";
-    }
-  }
-  j.record("lowest_low_peak_only", verdict[0][0], with_clipped(verdict[0][0], verdict[1][0], text[0]));
-  j.record("crossover_two_peaks", verdict[0][1], with_clipped(verdict[0][1], verdict[1][1], text[1]));
-  j.record("highest_main_peak_high", verdict[0][2], with_clipped(verdict[0][2], verdict[1][2], text[2]));
+    v.pass[2] = main >= high;
+    v.text[0] = "C = " + fmt(cs.front()) + ": peaks at " + peaks_text(lowest);
+    v.text[1] = both.empty() ? "no intermediate C has both" : "both at C = " + both;
+    v.text[2] = "C = " + fmt(cs.back()) + ": main peak at rho = " + fmt(main) + " (" + fmt(100 * share) + " % of the c's)";
+    return v;
+  });
 }
 
 void fig8(Judge& j, const std::string& dir) {
   const Data d = Data::load(dir + "/fig8.dat");
   const auto cs = compacities_of(d);
   const double low_density = j.param("low_peak_always", "low_density");
-  bool verdict[2][3];
-  std::string text[3];
-  for (int rule = 0; rule < 2; ++rule) {
+  const double high = j.param("high_peak_at_high_C", "low_density");
+  record_both_rules(j, {"low_peak_always", "high_peak_at_high_C", "two_peaks_at_high_C"}, [&](int rule) {
+    RuleVerdicts v;
     const auto all = significant_peaks(d, rule);
-    std::string missing;
-    for (double c : cs)
-      if (!any_below(peaks_at(all, c), low_density)) missing += (missing.empty() ? "" : ", ") + fmt(c);
-    verdict[rule][0] = missing.empty();
+    std::string missing, lows;
+    for (double c : cs) {
+      const auto ps = peaks_at(all, c);
+      if (!any_below(ps, low_density)) missing += (missing.empty() ? "" : ", ") + fmt(c);
+      double lowest = NAN;
+      for (const auto& p : ps)
+        if (p.position < low_density) lowest = std::isnan(lowest) ? p.position : std::min(lowest, p.position);
+      lows += (lows.empty() ? "" : ", ") + fmt(lowest);
+    }
+    v.pass[0] = missing.empty();
     const auto top = peaks_at(all, cs.back());
     double rightmost = NAN;
     for (const auto& p : top) rightmost = std::isnan(rightmost) ? p.position : std::max(rightmost, p.position);
-    verdict[rule][1] = rightmost >= j.param("high_peak_at_high_C", "low_density");
-    verdict[rule][2] = any_below(top, low_density) && any_above(top, low_density);
-    if (rule == 0) {
-      std::string lows;
-      for (double c : cs) {
-        double lowest = NAN;
-        for (const auto& p : peaks_at(all, c))
-          if (p.position < low_density) lowest = std::isnan(lowest) ? p.position : std::min(lowest, p.position);
-        lows += (lows.empty() ? "" : ", ") + fmt(lowest);
-      }
-      text[0] = missing.empty() ? "low-density peak at rho = " + lows + " (C = " + fmt(cs.front()) + " ... " + fmt(cs.back()) + ")"
+    v.pass[1] = rightmost >= high;
+    v.pass[2] = any_below(top, low_density) && any_above(top, low_density);
+    v.text[0] = missing.empty() ? "low-density peak at rho = " + lows + " (C = " + fmt(cs.front()) + " ... " + fmt(cs.back()) + ")"
                                 : "none at C = " + missing;
-      text[1] = "C = " + fmt(cs.back()) + ": rightmost peak at " + fmt(rightmost);
-      text[2] = "C = " + fmt(cs.back()) + ": peaks at " + peaks_text(top);
-    }
-  }
-  j.record("low_peak_always", verdict[0][0], with_clipped(verdict[0][0], verdict[1][0], text[0]));
-  j.record("high_peak_at_high_C", verdict[0][1], with_clipped(verdict[0][1], verdict[1][1], text[1]));
-  j.record("two_peaks_at_high_C", verdict[0][2], with_clipped(verdict[0][2], verdict[1][2], text[2]));
+    v.text[1] = "C = " + fmt(cs.back()) + ": rightmost peak at " + fmt(rightmost);
+    v.text[2] = "C = " + fmt(cs.back()) + ": peaks at " + peaks_text(top);
+    return v;
+  });
 }
 
 std::string points_text(const std::vector<SatPoint>& ps) {
