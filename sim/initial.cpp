@@ -172,9 +172,12 @@ ParticleState compress_reduced(const Scene& scene, std::uint64_t seed) {
       stride *= 0.5;
       if (stride > 1e-4 * travel) continue;
       std::ostringstream m;
+      // The reduced system holds each species' count over the tiles rounded up, so its own
+      // compacity (the target) lies a little above the scene's.
       m << scene.source << ": key 'composition.compacity' (or 'species.p.count'): compacity C = "
-        << scene.compacity() << " cannot be packed by the paper_replicas generator; its compression reached C = "
-        << reached << " at most (allowed C <= " << reached << "; random_relaxed may reach a little more)";
+        << scene.compacity() << " cannot be packed by the paper_replicas generator: its reduced system (counts per tile "
+        << "rounded up) needs C = " << covered / (width * height) << " and its compression jammed at C = " << reached
+        << "; lower the compacity, or use generator 'random_relaxed', which may reach a little more";
       throw SceneError(m.str());
     }
     s = std::move(trial);

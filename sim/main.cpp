@@ -119,7 +119,13 @@ int run(const RunArgs& a) {
     engine.emplace(scene, cp, options);
     std::fprintf(stderr, "granseg: resuming %s at t = %.6g s\n", out.c_str(), engine->time());
   } else {
+    // The initial condition of a large scene takes a while (compression, equilibration): say so.
+    const auto setup = Clock::now();
+    if (!a.quiet)
+      std::fprintf(stderr, "granseg: making the initial condition (%d particles)...\n", scene.particle_count());
     ParticleState initial = make_initial_state(scene);
+    if (!a.quiet)
+      std::fprintf(stderr, "granseg: initial condition made in %.1f s\n", std::chrono::duration<double>(Clock::now() - setup).count());
     writer.emplace(out, scene, initial, a.measure);
     engine.emplace(scene, std::move(initial), options);
   }

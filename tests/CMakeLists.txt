@@ -24,6 +24,11 @@ set_tests_properties(cli_run_resume_and_errors PROPERTIES LABELS "engine;reliabi
 add_test(NAME cli_run_on_a_full_disk
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_full_disk.sh $<TARGET_FILE:granseg> ${CMAKE_CURRENT_SOURCE_DIR}/data/small.toml)
 set_tests_properties(cli_run_on_a_full_disk PROPERTIES LABELS "engine;reliability")
+# A fixed corpus of mutated scene files through `granseg info`: a message or a scene, never a
+# crash, a hang or an undocumented exit code (GRANSEG_FUZZ_SEED draws another corpus).
+add_test(NAME scene_files_fuzzed
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_fuzz.sh $<TARGET_FILE:granseg> ${PROJECT_SOURCE_DIR})
+set_tests_properties(scene_files_fuzzed PROPERTIES LABELS "engine;reliability" TIMEOUT 180)
 add_library(flock_unsupported MODULE flock_unsupported.c)
 add_test(NAME cli_run_without_locks
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_no_locks.sh $<TARGET_FILE:granseg>
