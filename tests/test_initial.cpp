@@ -110,11 +110,15 @@ TEST(PaperReplicas, RefusesAnUnpackableCompacityNamingTheHighestReached) {
   } catch (const SceneError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("composition.compacity"), std::string::npos) << m;
-    const auto at = m.find("reached C = ");
+    const auto at = m.find("jammed at C = ");
     ASSERT_NE(at, std::string::npos) << m;
-    const double reached = std::stod(m.substr(at + 12));
+    const double reached = std::stod(m.substr(at + 14));
     EXPECT_GT(reached, 0.74) << m;  // the paper's densest scene must stay reachable
     EXPECT_LT(reached, s.compacity()) << m;
+    // The reduced system's own target (counts per tile rounded up) is at least the scene's.
+    const auto needs = m.find("needs C = ");
+    ASSERT_NE(needs, std::string::npos) << m;
+    EXPECT_GE(std::stod(m.substr(needs + 10)), s.compacity() - 1e-12) << m;
   }
 }
 
