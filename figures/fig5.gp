@@ -1,6 +1,6 @@
 # Fig. 5: saturated stripe width against compacity, several runs per point (the caption's two;
-# error bar: their standard error, for two runs half their difference), with the square-root
-# and sigmoid fits and the experimental transition (inset).
+# error bar: the scatter between runs pooled over the scan, docs/figures.md), with the
+# square-root and sigmoid fits and the experimental transition (inset).
 load dir.'style.gp'
 load extra
 set title 'Fig. 5: saturated stripe width W_{sat}(C)'

@@ -77,7 +77,7 @@ std::string cache_key(const Scene& scene) {
   std::string line, text;
   while (std::getline(in, line))
     if (line.empty() || line[0] != '#') text += line + "\n";
-  // A scene without Langevin forces runs in the engine's adaptive windows since session 9 (its
+  // A scene without Langevin forces runs in the engine's adaptive windows (its
   // trajectories changed at round-off, those of every other scene did not): its key says so.
   if (is_force_free(scene)) text += "force_free_loop = adaptive_windows\n";
   return fnv1a(text + "model_version = " + std::to_string(GRANSEG_MODEL_VERSION) + "\n");
