@@ -42,9 +42,12 @@ if [ "$(id -u)" -eq 0 ] && mkdir -p "$mnt" && mount -t tmpfs -o size=1m tmpfs "$
   echo $? > "$work/full.log.rc"
   set -e
   stopped "$mnt/full.h5" "no space left on" "$work/full.log"
-  mount -o remount,size=16m "$mnt"
-  resumed "$mnt/full.h5"
-  echo "full tmpfs: stopped, resumed, same bits"
+  if mount -o remount,size=16m "$mnt" 2> /dev/null; then
+    resumed "$mnt/full.h5"
+    echo "full tmpfs: stopped, resumed, same bits"
+  else
+    echo "full tmpfs: stopped cleanly; the resume was not tried (the tmpfs could not be grown)"
+  fi
 else
   echo "full tmpfs: not tried (needs root and mount)"
 fi
