@@ -299,19 +299,6 @@ void H5mdWriter::write_checkpoint(const Checkpoint& cp) {
 
 namespace {
 
-// A resolved scene's TOML without its comment lines: they name the file it came from, which may
-// be reached by another path on resume.
-std::string scene_settings(const std::string& toml_text) {
-  std::string kept, line;
-  for (std::size_t at = 0; at < toml_text.size();) {
-    const std::size_t end = std::min(toml_text.find('\n', at), toml_text.size());
-    line = toml_text.substr(at, end - at);
-    if (line.empty() || line[0] != '#') kept += line + '\n';
-    at = end + 1;
-  }
-  return kept;
-}
-
 // The scene a run file or checkpoint file was written for, after checking that this program's
 // model wrote it.
 std::string stored_scene_of(hid_t file, const PartReader& read) {

@@ -103,6 +103,9 @@ Scene load_scene(const std::string& path);
 Scene parse_scene(const std::string& toml_text, const std::string& source_name);
 // The resolved scene (after 'extends' and defaults) as TOML, stored in every output file.
 std::string scene_to_toml(const Scene& scene);
+// A resolved scene's TOML without its comment lines, which name the file it came from: what
+// decides whether two runs are of one scene (the run cache's key, a resume, a cached file).
+std::string scene_settings(const std::string& toml_text);
 // Checks physical consistency of an already filled scene; throws SceneError.
 void validate_scene(const Scene& scene);
 

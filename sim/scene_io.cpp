@@ -1,6 +1,7 @@
 // TOML <-> Scene. The only code that knows the scene file format (see docs/scenes.md).
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -330,6 +331,17 @@ Scene parse_scene(const std::string& toml_text, const std::string& source_name) 
   }
   if (t.get("extends")) throw SceneError(source_name + ": 'extends' needs a scene file, not text");
   return scene_from_table(t, source_name);
+}
+
+std::string scene_settings(const std::string& toml_text) {
+  std::string kept, line;
+  for (std::size_t at = 0; at < toml_text.size();) {
+    const std::size_t end = std::min(toml_text.find('\n', at), toml_text.size());
+    line = toml_text.substr(at, end - at);
+    if (line.empty() || line[0] != '#') kept += line + '\n';
+    at = end + 1;
+  }
+  return kept;
 }
 
 std::string scene_to_toml(const Scene& s) {

@@ -141,13 +141,12 @@ struct RunEstimate {
   double start = kNaN, start_error = kNaN, late = kNaN, late_error = kNaN;
   double y_sat = kNaN, tau = kNaN, tau_error = kNaN, rms_residual = kNaN, length = kNaN;
   bool fit_ok = false, saturated = false;
-  std::string reason;
 };
 
 RunEstimate estimate_run(const TimeSeries& ts) {
   RunEstimate e;
   const std::size_t n = ts.y.size();
-  if (n < 8) { e.reason = "too few samples (" + std::to_string(n) + ")"; return e; }
+  if (n < 8) return e;  // too few samples: every value NaN
   e.length = ts.t.back() - ts.t.front();
   const auto [a, b] = start_window(ts);
   std::tie(e.start, e.start_error) = window_mean(ts, a, b);
@@ -155,7 +154,6 @@ RunEstimate estimate_run(const TimeSeries& ts) {
   TimeSeries relaxed{{ts.t.begin() + static_cast<long>(a), ts.t.end()}, {ts.y.begin() + static_cast<long>(a), ts.y.end()}};
   const FitResult fit = fit_saturation(relaxed.t, relaxed.y);
   if (!fit.converged) {
-    e.reason = fit.reason;
     e.late = late;
     e.late_error = late_error;
     return e;

@@ -73,10 +73,7 @@ std::string fnv1a(const std::string& text) {
 // The key is the resolved scene (every parameter, the seed; comments and the file's name
 // dropped) and the model version, so equal physics shares one run across figures and profiles.
 std::string cache_key(const Scene& scene) {
-  std::istringstream in(scene_to_toml(scene));
-  std::string line, text;
-  while (std::getline(in, line))
-    if (line.empty() || line[0] != '#') text += line + "\n";
+  std::string text = scene_settings(scene_to_toml(scene));
   // A scene without Langevin forces runs in the engine's adaptive windows (its
   // trajectories changed at round-off, those of every other scene did not): its key says so.
   if (is_force_free(scene)) text += "force_free_loop = adaptive_windows\n";

@@ -13,7 +13,6 @@
 #include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 #include <thread>
 
 #include "granseg_version.hpp"
@@ -152,16 +151,6 @@ void run_all_on_slurm(const std::vector<const RunSpec*>& todo, const PlanPaths& 
 
 bool is_cached(const PlanPaths& paths, const RunSpec& run) { return fs::exists(run_file_path(paths, run)); }
 
-namespace {
-std::string without_comments(const std::string& text) {
-  std::istringstream in(text);
-  std::string line, out;
-  while (std::getline(in, line))
-    if (!line.empty() && line[0] != '#') out += line + "\n";
-  return out;
-}
-}  // namespace
-
 std::string stale_reason(const PlanPaths& paths, const RunSpec& run) {
   const std::string path = run_file_path(paths, run);
   if (!fs::exists(path)) return "";
@@ -171,7 +160,7 @@ std::string stale_reason(const PlanPaths& paths, const RunSpec& run) {
     if (f.model_version() != GRANSEG_MODEL_VERSION)
       return "made by model version " + std::to_string(f.model_version()) + ", not this program's " +
              std::to_string(GRANSEG_MODEL_VERSION);
-    if (without_comments(f.scene_text()) != without_comments(run.resolved_scene))
+    if (scene_settings(f.scene_text()) != scene_settings(run.resolved_scene))
       return "its stored scene is not the one of " + run.label + " (another scene or seed)";
   } catch (const std::exception& e) {
     return std::string("it cannot be read as a run file (") + e.what() + ")";
