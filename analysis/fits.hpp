@@ -21,7 +21,7 @@ struct FitResult {
   int iterations = 0;
   bool weighted = false;
   // Unweighted fits scale the covariance by chi2/dof (the scatter measures the noise);
-  // weighted fits trust the given error bars and do not scale (DEBIAN12-NOTES.md: GSL's
+  // weighted fits trust the given error bars and do not scale (GSL's
   // example scales by max(1, chi2/dof), which overstates errors of unweighted fits).
   const FitParameter& parameter(const std::string& name) const;
   // Covariance of the reported parameters (same order; log-scaled ones by the delta method),

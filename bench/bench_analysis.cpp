@@ -1,4 +1,4 @@
-// Analysis benchmarks of issue 4 (not a test): milliseconds per frame for each measure on the
+// Analysis benchmarks (not a test): milliseconds per frame for each measure on the
 // full tray at C = 0.72 (N_c = 1600, N_p = 9600), and W's dependence on its pixel size, blur
 // and threshold on two generated configurations (docs/analysis.md). Usage: bench_analysis [repeats]
 #include <algorithm>

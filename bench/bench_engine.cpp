@@ -1,4 +1,4 @@
-// Engine benchmarks of issue 2 (not a test). Each line says what it ran; timings are medians of
+// Engine benchmarks (not a test). Each line says what it ran; timings are medians of
 // `repeats` runs, and every fast-path figure is paired with the reference path measured in the
 // same process, so the ratio is meaningful on a noisy machine.
 // Usage: bench_engine [repeats [section...]], sections kernels, elastic, standard, scaling (all by default).
@@ -92,7 +92,7 @@ EngineOptions scalar_scan() {
 }
 
 // Plain-double twins of collision.hpp's time_to_contact_within and collide_pair, written as the
-// hot loop would be without Eigen, to check that Vec2 costs nothing there (issue 2).
+// hot loop would be without Eigen, to check that Vec2 costs nothing there.
 double plain_time_to_contact_within(double dx, double dy, double dvx, double dvy, double contact, double horizon) {
   const double b = dx * dvx + dy * dvy;
   if (b >= 0.0) return kNever;

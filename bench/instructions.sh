@@ -10,7 +10,7 @@
 # Only Engine::run_until is counted, not the set-up. The paper_replicas initial condition
 # equilibrates its reduced system with an Engine, so its run_until counts too (on the quarter
 # tray as much as 0.04 simulated s of the run): for the run alone, subtract the count of the same
-# scene with a short --duration (docs/performance.md, session 6, does 0.21 s minus 0.01 s).
+# scene with a short --duration (docs/performance.md: 0.21 s minus 0.01 s).
 # Needs valgrind (Debian package `valgrind`); about 50x slower than the run itself.
 set -euo pipefail
 command -v valgrind > /dev/null || { echo "bench/instructions.sh: needs valgrind (apt-get install valgrind)" >&2; exit 2; }

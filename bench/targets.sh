@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# The figures issue 2's speed targets are judged by: bench_engine's quarter tray, full tray and
+# The figures the speed targets are judged by: bench_engine's quarter tray, full tray and
 # elastic disks, each run alone (no other heavy process of ours on the machine) and pinned,
 # alternating between the two cores, ROUNDS times; then the median of each figure per core.
 #   bench/targets.sh [BUILD_DIR] [ROUNDS]        e.g. bench/targets.sh build 4
 # Alone, not side by side: two runs at once slow each other through the shared cache and memory
 # (side_by_side.sh compares builds that way, where only the ratio counts), and one core then
-# looks slower than the other (docs/performance.md, session 8).
+# looks slower than the other (docs/performance.md).
 set -euo pipefail
 build=${1:-build}
 rounds=${2:-4}

@@ -111,8 +111,7 @@ void ShellLists::build(const std::vector<double>& cx, const std::vector<double>&
   for (std::uint32_t i = 0; i < n; ++i) add_to_cell(cell_[i], i);
   // Rows start with room for 8 partners (half a cache line), which the standard scene did not
   // outgrow at any compacity up to 0.74; a row that needs more widens them all (grow). Rows of
-  // 16 doubled the lists' memory, which at 10^5 particles cost 6-9 % (docs/performance.md,
-  // session 11).
+  // 16 doubled the lists' memory, which at 10^5 particles cost 6-9 % (docs/performance.md).
   capacity_ = std::max<std::uint32_t>(capacity_, 8);
   list_.assign(std::size_t(n) * capacity_, 0);
   lower_.assign(n, 0);

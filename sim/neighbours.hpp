@@ -123,7 +123,7 @@ class ShellLists {
   // Cell c's members in one block of cell_stride_ slots, its count first. The blocks of cells
   // side by side in x lie side by side in memory, so the 3 x 3 cells around a centre are three
   // short runs of memory; a vector per cell made each of the nine a lookup of its own, which was
-  // the costliest load of a shell move (docs/performance.md, session 11).
+  // the costliest load of a shell move (docs/performance.md).
   std::vector<std::uint32_t> cell_slots_;
   std::uint32_t cell_stride_ = 4;
   std::vector<std::uint32_t> cell_;  // the cell of each centre

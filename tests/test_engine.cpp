@@ -105,7 +105,7 @@ TEST(Collapse, TheTcModelRunsTheSameSceneThrough) {
 }
 
 TEST(StandardScene, NoOverlapAtCompacity074AndReplayIsBitIdentical) {
-  // Quarter tray, N_c = 400, N_p = 2500 (C = 0.740, NOTES.md).
+  // Quarter tray, N_c = 400, N_p = 2500 (C = 0.740, docs/paper.md).
   Scene s = standard_scene(0.09, 0.045, 400, 2500, 0.5);
   s.initial.generator = InitialGenerator::kPaperReplicas;  // as the paper starts its runs
   ASSERT_NEAR(s.compacity(), 0.740, 0.001);

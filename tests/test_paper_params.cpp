@@ -46,7 +46,7 @@ INSTANTIATE_TEST_SUITE_P(AllScenes, PaperScene, ::testing::ValuesIn(scene_files(
                            return n;
                          });
 
-// The captions' parameters, as NOTES.md reads them.
+// The captions' parameters, as docs/paper.md reads them.
 TEST(PaperScenes, CaptionParameters) {
   const Scene fig1 = load_scene(scene_path("fig01_coarsening.toml"));
   EXPECT_EQ(fig1.species[kC].count, 400);

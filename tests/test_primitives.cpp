@@ -111,7 +111,7 @@ TEST(Langevin, ExactUpdateComposesOverSplitIntervals) {
   EXPECT_NEAR(s2 * s2, s1 * s1 * d * d + s1 * s1, 1e-15);
   // Long intervals reach the stationary variance sigma^2 / (m gamma).
   EXPECT_NEAR(exact_noise_sd(a, 100.0) * exact_noise_sd(a, 100.0), stationary_variance(a), 1e-18);
-  EXPECT_NEAR(std::sqrt(stationary_variance(a)), 4.39e-2, 0.01e-2);  // NOTES.md
+  EXPECT_NEAR(std::sqrt(stationary_variance(a)), 4.39e-2, 0.01e-2);  // docs/paper.md
   // Without damping the exact update is free Brownian motion of the velocity.
   AxisLangevin free = a;
   free.tau = INFINITY;

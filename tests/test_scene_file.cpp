@@ -40,7 +40,7 @@ TEST(SceneFile, Table1HoldsThePapersParameters) {
   EXPECT_EQ(s.restitution.cp, 0.2);
   EXPECT_EQ(s.restitution.pp, 0.1);
   EXPECT_EQ(s.species[kC].count, 1600);
-  EXPECT_EQ(s.species[kP].count, 7600);  // C = 0.604 on the full tray (NOTES.md)
+  EXPECT_EQ(s.species[kP].count, 7600);  // C = 0.604 on the full tray (docs/paper.md)
   EXPECT_NEAR(s.timing.t_minupdate, 5.2e-4, 1e-10);
   EXPECT_NEAR(s.tray.end_wall_amplitude, 1.74e-4, 1e-12);
 }
