@@ -10,7 +10,7 @@ FIRST_SEED ?= 1
 # The figures: the [figN] tables of paper_params/figures.toml (CMake and the tests read the same list).
 FIGURES := $(shell sed -n 's/^\[\(fig[0-9]*\)\]$$/\1/p' paper_params/figures.toml)
 
-.PHONY: all deps build test bench clean figures nightly $(FIGURES)
+.PHONY: all deps build test bench clean figures discrepancies fig1-movie nightly $(FIGURES)
 
 all: build
 
@@ -30,8 +30,15 @@ test: build
 
 # make fig5 [PROFILE=quick|paper] [JOBS=2] [FIRST_SEED=1]: simulate what the run cache lacks,
 # then data and plot.
-$(FIGURES) figures: build
+# make discrepancies [PROFILE=paper]: the sensitivity studies of paper_params/studies.toml, the
+# readings tried for the figures that do not reproduce (docs/discrepancies.md).
+$(FIGURES) figures discrepancies: build
 	PROFILE=$(PROFILE) JOBS=$(jobs) LAUNCHER=$(LAUNCHER) FIRST_SEED=$(FIRST_SEED) cmake --build $(BUILD) --target $@
+
+# make fig1-movie [PROFILE=paper]: Fig. 1's coarsening run as figures/out/fig1.mp4, drawn as its panels.
+fig1-movie: build
+	@bash scripts/install-deps.sh --movie
+	$(BUILD)/bin/granseg-figure movie fig1 --profile $(PROFILE) --first-seed $(FIRST_SEED) --launcher $(LAUNCHER) -o figures/out/fig1.mp4
 
 # All figures at the quick profile, their claim tests, and figures/out/REPORT.md.
 nightly: build

@@ -3,11 +3,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 
 #include "disks.hpp"
+#include "export.hpp"
 #include "fits.hpp"
 #include "histogram.hpp"
 #include "insitu.hpp"
@@ -323,6 +325,27 @@ CLI::Validator insitu_measure_validator() {
       "W,area,temperature", "MEASURES");
 }
 
+int export_run(const ExportOptions& o) {
+  const ExportFormat format = parse_export_format(o.format);
+  const RunFile run(o.run_file);
+  const FrameRange frames = parse_frame_range(o.frames, run.times().size());
+  const std::string temporary = o.output + ".tmp";
+  try {
+    std::ofstream out(temporary);
+    if (!out) throw std::runtime_error("cannot write " + temporary);
+    export_frames(run, format, frames, out);
+    out.close();
+    if (!out) throw std::runtime_error("cannot write " + temporary + " (disk full?)");
+  } catch (...) {
+    std::filesystem::remove(temporary);
+    throw;
+  }
+  std::filesystem::rename(temporary, o.output);
+  std::fprintf(stderr, "granseg: wrote %s (%zu frames of %zu particles, %s)\n", o.output.c_str(), frames.count(),
+               run.species().size(), o.format.c_str());
+  return 0;
+}
+
 AnalysisCommands::AnalysisCommands(CLI::App& app) {
   auto& a = analyze_options_;
   analyze_ = app.add_subcommand("analyze", "measure W, available area, Voronoi densities, temperatures from a run file");
@@ -353,12 +376,21 @@ AnalysisCommands::AnalysisCommands(CLI::App& app) {
   fit_->add_option("--w-column", f.w_column, "transition: W_sat column")->capture_default_str();
   fit_->add_option("--error-column", f.error_column, "transition: error column (absent: unweighted)")->capture_default_str();
   fit_->add_option("-o,--output", f.output, "also write the result table to this file");
+
+  auto& e = export_options_;
+  export_ = app.add_subcommand("export", "write a run's stored frames as extended XYZ (OVITO, ASE) or a LAMMPS text dump "
+                                         "(OVITO, VMD, MDAnalysis)");
+  export_->add_option("run", e.run_file, "run file (H5MD) written by granseg run")->required()->check(CLI::ExistingFile);
+  export_->add_option("--format", e.format, "extxyz or lammps-dump")->required()->check(CLI::IsMember({"extxyz", "lammps-dump"}));
+  export_->add_option("--frames", e.frames, "stored frames FIRST:LAST[:STRIDE], 0-based, inclusive (default: all)");
+  export_->add_option("-o,--output", e.output, "output file")->required();
 }
 
-bool AnalysisCommands::parsed() const { return analyze_->parsed() || fit_->parsed(); }
+bool AnalysisCommands::parsed() const { return analyze_->parsed() || fit_->parsed() || export_->parsed(); }
 
 int AnalysisCommands::run() const {
   if (analyze_->parsed()) return analyze(analyze_options_);
+  if (export_->parsed()) return export_run(export_options_);
   return fit(fit_options_);
 }
 

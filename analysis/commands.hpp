@@ -39,7 +39,18 @@ struct FitOptions {
 // Exit status 0, or 4 when a fit did not converge (the reason is printed).
 int fit(const FitOptions& options);
 
-// Adds "analyze" and "fit" to `app`; after parsing, run() executes the one given, if any.
+struct ExportOptions {
+  std::string run_file;
+  std::string format;  // extxyz or lammps-dump
+  std::string frames;  // FIRST:LAST[:STRIDE] of the stored frames; "" = all
+  std::string output;
+};
+
+// Writes the frames to options.output whole or not at all (a temporary renamed at the end).
+// Exit status 0; throws std::invalid_argument on a bad format or frame range.
+int export_run(const ExportOptions& options);
+
+// Adds "analyze", "fit" and "export" to `app`; after parsing, run() executes the one given, if any.
 class AnalysisCommands {
  public:
   explicit AnalysisCommands(CLI::App& app);
@@ -49,8 +60,10 @@ class AnalysisCommands {
  private:
   CLI::App* analyze_ = nullptr;
   CLI::App* fit_ = nullptr;
+  CLI::App* export_ = nullptr;
   AnalyzeOptions analyze_options_;
   FitOptions fit_options_;
+  ExportOptions export_options_;
 };
 
 // Validator for `granseg run --measure` (W, area, temperature).

@@ -4,7 +4,8 @@
 # The pipeline's parts as a library, so that the claim tests (tests/test_claims.cpp) run the
 # same checks on their control tables; the executable adds the command line.
 add_library(granseg_figures STATIC
-  pipeline/plan.cpp pipeline/runner.cpp pipeline/figure_data.cpp pipeline/claims.cpp pipeline/verdict.cpp)
+  pipeline/plan.cpp pipeline/runner.cpp pipeline/figure_data.cpp pipeline/claims.cpp pipeline/verdict.cpp
+  pipeline/movie.cpp)
 target_include_directories(granseg_figures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/pipeline PRIVATE ${PROJECT_BINARY_DIR}/sim)
 target_link_libraries(granseg_figures PUBLIC granseg_analysis granseg_sim tomlplusplus::tomlplusplus PRIVATE granseg_warnings)
 add_executable(granseg-figure pipeline/main.cpp)
@@ -18,10 +19,14 @@ file(STRINGS ${PROJECT_SOURCE_DIR}/paper_params/figures.toml figure_headers REGE
 string(REGEX REPLACE "[][]" "" figure_ids "${figure_headers}")
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/paper_params/figures.toml)
 set(GRANSEG_FIGURE_IDS ${figure_ids} CACHE INTERNAL "figures of paper_params/figures.toml")
-foreach(fig IN ITEMS ${figure_ids} figures)
+# `discrepancies`: the sensitivity studies of paper_params/studies.toml (docs/discrepancies.md).
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/paper_params/studies.toml)
+foreach(fig IN ITEMS ${figure_ids} figures discrepancies)
   set(id ${fig})
   if(fig STREQUAL "figures")
     set(id all)
+  elseif(fig STREQUAL "discrepancies")
+    set(id studies)
   endif()
   add_custom_target(${fig}
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_figure.sh $<TARGET_FILE:granseg-figure> ${id}

@@ -260,6 +260,9 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     std::fprintf(stderr, "granseg: error: %s\n", e.what());
     return 2;
+  } catch (const std::invalid_argument& e) {  // analyze, fit, export: an option or input they cannot use
+    std::fprintf(stderr, "granseg: error: %s\n", e.what());
+    return 2;
   } catch (const StorageError& e) {
     const bool resumable = std::filesystem::exists(H5mdWriter::checkpoint_path(ra.output.empty()
         ? std::filesystem::path(ra.scene_path).stem().string() + ".h5" : ra.output));

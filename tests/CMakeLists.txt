@@ -26,6 +26,14 @@ add_test(NAME cli_run_on_a_full_disk
 set_tests_properties(cli_run_on_a_full_disk PROPERTIES LABELS "engine;reliability")
 # A fixed corpus of mutated scene files through `granseg info`: a message or a scene, never a
 # crash, a hang or an undocumented exit code (GRANSEG_FUZZ_SEED draws another corpus).
+# The clients of our files are Debian's (python3-h5py, python3-mdanalysis, python3-ase, ffmpeg;
+# scripts/install-deps.sh --test), so the interop test runs Debian's python, not another on PATH.
+find_program(GRANSEG_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME interop_clients_read_our_files
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_interop.sh $<TARGET_FILE:granseg> $<TARGET_FILE:granseg-figure>
+                 ${GRANSEG_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(interop_clients_read_our_files PROPERTIES LABELS interop TIMEOUT 180)
+
 add_test(NAME scene_files_fuzzed
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_fuzz.sh $<TARGET_FILE:granseg> ${PROJECT_SOURCE_DIR})
 set_tests_properties(scene_files_fuzzed PROPERTIES LABELS "engine;reliability" TIMEOUT 180)

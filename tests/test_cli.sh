@@ -24,7 +24,7 @@ refused() {  # EXPECTED-TEXT ARGS...
   echo "$msg" | grep -qF -- "$expected" || fail "granseg $*: message lacks '$expected': $msg"
   [ "${#msg}" -lt 400 ] || fail "granseg $*: a message of ${#msg} characters: $msg"
 }
-refused "unknown command 'runn' (commands: run, info, analyze, fit)" runn "$data/small.toml"
+refused "unknown command 'runn' (commands: run, info, analyze, fit, export)" runn "$data/small.toml"
 refused "(integers 0 ... 4611686018427387904" run "$data/small.toml" --seed 18446744073709551615 -o "$work/s.h5"
 refused "(integers 0 ... 4611686018427387904" run "$data/small.toml" --seed 4611686018427387905 -o "$work/s.h5"
 refused "'-3' is not allowed (a positive number of s)" run "$data/small.toml" --duration -3 -o "$work/s.h5"

@@ -71,13 +71,19 @@ msg=$("$figure" make fig99 --source "$work" --cache "$work/cache" 2>&1); rc=$?
 set -e
 [ $rc -eq 2 ] && echo "$msg" | grep -q "figures.toml: no figure 'fig99'" || fail "bad figure: rc $rc, $msg"
 # check and plan refuse a figure that make refuses, with the same message and exit code.
+# plan (as make) also takes the sensitivity studies; check refuses them (they have no claim).
 for cmd in check plan; do
-  for bad in fig99 FIG5; do
+  allowed="(allowed: fig1 ... fig15, or all)"
+  [ $cmd = plan ] && allowed="(allowed: fig1 ... fig15, or all; studies.toml's study5 ... study14, or studies)"
+  for bad in fig99 FIG5 study99; do
     set +e; msg=$("$figure" $cmd $bad --source "$work" --out "$work/out" 2>&1); rc=$?; set -e
-    [ $rc -eq 2 ] && echo "$msg" | grep -q "figures.toml: no figure '$bad' (allowed: fig1 ... fig15, or all)" ||
+    [ $rc -eq 2 ] && echo "$msg" | grep -qF "figures.toml: no figure '$bad' $allowed" ||
       fail "$cmd $bad: rc $rc, $msg"
   done
 done
+set +e; msg=$("$figure" check study10 --source "$work" --out "$work/out" 2>&1); rc=$?; set -e
+[ $rc -eq 2 ] && echo "$msg" | grep -q "a study has no claim" || fail "check study10: rc $rc, $msg"
+"$figure" plan studies --source "$work" --cache "$work/cache" | grep -q "^study14: " || fail "plan studies"
 set +e; msg=$("$figure" check fig5 --bogus 2>&1); rc=$?; set -e
 [ $rc -eq 2 ] || fail "a bad option: rc $rc, $msg"
 "$figure" --version | grep -q "(model [0-9]*)" || fail "granseg-figure --version"

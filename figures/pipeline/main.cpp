@@ -14,6 +14,7 @@
 #include "claims.hpp"
 #include "granseg_version.hpp"
 #include "figure_data.hpp"
+#include "movie.hpp"
 #include "plan.hpp"
 #include "runner.hpp"
 #include "verdict.hpp"
@@ -34,6 +35,8 @@ struct Options {
   bool skip_missing = false;
   std::string launcher = "local";
   int first_seed = 1;  // the realisation: run k of a point has seed first_seed + k - 1
+  MovieOptions movie;
+  std::string movie_source;  // a run file (.h5) or a figure whose first run is shown
 };
 
 PlanPaths paths_of(const Options& o) {
@@ -46,14 +49,25 @@ std::string data_dir(const Options& o) {
 }
 std::string plot_dir(const Options& o) { return o.first_seed == 1 ? out_dir(o) : data_dir(o); }
 
-// The figures named on the command line, each one of figures.toml's (as `make figN` needs).
-std::vector<std::string> expand(const Options& o) {
+// The figures named on the command line, each one of figures.toml's (as `make figN` needs), or,
+// where studies are allowed, of studies.toml's ("studies": all of them).
+std::vector<std::string> expand(const Options& o, bool allow_studies = false) {
   const std::vector<std::string> all = figure_ids(paths_of(o));
+  const std::vector<std::string> studies = study_ids(paths_of(o));
   if (o.figures.size() == 1 && o.figures[0] == "all") return all;
-  for (const auto& id : o.figures)
-    if (std::find(all.begin(), all.end(), id) == all.end())
-      throw PlanError(paths_of(o).params_dir + "/figures.toml: no figure '" + id + "' (allowed: " + all.front() + " ... " +
-                      all.back() + ", or all)");
+  if (allow_studies && o.figures.size() == 1 && o.figures[0] == "studies") return studies;
+  for (const auto& id : o.figures) {
+    if (std::find(all.begin(), all.end(), id) != all.end()) continue;
+    if (std::find(studies.begin(), studies.end(), id) != studies.end()) {
+      if (allow_studies) continue;
+      throw PlanError(id + ": a study has no claim to check; its table is read in docs/discrepancies.md");
+    }
+    const bool list_studies = allow_studies && !studies.empty();
+    throw PlanError(paths_of(o).params_dir + "/figures.toml: no figure '" + id + "' (allowed: " + all.front() + " ... " +
+                    all.back() + ", or all" +
+                    (list_studies ? "; studies.toml's " + studies.front() + " ... " + studies.back() + ", or studies" : "") +
+                    ")");
+  }
   return o.figures;
 }
 
@@ -71,7 +85,7 @@ std::string git_commit(const std::string& source) {
 }
 
 void plot(const FigurePlan& plan, const Options& o, const std::string& commit) {
-  const std::string script = o.source + "/figures/" + plan.id + ".gp";
+  const std::string script = o.source + "/figures/" + (is_study(plan.id) ? "studies/" : "") + plan.id + ".gp";
   if (!fs::exists(script)) throw PlanError(script + ": no gnuplot script for " + plan.id);
   const std::string dat = data_dir(o) + "/" + plan.id;
   const std::string stamp = plan.id + " | profile " + plan.profile +
@@ -93,7 +107,7 @@ int make(const Options& o, const std::string& granseg) {
   // Plan every figure first, so that the runs of all of them share the job slots.
   std::vector<FigurePlan> plans;
   std::vector<const RunSpec*> runs;
-  for (const auto& id : expand(o)) {
+  for (const auto& id : expand(o, true)) {
     plans.push_back(plan_figure(id, o.profile, paths_of(o), o.first_seed));
     std::fprintf(stderr, "granseg-figure: %s (%s), profile %s: %zu runs\n", id.c_str(), plans.back().title.c_str(),
                  o.profile.c_str(), plans.back().all_runs().size());
@@ -113,7 +127,7 @@ int make(const Options& o, const std::string& granseg) {
 }
 
 int show_plan(const Options& o) {
-  for (const auto& id : expand(o)) {
+  for (const auto& id : expand(o, true)) {
     const FigurePlan plan = plan_figure(id, o.profile, paths_of(o), o.first_seed);
     std::printf("%s: %s (%s)\n", id.c_str(), plan.title.c_str(), kind_name(plan.kind));
     for (const RunSpec* r : plan.all_runs())
@@ -156,6 +170,29 @@ int check(const Options& o) {
   return judged == 0 ? kSkipped : 0;  // CTest shows a check of nothing judged as skipped
 }
 
+// A figure's first run (simulated if the cache lacks it), or a run file, as a movie.
+int movie(Options o, const std::string& granseg) {
+  MovieOptions m = o.movie;
+  m.source_dir = o.source;
+  if (fs::path(o.movie_source).extension() == ".h5") {
+    if (!fs::exists(o.movie_source)) throw PlanError(o.movie_source + ": no such run file");
+    m.run_file = o.movie_source;
+    m.stamp = fs::path(o.movie_source).filename().string() + " | granseg-figure movie";
+  } else {
+    o.figures = {o.movie_source};
+    const FigurePlan plan = plan_figure(expand(o).front(), o.profile, paths_of(o), o.first_seed);
+    const RunSpec* first = plan.all_runs().front();
+    run_missing({first}, paths_of(o), {granseg, o.jobs, "W", o.launcher});
+    m.run_file = run_file_path(paths_of(o), *first);
+    m.stamp = first->label + " | profile " + o.profile + " | commit " + git_commit(o.source);
+  }
+  const auto start = Clock::now();
+  const int frames = make_movie(m);
+  std::fprintf(stderr, "granseg-figure: wrote %s (%d frames of %s, %.1f s wall)\n", m.output.c_str(), frames,
+               m.run_file.c_str(), std::chrono::duration<double>(Clock::now() - start).count());
+  return 0;
+}
+
 int report(const Options& o) {
   const std::string path = plot_dir(o) + "/REPORT.md";
   std::ofstream f(path + ".tmp");
@@ -189,7 +226,8 @@ int main(int argc, char** argv) {
   Options o;
   std::string granseg = (fs::path(argv[0]).parent_path() / "granseg").string();
   auto common = [&](CLI::App* c) {
-    c->add_option("figures", o.figures, "fig1 ... fig15, or all")->required();
+    c->add_option("figures", o.figures, "fig1 ... fig15, or all; for make and plan also study5 ... (studies.toml), or studies")
+        ->required();
     c->add_option("--profile", o.profile, "quick or paper (paper_params/profiles/)");
     c->add_option("--source", o.source, "source tree (paper_params/, figures/)");
     c->add_option("--cache", o.cache, "run cache (default <source>/runs/cache)");
@@ -210,6 +248,18 @@ int main(int argc, char** argv) {
   auto* check_cmd = app.add_subcommand("check", "check the paper's claim on a figure's data table");
   common(check_cmd);
   check_cmd->add_flag("--skip-missing", o.skip_missing, "exit 77 (skipped) when the profile has no data table");
+  auto* movie_cmd = app.add_subcommand("movie", "a run's stored frames as a movie (.mp4 or .gif), drawn as Fig. 1");
+  movie_cmd->add_option("run", o.movie_source, "a run file (.h5), or a figure (fig1 ...) whose first run to show")->required();
+  movie_cmd->add_option("-o,--output", o.movie.output, "the movie: .mp4 (H.264) or .gif")->required();
+  movie_cmd->add_option("--fps", o.movie.frames_per_second, "frames per second")->capture_default_str()->check(CLI::Range(0.01, 120.0));
+  movie_cmd->add_option("--width", o.movie.width, "width in pixels")->capture_default_str()->check(CLI::Range(64, 7680));
+  movie_cmd->add_option("--frames", o.movie.frames, "stored frames FIRST:LAST[:STRIDE], 0-based, inclusive (default: all)");
+  movie_cmd->add_option("--profile", o.profile, "for a figure: quick or paper");
+  movie_cmd->add_option("--source", o.source, "source tree");
+  movie_cmd->add_option("--cache", o.cache, "run cache (default <source>/runs/cache)");
+  movie_cmd->add_option("--first-seed", o.first_seed, "for a figure: the realisation, as for make")->check(CLI::Range(0, 1000000000));
+  movie_cmd->add_option("--launcher", o.launcher, "for a figure's run: local or slurm")->check(CLI::IsMember({"local", "slurm"}));
+  movie_cmd->add_option("--granseg", granseg, "the granseg executable");
   auto* report_cmd = app.add_subcommand("report", "check every figure and write figures/out/REPORT.md");
   report_cmd->add_option("--profile", o.profile, "quick or paper");
   report_cmd->add_option("--source", o.source, "source tree");
@@ -226,6 +276,7 @@ int main(int argc, char** argv) {
     if (*plan_cmd) return show_plan(o);
     if (*check_cmd) return check(o);
     if (*report_cmd) return report(o);
+    if (*movie_cmd) return movie(o, granseg);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "granseg-figure: error: %s\n", e.what());
     return 2;

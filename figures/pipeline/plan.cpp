@@ -107,14 +107,37 @@ std::vector<const RunSpec*> FigurePlan::all_runs() const {
   return out;
 }
 
-std::vector<std::string> figure_ids(const PlanPaths& paths) {
-  const toml::table manifest = parse_file(paths.params_dir + "/figures.toml");
+namespace {
+
+// The [<prefix>N] tables of a manifest, in the order of N.
+std::vector<std::string> numbered_ids(const std::string& file, const std::string& prefix) {
+  const toml::table manifest = parse_file(file);
   std::vector<std::string> ids;
   for (const auto& [k, v] : manifest) ids.emplace_back(k.str());
-  std::sort(ids.begin(), ids.end(), [](const std::string& a, const std::string& b) {
-    return std::stoi(a.substr(3)) < std::stoi(b.substr(3));
-  });
+  auto number = [&](const std::string& id) {
+    if (id.rfind(prefix, 0) != 0 || id.size() == prefix.size() ||
+        id.find_first_not_of("0123456789", prefix.size()) != std::string::npos)
+      throw PlanError(file + ": table '" + id + "' is not named " + prefix + "N");
+    return std::stoi(id.substr(prefix.size()));
+  };
+  std::sort(ids.begin(), ids.end(), [&](const std::string& a, const std::string& b) { return number(a) < number(b); });
   return ids;
+}
+
+}  // namespace
+
+bool is_study(const std::string& id) { return id.rfind("study", 0) == 0; }
+
+std::string manifest_path(const std::string& id, const PlanPaths& paths) {
+  return paths.params_dir + (is_study(id) ? "/studies.toml" : "/figures.toml");
+}
+
+std::vector<std::string> figure_ids(const PlanPaths& paths) { return numbered_ids(paths.params_dir + "/figures.toml", "fig"); }
+
+// A source tree without studies.toml (a test's own paper_params/) has no studies.
+std::vector<std::string> study_ids(const PlanPaths& paths) {
+  const std::string file = paths.params_dir + "/studies.toml";
+  return fs::exists(file) ? numbered_ids(file, "study") : std::vector<std::string>{};
 }
 
 std::string run_scene_path(const PlanPaths& p, const RunSpec& r) { return p.cache_dir + "/" + r.hash + ".toml"; }
@@ -165,17 +188,18 @@ ProfileNotes profile_notes(const std::string& id, const std::string& profile, co
 
 FigurePlan plan_figure(const std::string& id, const std::string& profile, const PlanPaths& paths,
                        std::int64_t first_seed) {
-  const std::string manifest_file = paths.params_dir + "/figures.toml";
+  const std::string manifest_file = manifest_path(id, paths);
   const std::string profile_file = profile_path(profile, paths);
   const toml::table manifest = parse_file(manifest_file);
   const toml::table prof = parse_file(profile_file);
   const auto* fig = manifest[id].as_table();
-  if (!fig) throw PlanError(manifest_file + ": no figure '" + id + "' (allowed: fig1 ... fig15)");
+  if (!fig) throw PlanError(manifest_file + ": no figure '" + id + "'");
   require_known(*fig, {"title", "kind", "measure", "runs_per_point", "times", "frames", "transition_fits",
                        "experimental_transition", "series"}, manifest_file, id + ".");
 
   std::set<std::string> profile_keys = {"description", "runs_per_point", "scene"};
   for (const auto& f : figure_ids(paths)) profile_keys.insert(f);
+  for (const auto& f : study_ids(paths)) profile_keys.insert(f);
   require_known(prof, profile_keys, profile_file, "");
   const toml::table* prof_fig = prof[id].as_table();
   if (prof_fig) require_known(*prof_fig, {"times", "runs_per_point", "scene", "frames", "known_discrepancy", "realisation_dependent"}, profile_file, id + ".");
@@ -264,7 +288,7 @@ FigurePlan plan_figure(const std::string& id, const std::string& profile, const 
                     " #" + std::to_string(seed);
         std::ostringstream text;
         text << "# " << run.label << " (profile " << profile << "), written by granseg-figure from "
-             << "paper_params/figures.toml and profiles/" << profile << ".toml\n";
+             << "paper_params/" << fs::path(manifest_file).filename().string() << " and profiles/" << profile << ".toml\n";
         text << "extends = \"" << family << "\"\n" << toml::toml_formatter(t) << "\n";
         run.scene_text = text.str();
         // Resolve through the engine's own loader, so the key sees exactly what a run sees.

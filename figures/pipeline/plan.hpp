@@ -62,6 +62,10 @@ struct PlanPaths {
 };
 
 std::vector<std::string> figure_ids(const PlanPaths& paths);  // fig1 ... fig15, in order
+// Sensitivity studies (paper_params/studies.toml, same schema): study5, study10, ..., in order.
+std::vector<std::string> study_ids(const PlanPaths& paths);
+bool is_study(const std::string& id);
+std::string manifest_path(const std::string& id, const PlanPaths& paths);  // figures.toml or studies.toml
 // first_seed picks the realisation: run k of each point gets seed first_seed + k - 1.
 FigurePlan plan_figure(const std::string& id, const std::string& profile, const PlanPaths& paths,
                        std::int64_t first_seed = 1);
