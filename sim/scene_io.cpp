@@ -234,6 +234,18 @@ Scene scene_from_table(const toml::table& root, const std::string& source, Origi
       r.number("timing.max_events_per_particle_per_window", 200, 0, inf, true, "");
   double tau_min = inf;
   for (const auto& q : s.species) if (q.count > 0) tau_min = std::min(tau_min, q.relaxation_time());
+  // The update rules assume t_minupdate < tau (the first-order decay 1 - dt/tau stays positive
+  // over a whole interval), so the fraction's range is open at 1 as well as at 0.
+  if (const toml::node* n = r.find("timing.t_minupdate_tau_fraction"); n && n->is_number()) {
+    const double v = n->value<double>().value();
+    if (!(v > 0 && v < 1)) {
+      std::ostringstream m;
+      m.precision(10);
+      m << r.at("timing.t_minupdate_tau_fraction", *n) << ": key 'timing.t_minupdate_tau_fraction' = " << v
+        << " is out of range: allowed (0, 1) (t_minupdate below min tau)";
+      throw SceneError(m.str());
+    }
+  }
   const double fraction = r.number("timing.t_minupdate_tau_fraction", 0.01, 0, 1, true, "");
   if (const toml::node* n = r.find("timing.t_minupdate")) {
     (void)n;

@@ -14,6 +14,7 @@ granseg_test(test_initial init)
 granseg_test(test_paper_params init)
 granseg_test(test_stability stability)
 target_compile_definitions(test_paper_params PRIVATE GRANSEG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(test_stability PRIVATE GRANSEG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(test_scene_file PRIVATE GRANSEG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME cli_run_resume_and_errors
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:granseg> ${CMAKE_CURRENT_SOURCE_DIR}/data)

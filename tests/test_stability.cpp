@@ -1,12 +1,21 @@
-// Where the methods fail: an update interval too long for the paper's first-order scheme.
+// Where the methods fail, each against an exact result: the first-order scheme's variance and
+// drive response as the update interval grows, the straight flights' diffusion between
+// updates, the TC model as t_icolmin -> 0, and the settings the scene reader refuses.
 // (Inelastic collapse without the TC model and jammed packings are covered in test_engine.cpp
 // and test_initial.cpp.) Label `stability`.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
+#include <fstream>
+#include <string>
 
+#include "engine.hpp"
+#include "initial.hpp"
 #include "langevin.hpp"
 #include "rng.hpp"
+#include "scene.hpp"
+#include "test_scenes.hpp"
 
 using namespace granseg;
 
@@ -69,4 +78,172 @@ TEST(UpdateInterval, FirstOrderDivergesBeyondTwoTauWhileExactStaysBounded) {
   const double decay = decay_factor(kFree, dt), sd = exact_noise_sd(kFree, dt);
   const Moments exact = iterate([&](double v, double xi) { return exact_update(v, 0.0, 0.0, decay, sd, xi); }, 200, 4);
   EXPECT_LT(exact.max_abs, 6.0);  // 200 draws of a unit Gaussian stay below 6 sd (p ~ 4e-7)
+}
+
+namespace {
+
+// p's only, far apart on a square grid in a big box (no collision, no wall within reach), with
+// tau = 1 s and per-component stationary variance s2 = sigma^2 / (m gamma): free Langevin
+// particles, so that the engine's update and flight rules are all there is.
+Scene free_particles(int n, double h_over_tau, double s2, bool driven, VelocityUpdate update) {
+  Scene s = granseg::testing::standard_scene(10.0, 10.0, 0, n, 1.0);
+  const double mass = 1e-3, tau = 1.0;
+  s.species[kP] = {mass, 1e-6, mass / tau, std::sqrt(s2 * mass * mass / tau), std::sqrt(s2 * mass * mass / tau), driven, n};
+  s.tray.driving = driven;
+  s.tray.end_walls_move = false;
+  s.timing.tc_model = false;
+  s.timing.t_minupdate = 2 * h_over_tau * tau;  // windows of h = t_minupdate / 2
+  s.timing.velocity_update = update;
+  return s;
+}
+
+ParticleState grid_start(const Scene& s, double s2, std::uint64_t seed) {
+  const int n = s.species[kP].count;
+  const int side = static_cast<int>(std::ceil(std::sqrt(n)));
+  ParticleState st;
+  st.resize(n);
+  RandomStream rng(RandomStreamKind::kGslMt19937, seed);
+  for (int i = 0; i < n; ++i) {
+    st.x[i] = 2.0 + 6.0 * (i % side + 0.5) / side;
+    st.y[i] = 2.0 + 6.0 * (i / side + 0.5) / side;
+    st.vx[i] = std::sqrt(s2) * rng.gaussian();  // stationary from the start
+    st.vy[i] = std::sqrt(s2) * rng.gaussian();
+    st.species[i] = kP;
+  }
+  return st;
+}
+
+// Position of particle i at the engine's current time (straight flight from its stored position).
+double x_now(const Engine& e, int i) { return e.state().x[i] + e.state().vx[i] * (e.time() - e.state().t_pos[i]); }
+double y_now(const Engine& e, int i) { return e.state().y[i] + e.state().vy[i] * (e.time() - e.state().t_pos[i]); }
+
+}  // namespace
+
+// Between updates the engine flies each particle straight at the velocity its last update gave,
+// so over a time T = N h a free particle's displacement is h (v_1 + ... + v_N), a sum of a
+// stationary AR(1) sequence (phi = exp(-h / tau), variance s2). Its variance is exactly
+//   h^2 s2 [N (1 + phi) / (1 - phi) - 2 phi (1 - phi^N) / (1 - phi)^2],
+// against the Ornstein-Uhlenbeck position's 2 s2 tau [T - tau (1 - exp(-T / tau))]: for long T
+// the straight flights' diffusion coefficient is (h / 2 tau) coth(h / 2 tau) times the exact one,
+// 1 + (h / tau)^2 / 12 + ...: 8e-6 too high at the paper's h / tau = 0.01 (t_minupdate / 2 at
+// 0.01 tau_p is h = 0.005 tau_p, less still), 0.3 % at 0.2, 1.7 % at 0.45, the longest window the
+// engine allows (t_minupdate < tau; docs/model.md). Error model: the mean of K squared Gaussian
+// displacements has relative standard error sqrt(2 / K); K = 400 particles x 2 axes x 100 blocks
+// of 20 tau: 0.35 %, so the 1.7 % is 4.8 errors from OU (the blocks' correlation through the
+// velocity at their ends is of order tau / 20 tau, neglected).
+TEST(UpdateInterval, StraightFlightDiffusionIsTheExactArOneSumAndExceedsOrnsteinUhlenbeck) {
+  const int n = 400, blocks = 100;
+  const double s2 = 1e-6, tau = 1.0, block = 20.0;
+  for (double a : {0.01, 0.2, 0.45}) {
+    SCOPED_TRACE("h / tau = " + std::to_string(a));
+    const Scene s = free_particles(n, a, s2, false, VelocityUpdate::kExact);
+    Engine engine(s, grid_start(s, s2, 5));
+    NullObserver none;
+    double sum_squares = 0;
+    int samples = 0;
+    std::vector<double> x0(n), y0(n);
+    for (int i = 0; i < n; ++i) { x0[i] = x_now(engine, i); y0[i] = y_now(engine, i); }
+    for (int b = 1; b <= blocks; ++b) {
+      engine.run_until(b * block, none);
+      for (int i = 0; i < n; ++i) {
+        const double dx = x_now(engine, i) - x0[i], dy = y_now(engine, i) - y0[i];
+        sum_squares += dx * dx + dy * dy;
+        samples += 2;
+        x0[i] = x_now(engine, i);
+        y0[i] = y_now(engine, i);
+      }
+    }
+    const double h = a * tau, phi = std::exp(-h / tau), windows = std::round(block / h);
+    const double straight = h * h * s2 * (windows * (1 + phi) / (1 - phi) - 2 * phi * (1 - std::pow(phi, windows)) / ((1 - phi) * (1 - phi)));
+    const double ou = 2 * s2 * tau * (block - tau * (1 - std::exp(-block / tau)));
+    const double measured = sum_squares / samples, error = measured * std::sqrt(2.0 / samples);
+    EXPECT_NEAR(measured, straight, 4 * error) << "OU " << ou;
+    if (a >= 0.45) {
+      EXPECT_GT(measured - ou, 4 * error) << "straight flights should diffuse faster than OU: " << measured << " vs " << ou;
+    }
+  }
+}
+
+// The paper's first-order update v' = v - (v - v_tray(t_from)) h / tau, noise-free, is a linear
+// map whose periodic solution is u_n = Im(U exp(i omega t_n)) with U = a V / (exp(i omega h) - 1 + a),
+// a = h / tau, V = omega A; the exact update keeps the true response U_c = V / (1 + i omega tau)
+// at every interval. The engine's noise-free p's, after the transient, must sit on these to
+// round-off, and the first-order response's error in amplitude and phase grows with h as the
+// formula says.
+TEST(UpdateInterval, FirstOrderDriveResponseIsTheMapsPeriodicSolutionAndExactIsTrue) {
+  for (double a : {0.005, 0.05, 0.2, 0.45}) {
+    for (VelocityUpdate update : {VelocityUpdate::kFirstOrder, VelocityUpdate::kExact}) {
+      SCOPED_TRACE("h / tau = " + std::to_string(a) + (update == VelocityUpdate::kExact ? ", exact" : ", first order"));
+      Scene s = free_particles(4, a, 0.0, true, update);
+      const double omega = 2 * M_PI * s.tray.frequency;
+      s.species[kP].damping = s.species[kP].mass / (3.92 / omega);  // omega tau = 3.92, as the p's
+      const double tau_p = s.species[kP].mass / s.species[kP].damping, h = a * tau_p;
+      s.timing.t_minupdate = 2 * h;
+      const double v_drive = omega * s.tray.amplitude;
+      const std::complex<double> i(0, 1);
+      const std::complex<double> u_true = v_drive / (1.0 + i * omega * tau_p);
+      const std::complex<double> u_map = a * v_drive / (std::exp(i * omega * h) - 1.0 + a);
+      const std::complex<double> expected = update == VelocityUpdate::kExact ? u_true : u_map;
+      Engine engine(s, grid_start(s, 0.0, 1));
+      NullObserver none;
+      double worst = 0, worst_against_true = 0;
+      for (int k = 0; k < 40; ++k) {
+        engine.run_until(40 * tau_p + k * 0.0173, none);  // after 40 tau the transient is below 1e-17
+        const double t = engine.state().t_vel[0], v = engine.state().vx[0];
+        worst = std::max(worst, std::abs(v - std::imag(expected * std::exp(i * omega * t))));
+        worst_against_true = std::max(worst_against_true, std::abs(v - std::imag(u_true * std::exp(i * omega * t))));
+      }
+      EXPECT_LT(worst, 1e-9 * v_drive);
+      // The check can tell the schemes apart: the first-order response misses the true one by
+      // |U - U_c| = 0.0024 V at h / tau = 0.005 (amplitude +0.24 %, phase -0.009 rad), 0.29 V at 0.45.
+      if (update == VelocityUpdate::kFirstOrder) {
+        EXPECT_GT(worst_against_true, 1e-3 * v_drive);
+      }
+    }
+  }
+}
+
+// The TC model (Sec. II B) makes a collision elastic when a particle collided less than
+// t_icolmin before: with the paper's 5e-5 s the dense inelastic scene runs through; as
+// t_icolmin -> 0 it is the plain inelastic model again, which collapses, and the engine must
+// stop with a CollapseError (not hang).
+TEST(TcModel, VanishingTIcolminCollapsesWithAnErrorThePapersValueRuns) {
+  Scene s = granseg::testing::standard_scene(0.02, 0.02, 0, 0, 0.3);
+  s.species[kP].count = static_cast<int>(0.78 * 0.02 * 0.02 / (M_PI * 5.4e-4 * 5.4e-4));
+  s.tray.driving = false;
+  s.timing.t_takedata = 0.1;
+  s.timing.tc_model = true;
+  NullObserver none;
+  for (double t_icolmin : {1e-15, 0.0}) {
+    s.timing.t_icolmin = t_icolmin;
+    Engine engine(s, make_initial_state(s));
+    EXPECT_THROW(engine.run_until(s.timing.duration, none), CollapseError) << "t_icolmin = " << t_icolmin;
+  }
+  s.timing.t_icolmin = 5e-5;
+  Engine paper(s, make_initial_state(s));
+  EXPECT_NO_THROW(paper.run_until(s.timing.duration, none));
+  EXPECT_LE(paper.max_overlap(), 1e-12);
+}
+
+// A scene file cannot ask for an update interval the rules were not built for: t_minupdate at
+// or beyond min tau (the first-order decay 1 - dt / tau would reach 0 within an interval), or none.
+TEST(UpdateInterval, SceneFilesRefuseAnIntervalBeyondTauWithTheKeyAndRange) {
+  const std::string path = ::testing::TempDir() + "/interval.toml";
+  for (const char* fraction : {"1.5", "1", "0", "-0.1"}) {
+    {
+      std::ofstream f(path);
+      f << "extends = \"" << GRANSEG_SOURCE_DIR << "/paper_params/table1.toml\"\n[timing]\nt_minupdate_tau_fraction = " << fraction
+        << "\n";
+    }
+    try {
+      (void)load_scene(path);
+      FAIL() << "accepted t_minupdate_tau_fraction = " << fraction;
+    } catch (const SceneError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("interval.toml"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("timing.t_minupdate_tau_fraction"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("allowed (0, 1)"), std::string::npos) << msg;
+      EXPECT_NE(msg.find(":3:"), std::string::npos) << msg;  // the line that sets it
+    }
+  }
 }
