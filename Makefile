@@ -40,11 +40,12 @@ fig1-movie: build
 	@bash scripts/install-deps.sh --movie
 	$(BUILD)/bin/granseg-figure movie fig1 --profile $(PROFILE) --first-seed $(FIRST_SEED) --launcher $(LAUNCHER) -o figures/out/fig1.mp4
 
-# All figures at the quick profile, their claim tests, and figures/out/REPORT.md.
+# All figures at the quick profile, their claim tests, and figures/out/REPORT.md; exits non-zero
+# when a claim test fails (the report is written first, so it shows which).
 nightly: build
 	PROFILE=quick JOBS=$(jobs) cmake --build $(BUILD) --target figures
-	ctest --test-dir $(BUILD) -L figures --output-on-failure -j $(jobs) || true
-	$(BUILD)/bin/granseg-figure report --profile quick
+	status=0; ctest --test-dir $(BUILD) -L figures --output-on-failure -j $(jobs) || status=$$?; \
+	$(BUILD)/bin/granseg-figure report --profile quick || status=1; exit $$status
 
 bench: build
 	bash bench/run_all.sh $(BUILD)
