@@ -10,7 +10,7 @@ FIRST_SEED ?= 1
 # The figures: the [figN] tables of paper_params/figures.toml (CMake and the tests read the same list).
 FIGURES := $(shell sed -n 's/^\[\(fig[0-9]*\)\]$$/\1/p' paper_params/figures.toml)
 
-.PHONY: all deps build test bench clean figures discrepancies fig1-movie nightly $(FIGURES)
+.PHONY: all deps build test bench clean figures discrepancies fig1-movie speed-accuracy nightly $(FIGURES)
 
 all: build
 
@@ -46,6 +46,10 @@ nightly: build
 	PROFILE=quick JOBS=$(jobs) cmake --build $(BUILD) --target figures
 	status=0; ctest --test-dir $(BUILD) -L figures --output-on-failure -j $(jobs) || status=$$?; \
 	$(BUILD)/bin/granseg-figure report --profile quick || status=1; exit $$status
+
+# make speed-accuracy [JOBS=2]: figures/out/speed_accuracy.{dat,png,pdf} (bench/speed_accuracy.sh).
+speed-accuracy: build
+	bash bench/speed_accuracy.sh $(BUILD) figures/out --jobs $(jobs)
 
 bench: build
 	bash bench/run_all.sh $(BUILD)

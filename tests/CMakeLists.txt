@@ -35,6 +35,9 @@ add_test(NAME interop_clients_read_our_files
                  ${GRANSEG_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(interop_clients_read_our_files PROPERTIES LABELS interop TIMEOUT 180)
 
+add_test(NAME speed_accuracy_chart_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_speed_accuracy.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(speed_accuracy_chart_quick PROPERTIES LABELS bench TIMEOUT 300)
+
 add_test(NAME scene_files_fuzzed
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_fuzz.sh $<TARGET_FILE:granseg> ${PROJECT_SOURCE_DIR})
 set_tests_properties(scene_files_fuzzed PROPERTIES LABELS "engine;reliability" TIMEOUT 180)
