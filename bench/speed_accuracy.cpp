@@ -33,7 +33,7 @@ const char* kObservableNames[kObservables] = {"T_cx", "T_cy", "T_px", "T_py", "r
                                               "drive_amp_c", "drive_phase_c", "drive_amp_p", "drive_phase_p"};
 
 struct Setting {
-  std::string knob;   // "interval", "first_order", "noiseless", "t_icolmin", "size"
+  std::string knob;   // "interval", "first_order", "noiseless", "t_icolmin", "size", "per_species"
   double value = 0;   // t_minupdate / min tau, t_icolmin (s), area fraction of the tray
   bool paper = false; // the paper's setting
 };
@@ -53,6 +53,7 @@ Scene scene_for(const Setting& s, double duration) {
     for (auto& q : sc.species) q.noise_x = q.noise_y = 0;
   if (s.knob == "first_order") sc.timing.velocity_update = VelocityUpdate::kFirstOrder;
   if (s.knob == "t_icolmin") sc.timing.t_icolmin = s.value;
+  if (s.knob == "per_species") sc.timing.per_species_interval = s.value != 0;
   return sc;
 }
 
@@ -224,6 +225,7 @@ int main(int argc, char** argv) {
     settings.push_back({"noiseless", f, false});
   for (double t : quick ? std::vector<double>{1e-6, 5e-5} : std::vector<double>{1e-6, 1e-5, 5e-5, 2e-4, 1e-3})
     settings.push_back({"t_icolmin", t, t == 5e-5});
+  for (double on : {0.0, 1.0}) settings.push_back({"per_species", on, on == 0});
   for (double a : quick ? std::vector<double>{1.0 / 16, 1.0 / 64} : std::vector<double>{0.25, 1.0 / 16, 1.0 / 64})
     settings.push_back({"size", a, false});
 
@@ -260,7 +262,7 @@ int main(int argc, char** argv) {
              " runs at a time (cost: each run's own thread CPU time)";
   std::vector<analysis::Table> blocks;
   Summary finest_interval;
-  for (const std::string knob : {"interval", "first_order", "noiseless", "t_icolmin", "size"}) {
+  for (const std::string knob : {"interval", "first_order", "noiseless", "t_icolmin", "per_species", "size"}) {
     analysis::Table t;
     t.comments.push_back("speed against accuracy, knob " + knob + ": standard scene, C = 0.6043, " + std::to_string(seeds) +
                          " seeds per setting, " + std::to_string(duration) + " s runs, the first " + std::to_string(skip) +

@@ -8,7 +8,7 @@ set multiplot layout 3, 2 title 'Speed against accuracy: standard scene, 1/16 tr
 set logscale x
 set xlabel 'CPU s per simulated s'
 set key top right font ',8' box opaque
-knob_title(k) = word('"t_{minupdate} (exact)" "t_{minupdate} (first order)" "t_{minupdate}, no noise" "t_{icolmin}" "tray area"', k + 1)
+knob_title(k) = word('"t_{minupdate} (exact)" "t_{minupdate} (first order)" "t_{minupdate}, no noise" "t_{icolmin}" "per-species interval (off, on)" "tray area"', k + 1)
 stats data using 1 nooutput
 blocks = STATS_blocks
 do for [p=0:5] {

@@ -111,6 +111,17 @@ class EventLoop final : public EngineImpl {
       driven_ = driven_ || drive != 0.0;
     }
     h_ = 0.5 * scene_.timing.t_minupdate;
+    // Windows between a species' updates: 1, or with per-species intervals floor(tau / min tau)
+    // over the species present, so that each is updated at the same fraction of its own tau.
+    double tau_min = INFINITY;
+    for (int sp = 0; sp < kSpeciesCount; ++sp)
+      if (scene_.species[sp].count > 0 && active_[sp]) tau_min = std::min(tau_min, scene_.species[sp].relaxation_time());
+    for (int sp = 0; sp < kSpeciesCount; ++sp) {
+      const double ratio = scene_.species[sp].relaxation_time() / tau_min;
+      update_windows_[sp] = scene_.timing.per_species_interval && std::isfinite(ratio)
+                                ? std::max<std::int64_t>(1, static_cast<std::int64_t>(std::floor(ratio)))
+                                : 1;
+    }
     adaptive_ = !kFreeFlight && in_free_flight(scene_) &&
                 options.force_free_loop == EngineOptions::ForceFreeLoop::kAdaptiveWindows;
     span_ = adaptive_ ? std::max<std::int64_t>(1, span) : 1;
@@ -258,13 +269,17 @@ class EventLoop final : public EngineImpl {
         w[sp][a] = {response_from[sp][a], response_at_window_start_[sp][a], x.decay, x.noise_sd,
                     tray_velocity(L, t_prev), L.noise_over_mass > 0};
       }
+    // Due: not updated since the start of the species' last update interval (t_prev itself for
+    // one window, the same expression, so the same bits).
+    std::array<double, kSpeciesCount> due{};
+    for (int sp = 0; sp < kSpeciesCount; ++sp) due[sp] = static_cast<double>(k_ - last_span_ * update_windows_[sp]) * h_;
     const std::size_t n = p_.size();
     for (std::size_t i = 0; i < n; ++i) {
       p_[i].x += p_[i].vx * (t - p_[i].t_pos);
       p_[i].y += p_[i].vy * (t - p_[i].t_pos);
       p_[i].t_pos = t;
       const int sp = p_[i].species;
-      if (active_[sp] && p_[i].t_vel <= t_prev) {
+      if (active_[sp] && p_[i].t_vel <= due[sp]) {
         if (p_[i].t_vel == t_prev) {
           double* v[2] = {&p_[i].vx, &p_[i].vy};
           for (int a = 0; a < 2; ++a) {
@@ -849,6 +864,7 @@ class EventLoop final : public EngineImpl {
   // Adaptive windows: the current window spans span_ update intervals, the last one last_span_.
   bool adaptive_ = false;
   std::int64_t span_ = 1, last_span_ = 1;
+  std::array<std::int64_t, kSpeciesCount> update_windows_{1, 1};  // windows between a species' updates
   double smallest_radius_ = 0;  // of the species present, m
   Observables obs_;
   double shell_base_ = 0;

@@ -51,6 +51,9 @@ struct Timing {
   double t_takedata = 0.1;      // s between frames (observables, in-situ measurements)
   int position_every = 1;       // positions and velocities stored every this many frames
   VelocityUpdate velocity_update = VelocityUpdate::kExact;
+  // Each species updated when not updated within floor(its tau / min tau) windows, instead of
+  // every window: the same h / tau for every species (docs/model.md, "Per-species interval").
+  bool per_species_interval = false;
   // Safety net against inelastic collapse: more events than this times N in one update
   // window means simulated time has stopped advancing.
   double max_events_per_particle_per_window = 200;

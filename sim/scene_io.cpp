@@ -230,6 +230,7 @@ Scene scene_from_table(const toml::table& root, const std::string& source, Origi
   tm.tc_model = r.boolean("timing.tc_model", true);
   tm.velocity_update = r.choice("timing.velocity_update", "exact", {"exact", "first_order"}) == "exact"
                            ? VelocityUpdate::kExact : VelocityUpdate::kFirstOrder;
+  tm.per_species_interval = r.boolean("timing.per_species_interval", false);
   tm.max_events_per_particle_per_window =
       r.number("timing.max_events_per_particle_per_window", 200, 0, inf, true, "");
   double tau_min = inf;
@@ -380,6 +381,9 @@ std::string scene_to_toml(const Scene& s) {
                                     {"t_takedata", tm.t_takedata}, {"position_every", tm.position_every},
                                     {"velocity_update", tm.velocity_update == VelocityUpdate::kExact ? "exact" : "first_order"},
                                     {"max_events_per_particle_per_window", tm.max_events_per_particle_per_window}});
+  // Written only when set: the scenes without it keep their resolved text, and so their runs'
+  // cache keys.
+  if (tm.per_species_interval) root["timing"].as_table()->insert("per_species_interval", true);
   const bool paper = s.initial.generator == InitialGenerator::kPaperReplicas;
   root.insert("initial", toml::table{{"generator", paper ? "paper_replicas" : "random_relaxed"},
                                      {"replicas_per_side", s.initial.replicas_per_side},

@@ -6,7 +6,7 @@ build=$1; work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 bash "$(dirname "$0")/../bench/speed_accuracy.sh" "$build" "$work" --quick --seeds 2 --duration 3 --jobs 2
 for f in dat png pdf; do [ -s "$work/speed_accuracy.$f" ] || fail "no speed_accuracy.$f"; done
-for knob in interval first_order noiseless t_icolmin size; do
+for knob in interval first_order noiseless t_icolmin per_species size; do
   grep -q "^# knob = $knob$" "$work/speed_accuracy.dat" || fail "no block for $knob"
 done
 grep -q "^# machine: " "$work/speed_accuracy.dat" && grep -q "^# command: " "$work/speed_accuracy.dat" || fail "no provenance"

@@ -247,3 +247,72 @@ TEST(UpdateInterval, SceneFilesRefuseAnIntervalBeyondTauWithTheKeyAndRange) {
     }
   }
 }
+
+// Per-species intervals (timing.per_species_interval): the c's, whose tau is 73 times the p's,
+// are updated every floor(tau_c / tau_p) = 73 windows instead of every window; the exact
+// update keeps their velocity distribution exact at any interval. Free c's and p's (tiny, far
+// apart): each c's last update sits on a multiple of 73 windows, each p's on the last window,
+// and the c's per-component velocity variance is sigma_c^2 / (m_c gamma_c). Error model: the
+// variance of K Gaussian samples has relative standard error sqrt(2 / K_eff), with K_eff =
+// 200 c's x 2 axes x 20 samples 5 s apart (tau_c = 3.8 s: neighbouring samples correlate by
+// e^(-5/3.8) = 0.27, counted as independent with the tolerance at 5 errors).
+TEST(UpdateInterval, PerSpeciesIntervalsUpdateTheCsEvery73WindowsAndKeepTheirVariance) {
+  Scene s = granseg::testing::standard_scene(10.0, 10.0, 200, 200, 1.0);
+  for (auto& q : s.species) q.radius = 1e-6;
+  s.tray.driving = false;
+  s.tray.end_walls_move = false;
+  s.timing.tc_model = false;
+  s.timing.per_species_interval = true;
+  const double s2_c = std::pow(s.species[kC].noise_x / s.species[kC].mass, 2) * s.species[kC].relaxation_time();
+  const double s2_p = std::pow(s.species[kP].noise_x / s.species[kP].mass, 2) * s.species[kP].relaxation_time();
+  ParticleState st;
+  st.resize(400);
+  RandomStream rng(RandomStreamKind::kGslMt19937, 9);
+  for (int i = 0; i < 400; ++i) {
+    st.species[i] = i < 200 ? kC : kP;
+    st.x[i] = 2.0 + 6.0 * (i % 20 + 0.5) / 20;
+    st.y[i] = 2.0 + 6.0 * (i / 20 + 0.5) / 20;
+    const double sd = std::sqrt(i < 200 ? s2_c : s2_p);
+    st.vx[i] = sd * rng.gaussian();
+    st.vy[i] = sd * rng.gaussian();
+  }
+  Engine engine(s, st);
+  const double h = engine.update_window();
+  const auto windows_between = static_cast<std::int64_t>(std::floor(s.species[kC].relaxation_time() / s.species[kP].relaxation_time()));
+  ASSERT_EQ(windows_between, 73);
+  NullObserver none;
+  double sum2 = 0;
+  int samples = 0;
+  for (int k = 1; k <= 20; ++k) {
+    engine.run_until(5.0 * k, none);
+    const std::int64_t now = std::llround(engine.time() / h);
+    for (int i = 0; i < 400; ++i) {
+      const std::int64_t last = std::llround(engine.state().t_vel[i] / h);
+      if (i < 200) {
+        ASSERT_EQ(last % windows_between, 0) << "c #" << i << " updated at window " << last;
+        ASSERT_LT(now - last, windows_between + 1);
+        sum2 += engine.state().vx[i] * engine.state().vx[i] + engine.state().vy[i] * engine.state().vy[i];
+        samples += 2;
+      } else {
+        ASSERT_LE(now - last, 1) << "p #" << i;
+      }
+    }
+  }
+  EXPECT_NEAR(sum2 / samples, s2_c, 5 * s2_c * std::sqrt(2.0 / samples));
+}
+
+// The option is read from a scene file and written to the resolved scene only when set, so
+// that every scene without it keeps its resolved text (and its runs' cache keys).
+TEST(UpdateInterval, PerSpeciesIntervalIsASceneOptionResolvedOnlyWhenSet) {
+  const std::string path = ::testing::TempDir() + "/per_species.toml";
+  for (const bool set : {false, true}) {
+    {
+      std::ofstream f(path);
+      f << "extends = \"" << GRANSEG_SOURCE_DIR << "/paper_params/table1.toml\"\n";
+      if (set) f << "[timing]\nper_species_interval = true\n";
+    }
+    const Scene s = load_scene(path);
+    EXPECT_EQ(s.timing.per_species_interval, set);
+    EXPECT_EQ(scene_to_toml(s).find("per_species_interval") != std::string::npos, set);
+  }
+}
