@@ -139,6 +139,12 @@ TEST(StudyScenes, EachChangesTheQuantityItNames) {
     EXPECT_DOUBLE_EQ(longer.timing.duration, 3 * base.timing.duration);
     expect_same_drive(longer, base);
 
+    const Scene walls_table1 = study("table1_walls");
+    EXPECT_EQ(walls_table1.restitution.cw, 0.9);
+    EXPECT_EQ(walls_table1.restitution.pw, 0.2);
+    EXPECT_EQ(walls_table1.restitution.cp, base.restitution.cp);
+    expect_same_noise(walls_table1, base, 1, 1, 1, 1);
+
     const Scene threshold = study("noise_threshold");
     expect_same_noise(threshold, base, 1, 1, 1, 1);  // studies.toml scales it
     expect_same_drive(threshold, base);
