@@ -30,6 +30,7 @@ target_compile_options(granseg_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 
 add_subdirectory(sim)
 add_subdirectory(analysis)
+add_subdirectory(app)
 add_subdirectory(figures)
 if(GRANSEG_BUILD_TESTS)
   enable_testing()

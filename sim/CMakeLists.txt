@@ -23,10 +23,6 @@ set(granseg_sim_dependencies Eigen3::Eigen GSL::gsl Boost::headers tomlplusplus:
 target_include_directories(granseg_sim PUBLIC ${granseg_sim_includes})
 target_link_libraries(granseg_sim PUBLIC ${granseg_sim_dependencies} PRIVATE granseg_warnings)
 
-add_executable(granseg main.cpp)
-# The command also carries `analyze`, `fit` and `run --measure`; the engine library does not.
-target_link_libraries(granseg PRIVATE granseg_sim granseg_analysis CLI11::CLI11 granseg_warnings)
-
 # Profile-guided optimisation: the engine is compiled once instrumented, run on a training set of
 # scenes (training/), and compiled again with the counts, which lay out its hot loops and
 # inline by what they do: 1.08-1.10x on the update windows, the same bits (docs/performance.md).

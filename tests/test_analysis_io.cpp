@@ -9,7 +9,7 @@
 #include <limits>
 #include <sstream>
 
-#include "commands.hpp"
+#include "offline.hpp"
 #include "engine.hpp"
 #include "h5md_writer.hpp"
 #include "insitu.hpp"
@@ -91,7 +91,10 @@ TEST(AnalysisIo, InSituAndOfflineGiveTheSameNumbersOnTheSameFrames) {
   o.measures = "W,area,temperature";
   o.prefix = dir / "tiny";
   o.stripe = StripeWidthParams{};  // the in-situ defaults
-  ASSERT_EQ(analyze(o), 0);
+  const AnalysisOutput out = analyze(o);
+  EXPECT_EQ(out.prefix, o.prefix);
+  write_analysis(run, out.groups);  // as granseg analyze does
+  for (const auto& [name, table] : out.tables) write_table(out.prefix + "." + name + ".dat", table);
 
   const RunFile file(run);
   // In-situ runs on every frame, offline on the stored ones (every second frame).

@@ -11,7 +11,7 @@
 #include <iostream>
 #include <optional>
 
-#include "commands.hpp"
+#include "analysis_commands.hpp"
 #include "engine.hpp"
 #include "granseg_version.hpp"
 #include "h5md_writer.hpp"
@@ -236,7 +236,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--checkpoint-every", ra.checkpoint_every, "simulated s between checkpoints/progress lines")->check(positive("s"));
   run_cmd->add_option("--skin", ra.skin, "neighbour-list skin, m (tuning; results do not depend on it)")->check(positive("m"));
   run_cmd->add_option("--measure", ra.measure, "measure on every frame into /observables: comma list of W, area, temperature")
-      ->check(analysis::insitu_measure_validator());
+      ->check(app::insitu_measure_validator());
   run_cmd->add_flag("--reference", ra.reference, "use the slow reference path (all pairs, sorted list)");
   run_cmd->add_flag("--resume", ra.resume, "continue from <output>.part");
   run_cmd->add_flag("-q,--quiet", ra.quiet, "no progress lines");
@@ -244,7 +244,7 @@ int main(int argc, char** argv) {
   std::string info_path;
   auto* info_cmd = app.add_subcommand("info", "print the resolved scene and derived quantities");
   info_cmd->add_option("scene", info_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
-  analysis::AnalysisCommands analysis_cmds(app);
+  app::AnalysisCommands analysis_cmds(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

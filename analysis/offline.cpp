@@ -1,5 +1,6 @@
-#include "commands.hpp"
+#include "offline.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -64,7 +65,8 @@ Table time_table(const Collected& c, const std::vector<std::pair<std::string, st
 
 }  // namespace
 
-int analyze(const AnalyzeOptions& o) {
+AnalysisOutput analyze(const AnalyzeOptions& o) {
+  AnalysisOutput result;
   const auto measures = parse_measures(o.measures, all_measures(), "--measure");
   if (!(o.stripe.pixel > 0)) throw std::invalid_argument("--pixel must be > 0 (units of R_c)");
   if (!(o.stripe.blur >= 0)) throw std::invalid_argument("--blur must be >= 0 (units of R_c)");
@@ -83,7 +85,7 @@ int analyze(const AnalyzeOptions& o) {
     if (has(measures, Measure::kAvailableArea) && std::isnan(run.radius()[kP]))
       throw std::invalid_argument(o.run_file + ": no p particles, so the area available to p's has no R_p");
     if (!run.complete())
-      std::fprintf(stderr, "granseg analyze: warning: %s is not marked complete\n", o.run_file.c_str());
+      result.warnings.push_back(o.run_file + " is not marked complete");
     MeasureContext ctx;
     ctx.box = box;
     ctx.radius = run.radius();
@@ -190,18 +192,10 @@ int analyze(const AnalyzeOptions& o) {
     }());
     groups.push_back(time_series("voronoi_mean_rho", c.step, c.time, c.rho_mean));
   }
-  for (const auto& [name, table] : tables) {
-    const std::string path = prefix + "." + name + ".dat";
-    write_table(path, table);
-    std::printf("wrote %s\n", path.c_str());
-  }
-  if (o.write_h5) {
-    write_analysis(o.run_file, groups);
-    std::printf("wrote /analysis/{");
-    for (std::size_t k = 0; k < groups.size(); ++k) std::printf("%s%s", k ? "," : "", groups[k].name.c_str());
-    std::printf("} in %s\n", o.run_file.c_str());
-  }
-  return 0;
+  result.prefix = prefix;
+  result.tables = std::move(tables);
+  result.groups = std::move(groups);
+  return result;
 }
 
 namespace {
@@ -217,12 +211,8 @@ void add_parameters(Table* t, const std::string& prefix, const FitResult& r) {
   t->keys.emplace_back(prefix + "weighted", r.weighted ? "yes" : "no (errors scaled by sqrt(chi2/dof))");
 }
 
-void emit(const Table& t, const std::string& output) {
-  std::printf("%s", format_table(t).c_str());
-  if (!output.empty()) write_table(output, t);
-}
-
-int fit_saturation_files(const FitOptions& o) {
+FitOutput fit_saturation_files(const FitOptions& o) {
+  FitOutput result;
   if (o.files.empty())
     throw std::invalid_argument("fit saturation takes one or more tables (runs at the same parameters), got none");
   if (o.column.empty()) throw std::invalid_argument("fit saturation needs --column NAME (e.g. W_m, available_area)");
@@ -250,14 +240,15 @@ int fit_saturation_files(const FitOptions& o) {
     if (std::isnan(o.compacity))
       if (const std::string* cv = t.key("compacity")) {
         const double v = std::stod(*cv);
-        if (k > 0 && !(v == compacity)) std::fprintf(stderr, "granseg fit: warning: the runs have different compacities\n");
+        if (k > 0 && !(v == compacity)) result.warnings.push_back("the runs have different compacities");
         compacity = v;
       }
   }
   if (failed) {
-    std::printf("%s", format_table(out).c_str());
-    std::fprintf(stderr, "granseg fit: a fit did not converge; no saturated value is given\n");
-    return 4;
+    result.table = out;
+    result.converged = false;
+    result.message = "a fit did not converge; no saturated value is given";
+    return result;
   }
   // Several runs: their mean and its standard error (two runs: half their difference, Figs. 5
   // and 6); one run: its fit error.
@@ -267,11 +258,12 @@ int fit_saturation_files(const FitOptions& o) {
                                                          : "the fit (one run)");
   out.columns = {"C", "y_sat", "error"};
   out.rows.push_back({compacity, point.mean, point.error});
-  emit(out, o.output);
-  return 0;
+  result.table = out;
+  return result;
 }
 
-int fit_transition_table(const FitOptions& o) {
+FitOutput fit_transition_table(const FitOptions& o) {
+  FitOutput result;
   if (o.files.size() != 1) throw std::invalid_argument("fit transition takes one table, got " + std::to_string(o.files.size()));
   const Table t = read_table(o.files[0]);
   const auto c = t.column(o.c_column, o.files[0]);
@@ -286,9 +278,10 @@ int fit_transition_table(const FitOptions& o) {
   add_parameters(&out, "sqrt.", sq);
   add_parameters(&out, "sigmoid.", sig);
   if (!sq.converged || !sig.converged) {
-    std::printf("%s", format_table(out).c_str());
-    std::fprintf(stderr, "granseg fit: a transition fit did not converge; see its status line\n");
-    return 4;
+    result.table = out;
+    result.converged = false;
+    result.message = "a transition fit did not converge; see its status line";
+    return result;
   }
   // The fitted curves on a fine grid, for plotting over the data.
   const auto [lo, hi] = std::minmax_element(c.begin(), c.end());
@@ -300,32 +293,19 @@ int fit_transition_table(const FitOptions& o) {
     out.rows.push_back({x, q(sq, "B") + q(sq, "D") * s,
                         q(sig, "B") + q(sig, "D") / (1 + std::exp(-(x - q(sig, "C_t")) / q(sig, "width")))});
   }
-  emit(out, o.output);
-  return 0;
+  result.table = out;
+  return result;
 }
 
 }  // namespace
 
-int fit(const FitOptions& o) {
+FitOutput fit(const FitOptions& o) {
   if (o.form == "saturation") return fit_saturation_files(o);
   if (o.form == "transition") return fit_transition_table(o);
   throw std::invalid_argument("fit: unknown form '" + o.form + "' (allowed: saturation, transition)");
 }
 
-CLI::Validator insitu_measure_validator() {
-  return CLI::Validator(
-      [](std::string& s) -> std::string {
-        try {
-          parse_insitu_measures(s);
-          return "";
-        } catch (const std::invalid_argument& e) {
-          return e.what();
-        }
-      },
-      "W,area,temperature", "MEASURES");
-}
-
-int export_run(const ExportOptions& o) {
+std::size_t export_run(const ExportOptions& o) {
   const ExportFormat format = parse_export_format(o.format);
   const RunFile run(o.run_file);
   const FrameRange frames = parse_frame_range(o.frames, run.times().size());
@@ -341,57 +321,7 @@ int export_run(const ExportOptions& o) {
     throw;
   }
   std::filesystem::rename(temporary, o.output);
-  std::fprintf(stderr, "granseg: wrote %s (%zu frames of %zu particles, %s)\n", o.output.c_str(), frames.count(),
-               run.species().size(), o.format.c_str());
-  return 0;
-}
-
-AnalysisCommands::AnalysisCommands(CLI::App& app) {
-  auto& a = analyze_options_;
-  analyze_ = app.add_subcommand("analyze", "measure W, available area, Voronoi densities, temperatures from a run file");
-  analyze_->add_option("run", a.run_file, "run file (H5MD) written by granseg run")->required();
-  analyze_->add_option("--measure", a.measures, "comma list of W, area, voronoi, temperature")->capture_default_str();
-  analyze_->add_option("-o,--output-prefix", a.prefix, "tables go to PREFIX.<measure>.dat (default: run file without .h5)");
-  analyze_->add_option("--from", a.from, "use only stored frames with t >= this, s");
-  analyze_->add_option("--to", a.to, "use only stored frames with t <= this, s");
-  analyze_->add_option("--pixel", a.stripe.pixel, "W: pixel side in units of R_c")->capture_default_str()->check(CLI::PositiveNumber);
-  analyze_->add_option("--blur", a.stripe.blur, "W: Gaussian standard deviation in units of R_c (0 = none)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  analyze_->add_option("--threshold", a.stripe.threshold, "W: blurred coverage above which a pixel is in a c domain")
-      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
-  analyze_->add_option("--bins", a.bins, "voronoi: histogram bins over [0, rho_max]")->capture_default_str()->check(CLI::Range(1, 100000));
-  analyze_->add_option("--rho-max", a.rho_max, "voronoi: upper end of the histogram")->capture_default_str()->check(CLI::PositiveNumber);
-  analyze_->add_option("--min-peak", a.min_peak, "voronoi: ignore peaks lower than this fraction of the highest bin")
-      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
-  analyze_->add_flag("!--no-h5", a.write_h5, "do not write /analysis into the run file");
-
-  auto& f = fit_options_;
-  fit_ = app.add_subcommand("fit", "fit saturation values (W(t), available area(t)) or the W_sat(C) transition");
-  fit_->add_option("form", f.form, "saturation or transition")->required()->check(CLI::IsMember({"saturation", "transition"}));
-  fit_->add_option("tables", f.files, "saturation: one table per run (runs at the same parameters) from granseg analyze; transition: a C, W_sat, error table")->required();
-  fit_->add_option("--column", f.column, "saturation: the column to fit, e.g. W_m or available_area");
-  fit_->add_option("--from", f.from, "saturation: fit only rows with time_s >= this, s");
-  fit_->add_option("--compacity", f.compacity, "saturation: C to print (default: the tables' 'compacity' key)");
-  fit_->add_option("--c-column", f.c_column, "transition: compacity column")->capture_default_str();
-  fit_->add_option("--w-column", f.w_column, "transition: W_sat column")->capture_default_str();
-  fit_->add_option("--error-column", f.error_column, "transition: error column (absent: unweighted)")->capture_default_str();
-  fit_->add_option("-o,--output", f.output, "also write the result table to this file");
-
-  auto& e = export_options_;
-  export_ = app.add_subcommand("export", "write a run's stored frames as extended XYZ (OVITO, ASE) or a LAMMPS text dump "
-                                         "(OVITO, VMD, MDAnalysis)");
-  export_->add_option("run", e.run_file, "run file (H5MD) written by granseg run")->required()->check(CLI::ExistingFile);
-  export_->add_option("--format", e.format, "extxyz or lammps-dump")->required()->check(CLI::IsMember({"extxyz", "lammps-dump"}));
-  export_->add_option("--frames", e.frames, "stored frames FIRST:LAST[:STRIDE], 0-based, inclusive (default: all)");
-  export_->add_option("-o,--output", e.output, "output file")->required();
-}
-
-bool AnalysisCommands::parsed() const { return analyze_->parsed() || fit_->parsed() || export_->parsed(); }
-
-int AnalysisCommands::run() const {
-  if (analyze_->parsed()) return analyze(analyze_options_);
-  if (export_->parsed()) return export_run(export_options_);
-  return fit(fit_options_);
+  return frames.count();
 }
 
 }  // namespace granseg::analysis
