@@ -1,15 +1,23 @@
 # One helper registers every test with its area label (engine, init, analysis, figures, ...).
+# The binaries whose tests take a second or two in all are also of the tier `unit` (`ctest -L
+# unit`, seconds): each runs as one CTest test, because the labels of discovered tests cannot be
+# lists; the others are discovered test by test.
 include(GoogleTest)
 function(granseg_test name label)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE granseg_sim GTest::gtest_main granseg_warnings)
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  if("unit" IN_LIST ARGN)
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES LABELS "${label};unit")
+  else()
+    gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
-granseg_test(test_primitives engine)
+granseg_test(test_primitives engine unit)
 granseg_test(test_physics engine)
 granseg_test(test_engine engine)
-granseg_test(test_scene_file engine)
+granseg_test(test_scene_file engine unit)
 granseg_test(test_initial init)
 granseg_test(test_paper_params init)
 granseg_test(test_stability stability)
@@ -49,7 +57,7 @@ set_tests_properties(cli_run_without_locks PROPERTIES LABELS "engine;reliability
 
 # Analysis: measures on exactly known configurations, fits, and the run-file paths.
 foreach(t test_analysis_measures test_analysis_fits test_analysis_io test_analysis_domains)
-  granseg_test(${t} analysis)
+  granseg_test(${t} analysis unit)
   target_link_libraries(${t} PRIVATE granseg_analysis)
 endforeach()
 target_compile_definitions(test_analysis_io PRIVATE GRANSEG_EXE="$<TARGET_FILE:granseg>")
@@ -81,7 +89,9 @@ endforeach()
 add_executable(test_claims test_claims.cpp)
 target_link_libraries(test_claims PRIVATE granseg_figures GTest::gtest_main granseg_warnings)
 target_compile_definitions(test_claims PRIVATE GRANSEG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(test_claims PROPERTIES LABELS figures DISCOVERY_TIMEOUT 60)
+# The claims on their control tables: under a second, so also of the tier unit (one CTest test).
+add_test(NAME test_claims COMMAND test_claims)
+set_tests_properties(test_claims PROPERTIES LABELS "figures;unit")
 
 # The same figure target through a Slurm job array (skipped without a Slurm controller).
 add_test(NAME figure_pipeline_on_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_slurm.sh $<TARGET_FILE:granseg-figure>)
