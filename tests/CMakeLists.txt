@@ -76,6 +76,11 @@ set(test_figures ${CMAKE_BINARY_DIR}/figures-out)
 add_test(NAME figures_quick_data
          COMMAND granseg-figure make all --profile quick --jobs 2 --granseg $<TARGET_FILE:granseg> --out ${test_figures})
 set_tests_properties(figures_quick_data PROPERTIES FIXTURES_SETUP quick_figures LABELS figures TIMEOUT 1800)
+# make discrepancies' chain (plan, runs, tables, studies/study.gp) on its smallest study at the
+# quick profile: the noise's two readings on the standard scene, 12 runs of 40 s at 1/16 tray.
+add_test(NAME discrepancies_quick_study5
+         COMMAND granseg-figure make study5 --profile quick --jobs 2 --granseg $<TARGET_FILE:granseg> --out ${test_figures})
+set_tests_properties(discrepancies_quick_study5 PROPERTIES LABELS figures TIMEOUT 600)
 foreach(fig IN LISTS GRANSEG_FIGURE_IDS)
   add_test(NAME figure_claim_${fig} COMMAND granseg-figure check ${fig} --profile quick --out ${test_figures})
   # 77: the profile marks the claim realisation-dependent at its size; reported, not judged.

@@ -19,7 +19,7 @@ set xtics () rotate by -25 font ',10' scale 0
 do for [k=0:blocks-1] { set xtics add (series_title(k) k) }
 set ylabel 'segregation index (0: mixed start, 1: one c cluster)'
 set yrange [-0.1:*]
-set key top right box opaque
+unset key
 set bmargin 7
 set arrow 1 from graph 0, first threshold to graph 1, first threshold nohead dt 2 lc rgb 'gray30'
 set label 1 sprintf('segregated (claims.toml): index >= %s', threshold) at graph 0.01, first threshold offset 0,0.6 font ',9' tc rgb 'gray30'
