@@ -10,7 +10,7 @@ FIRST_SEED ?= 1
 # The figures: the [figN] tables of paper_params/figures.toml (CMake and the tests read the same list).
 FIGURES := $(shell sed -n 's/^\[\(fig[0-9]*\)\]$$/\1/p' paper_params/figures.toml)
 
-.PHONY: all deps build test bench clean figures discrepancies fig1-movie speed-accuracy nightly $(FIGURES)
+.PHONY: all deps build test bench clean format format-check figures discrepancies fig1-movie speed-accuracy nightly $(FIGURES)
 
 all: build
 
@@ -50,6 +50,13 @@ nightly: build
 # make speed-accuracy [JOBS=2]: figures/out/speed_accuracy.{dat,png,pdf} (bench/speed_accuracy.sh).
 speed-accuracy: build
 	bash bench/speed_accuracy.sh $(BUILD) figures/out --jobs $(jobs)
+
+# make format: apply .clang-format to the C++ sources; make format-check: fail where they differ.
+format:
+	git ls-files '*.cpp' '*.hpp' | xargs clang-format --style=file:.clang-format -i
+
+format-check:
+	git ls-files '*.cpp' '*.hpp' | xargs clang-format --style=file:.clang-format --dry-run --Werror
 
 bench: build
 	bash bench/run_all.sh $(BUILD)

@@ -19,7 +19,10 @@ inline CDisks select_c(const std::vector<double>& x, const std::vector<double>& 
   CDisks c;
   c.radius = radius_c;
   for (std::size_t i = 0; i < x.size(); ++i)
-    if (species[i] == kC) { c.x.push_back(x[i]); c.y.push_back(y[i]); }
+    if (species[i] == kC) {
+      c.x.push_back(x[i]);
+      c.y.push_back(y[i]);
+    }
   return c;
 }
 

@@ -17,10 +17,11 @@ namespace granseg::analysis {
 // bond (a p no longer fits between c and wall, so their excluded areas overlap).
 // With no c's the three fractions are NaN.
 struct ClusterStats {
-  std::vector<int> sizes;            // size of every cluster (singletons included), descending
-  double mean_size_per_c = 0;        // sum s^2 / sum s: the size of the cluster an average c is in
-  double largest_fraction = 0;       // largest cluster / N_c
-  double wall_attached_fraction = 0; // fraction of c's in clusters of >= min_size that have a member within touch_m of any wall
+  std::vector<int> sizes;       // size of every cluster (singletons included), descending
+  double mean_size_per_c = 0;   // sum s^2 / sum s: the size of the cluster an average c is in
+  double largest_fraction = 0;  // largest cluster / N_c
+  double wall_attached_fraction =
+      0;  // fraction of c's in clusters of >= min_size that have a member within touch_m of any wall
 };
 ClusterStats c_clusters(const CDisks& c, const Box& box, double bond_m, int min_size, double touch_m);
 
@@ -29,7 +30,9 @@ ClusterStats c_clusters(const CDisks& c, const Box& box, double bond_m, int min_
 // y = 0 and y = Ly (corners belong to both). 1 for a uniform arrangement; NaN where the bulk has no c.
 // A c belongs to a strip when its centre is closer than strip_m to that wall; 2 strip_m must be
 // below both box lengths, so that the bulk is not empty.
-struct WallDensity { double x_walls = 0, y_walls = 0; };
+struct WallDensity {
+  double x_walls = 0, y_walls = 0;
+};
 WallDensity wall_density(const CDisks& c, const Box& box, double strip_m);
 
 // Anisotropy of the c domains: correlation lengths of the c coverage field (the pixel image of

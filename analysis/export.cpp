@@ -9,15 +9,14 @@
 namespace granseg::analysis {
 namespace {
 
-std::size_t frame_index(const std::string& text, std::size_t fallback, std::size_t stored_frames, const std::string& whole) {
+std::size_t frame_index(const std::string& text, std::size_t fallback, std::size_t stored_frames,
+                        const std::string& whole) {
   if (text.empty()) return fallback;
   std::size_t used = 0;
   long long v = -1;
   try {
     v = std::stoll(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
+  } catch (const std::exception&) { used = 0; }
   if (used != text.size() || v < 0 || static_cast<std::size_t>(v) >= stored_frames)
     throw std::invalid_argument("--frames '" + whole + "': '" + text + "' is not a stored frame (allowed 0 ... " +
                                 std::to_string(stored_frames - 1) + ")");
@@ -118,12 +117,13 @@ FrameRange parse_frame_range(const std::string& text, std::size_t stored_frames)
   if (text.empty()) return r;
   const auto first_colon = text.find(':');
   if (first_colon == std::string::npos)
-    throw std::invalid_argument("--frames '" + text + "': expected FIRST:LAST or FIRST:LAST:STRIDE (stored frames 0 ... " +
+    throw std::invalid_argument("--frames '" + text +
+                                "': expected FIRST:LAST or FIRST:LAST:STRIDE (stored frames 0 ... " +
                                 std::to_string(stored_frames - 1) + ")");
   const auto second_colon = text.find(':', first_colon + 1);
   r.first = frame_index(text.substr(0, first_colon), 0, stored_frames, text);
-  const std::string last = text.substr(first_colon + 1, second_colon == std::string::npos ? std::string::npos
-                                                                                        : second_colon - first_colon - 1);
+  const std::string last = text.substr(
+      first_colon + 1, second_colon == std::string::npos ? std::string::npos : second_colon - first_colon - 1);
   r.last = frame_index(last, stored_frames - 1, stored_frames, text);
   if (second_colon != std::string::npos) {
     const std::string stride = text.substr(second_colon + 1);
@@ -131,15 +131,12 @@ FrameRange parse_frame_range(const std::string& text, std::size_t stored_frames)
     long long s = 0;
     try {
       s = std::stoll(stride, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
+    } catch (const std::exception&) { used = 0; }
     if (used != stride.size() || s < 1)
       throw std::invalid_argument("--frames '" + text + "': stride '" + stride + "' must be a whole number >= 1");
     r.stride = static_cast<std::size_t>(s);
   }
-  if (r.last < r.first)
-    throw std::invalid_argument("--frames '" + text + "': the last frame comes before the first");
+  if (r.last < r.first) throw std::invalid_argument("--frames '" + text + "': the last frame comes before the first");
   return r;
 }
 

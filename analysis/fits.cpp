@@ -75,7 +75,8 @@ std::vector<double> to_vec(const gsl_vector* v) {
 int residuals(const gsl_vector* qv, void* params, gsl_vector* f) {
   const auto* d = static_cast<const Data*>(params);
   const auto q = to_vec(qv);
-  for (std::size_t i = 0; i < d->x->size(); ++i) gsl_vector_set(f, i, d->model->eval(q, (*d->x)[i], nullptr) - (*d->y)[i]);
+  for (std::size_t i = 0; i < d->x->size(); ++i)
+    gsl_vector_set(f, i, d->model->eval(q, (*d->x)[i], nullptr) - (*d->y)[i]);
   return GSL_SUCCESS;
 }
 
@@ -124,7 +125,10 @@ FitResult least_squares(const Model& m, const std::vector<double>& x, const std:
   FitResult r;
   r.weighted = !err.empty();
   const std::size_t n = x.size(), p = q0.size();
-  if (std::string bad = check_inputs(x, y, err, p); !bad.empty()) { r.reason = bad; return r; }
+  if (std::string bad = check_inputs(x, y, err, p); !bad.empty()) {
+    r.reason = bad;
+    return r;
+  }
   gsl_set_error_handler_off();  // report through the return codes, never abort()
 
   Data data{&m, &x, &y};
@@ -145,7 +149,8 @@ FitResult least_squares(const Model& m, const std::vector<double>& x, const std:
                           : gsl_multifit_nlinear_init(&q.vector, &fdf, w);
   int info = 0;
   const int max_iterations = 500;
-  if (status == GSL_SUCCESS) status = gsl_multifit_nlinear_driver(max_iterations, 1e-12, 1e-12, 0.0, nullptr, nullptr, &info, w);
+  if (status == GSL_SUCCESS)
+    status = gsl_multifit_nlinear_driver(max_iterations, 1e-12, 1e-12, 0.0, nullptr, nullptr, &info, w);
   r.iterations = static_cast<int>(gsl_multifit_nlinear_niter(w));
   const gsl_vector* f = gsl_multifit_nlinear_residual(w);
   gsl_blas_ddot(f, f, &r.chi2);
@@ -220,7 +225,8 @@ FitResult fit_saturation(const std::vector<double>& t, const std::vector<double>
   };
   if (t.size() < 2 || t.size() != y.size()) {
     FitResult r;
-    r.reason = t.size() != y.size() ? "t and y have different lengths" : "too few points (" + std::to_string(t.size()) + ") for 3 parameters";
+    r.reason = t.size() != y.size() ? "t and y have different lengths"
+                                    : "too few points (" + std::to_string(t.size()) + ") for 3 parameters";
     return r;
   }
   // Start: late mean, first value, and the time the curve has covered 1 - 1/e of its change.
@@ -228,7 +234,10 @@ FitResult fit_saturation(const std::vector<double>& t, const std::vector<double>
   const double target = y_sat - (y_sat - y_0) / std::exp(1.0);
   double tau = (t.back() - t.front()) / 5;
   for (std::size_t i = 0; i < t.size(); ++i)
-    if ((y_sat - y_0) * (y[i] - target) >= 0) { tau = std::max(t[i] - t.front(), (t.back() - t.front()) / t.size()); break; }
+    if ((y_sat - y_0) * (y[i] - target) >= 0) {
+      tau = std::max(t[i] - t.front(), (t.back() - t.front()) / t.size());
+      break;
+    }
   if (!(tau > 0)) tau = 1;
   return least_squares(m, t, y, {}, {y_sat, y_0, std::log(tau)});
 }
@@ -253,7 +262,11 @@ double linear_sqrt_fit(const std::vector<double>& c, const std::vector<double>& 
   for (std::size_t i = 0; i < c.size(); ++i) {
     const double wt = err.empty() ? 1.0 : 1.0 / (err[i] * err[i]);
     const double s = c[i] > c_t ? std::sqrt(c[i] - c_t) : 0.0;
-    s00 += wt; s01 += wt * s; s11 += wt * s * s; r0 += wt * w[i]; r1 += wt * s * w[i];
+    s00 += wt;
+    s01 += wt * s;
+    s11 += wt * s * s;
+    r0 += wt * w[i];
+    r1 += wt * s * w[i];
   }
   const double det = s00 * s11 - s01 * s01;
   if (!(std::abs(det) > 1e-300)) return std::numeric_limits<double>::infinity();
@@ -270,12 +283,17 @@ double linear_sqrt_fit(const std::vector<double>& c, const std::vector<double>& 
 
 }  // namespace
 
-FitResult fit_sqrt_transition(const std::vector<double>& c, const std::vector<double>& w, const std::vector<double>& err) {
+FitResult fit_sqrt_transition(const std::vector<double>& c, const std::vector<double>& w,
+                              const std::vector<double>& err) {
   Model m;
   m.names = {"B", "D", "C_t"};
   m.log_scale = {false, false, false};
   m.eval = sqrt_form;
-  if (std::string bad = check_inputs(c, w, err, 3); !bad.empty()) { FitResult r; r.reason = bad; return r; }
+  if (std::string bad = check_inputs(c, w, err, 3); !bad.empty()) {
+    FitResult r;
+    r.reason = bad;
+    return r;
+  }
   // The model's kink makes the least-squares surface rough in C_t: start from the best C_t
   // on a grid (B and D solved linearly there), between the lowest and highest compacity.
   const auto [lo, hi] = std::minmax_element(c.begin(), c.end());
@@ -285,12 +303,18 @@ FitResult fit_sqrt_transition(const std::vector<double>& c, const std::vector<do
     const double ct = *lo + (*hi - *lo) * (k + 0.5) / grid;
     double b = 0, d = 0;
     const double chi2 = linear_sqrt_fit(c, w, err, ct, &b, &d);
-    if (chi2 < best) { best = chi2; b0 = b; d0 = d; ct0 = ct; }
+    if (chi2 < best) {
+      best = chi2;
+      b0 = b;
+      d0 = d;
+      ct0 = ct;
+    }
   }
   return least_squares(m, c, w, err, {b0, d0, ct0});
 }
 
-FitResult fit_sigmoid_transition(const std::vector<double>& c, const std::vector<double>& w, const std::vector<double>& err) {
+FitResult fit_sigmoid_transition(const std::vector<double>& c, const std::vector<double>& w,
+                                 const std::vector<double>& err) {
   Model m;
   m.names = {"B", "D", "C_t", "width"};
   m.log_scale = {false, false, false, true};
@@ -306,7 +330,11 @@ FitResult fit_sigmoid_transition(const std::vector<double>& c, const std::vector
     }
     return q[0] + q[1] * s;
   };
-  if (std::string bad = check_inputs(c, w, err, 4); !bad.empty()) { FitResult r; r.reason = bad; return r; }
+  if (std::string bad = check_inputs(c, w, err, 4); !bad.empty()) {
+    FitResult r;
+    r.reason = bad;
+    return r;
+  }
   // Start: the data's range and the compacity where W crosses its midpoint.
   std::vector<std::size_t> order(c.size());
   std::iota(order.begin(), order.end(), 0);
@@ -316,7 +344,10 @@ FitResult fit_sigmoid_transition(const std::vector<double>& c, const std::vector
   double ct = 0.5 * (c[order.front()] + c[order.back()]);
   for (std::size_t k = 1; k < order.size(); ++k) {
     const double a = w[order[k - 1]], b = w[order[k]];
-    if ((a - mid) * (b - mid) <= 0 && a != b) { ct = c[order[k - 1]] + (mid - a) / (b - a) * (c[order[k]] - c[order[k - 1]]); break; }
+    if ((a - mid) * (b - mid) <= 0 && a != b) {
+      ct = c[order[k - 1]] + (mid - a) / (b - a) * (c[order[k]] - c[order[k - 1]]);
+      break;
+    }
   }
   const double sign = w[order.back()] >= w[order.front()] ? 1.0 : -1.0;
   const double width = std::max(1e-12, (c[order.back()] - c[order.front()]) / 10);

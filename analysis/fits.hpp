@@ -16,8 +16,8 @@ struct FitResult {
   bool converged = false;
   std::string reason;  // why it failed (empty when converged)
   std::vector<FitParameter> parameters;
-  double chi2 = 0;     // sum of squared (weighted) residuals
-  int dof = 0;         // points - parameters
+  double chi2 = 0;  // sum of squared (weighted) residuals
+  int dof = 0;      // points - parameters
   int iterations = 0;
   bool weighted = false;
   // Unweighted fits scale the covariance by chi2/dof (the scatter measures the noise);

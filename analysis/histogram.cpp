@@ -14,9 +14,18 @@ Histogram normalized_histogram(const std::vector<double>& values, double low, do
   h.high = high;
   h.density.assign(static_cast<std::size_t>(bins), 0.0);
   for (double v : values) {
-    if (!std::isfinite(v)) { ++h.not_finite; continue; }
-    if (v < low) { ++h.below; continue; }
-    if (v > high) { ++h.above; continue; }
+    if (!std::isfinite(v)) {
+      ++h.not_finite;
+      continue;
+    }
+    if (v < low) {
+      ++h.below;
+      continue;
+    }
+    if (v > high) {
+      ++h.above;
+      continue;
+    }
     const auto k = std::min(static_cast<std::size_t>((v - low) / h.bin_width()), h.density.size() - 1);
     h.density[k] += 1;
     ++h.samples;
@@ -28,10 +37,14 @@ Histogram normalized_histogram(const std::vector<double>& values, double low, do
 
 const char* to_string(PeakWidthStatus s) {
   switch (s) {
-    case PeakWidthStatus::kOk: return "ok";
-    case PeakWidthStatus::kOpenLow: return "no_width_open_at_low_end";
-    case PeakWidthStatus::kOpenHigh: return "no_width_open_at_high_end";
-    case PeakWidthStatus::kOpenBoth: return "no_width_open_at_both_ends";
+    case PeakWidthStatus::kOk:
+      return "ok";
+    case PeakWidthStatus::kOpenLow:
+      return "no_width_open_at_low_end";
+    case PeakWidthStatus::kOpenHigh:
+      return "no_width_open_at_high_end";
+    case PeakWidthStatus::kOpenBoth:
+      return "no_width_open_at_both_ends";
   }
   return "?";
 }
@@ -75,9 +88,12 @@ std::vector<Peak> find_peaks(const Histogram& h, double min_relative_height) {
     const Walk l = walk(h, k, -1, 0.75 * d, &p.left);
     const Walk r = walk(h, k, +1, 0.75 * d, &p.right);
     if (l == Walk::kHigher || r == Walk::kHigher) continue;
-    if (l == Walk::kOpen && r == Walk::kOpen) p.status = PeakWidthStatus::kOpenBoth;
-    else if (l == Walk::kOpen) p.status = PeakWidthStatus::kOpenLow;
-    else if (r == Walk::kOpen) p.status = PeakWidthStatus::kOpenHigh;
+    if (l == Walk::kOpen && r == Walk::kOpen)
+      p.status = PeakWidthStatus::kOpenBoth;
+    else if (l == Walk::kOpen)
+      p.status = PeakWidthStatus::kOpenLow;
+    else if (r == Walk::kOpen)
+      p.status = PeakWidthStatus::kOpenHigh;
     peaks.push_back(p);
   }
   return peaks;

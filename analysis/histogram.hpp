@@ -8,9 +8,9 @@
 namespace granseg::analysis {
 
 struct Histogram {
-  double low = 0, high = 1;     // range of the bins
-  std::vector<double> density;  // counts / (samples in range * bin width): unit area
-  std::size_t samples = 0;      // values inside [low, high]
+  double low = 0, high = 1;                          // range of the bins
+  std::vector<double> density;                       // counts / (samples in range * bin width): unit area
+  std::size_t samples = 0;                           // values inside [low, high]
   std::size_t below = 0, above = 0, not_finite = 0;  // values left out
   double bin_width() const { return (high - low) / static_cast<double>(density.size()); }
   double centre(std::size_t k) const { return low + (static_cast<double>(k) + 0.5) * bin_width(); }

@@ -13,7 +13,8 @@ namespace granseg::analysis {
 
 class InSituObserver final : public Observer {
  public:
-  InSituObserver(const Scene& scene, std::vector<Measure> measures, const StripeWidthParams& stripe, H5mdWriter& writer);
+  InSituObserver(const Scene& scene, std::vector<Measure> measures, const StripeWidthParams& stripe,
+                 H5mdWriter& writer);
   void on_frame(const Frame& frame) override;
 
  private:

@@ -11,10 +11,14 @@ namespace granseg::analysis {
 
 const char* measure_name(Measure m) {
   switch (m) {
-    case Measure::kStripeWidth: return "W";
-    case Measure::kAvailableArea: return "area";
-    case Measure::kVoronoi: return "voronoi";
-    case Measure::kTemperature: return "temperature";
+    case Measure::kStripeWidth:
+      return "W";
+    case Measure::kAvailableArea:
+      return "area";
+    case Measure::kVoronoi:
+      return "voronoi";
+    case Measure::kTemperature:
+      return "temperature";
   }
   return "?";
 }
@@ -22,9 +26,12 @@ const char* measure_name(Measure m) {
 std::vector<Measure> all_measures() {
   return {Measure::kStripeWidth, Measure::kAvailableArea, Measure::kVoronoi, Measure::kTemperature};
 }
-std::vector<Measure> per_frame_measures() { return {Measure::kStripeWidth, Measure::kAvailableArea, Measure::kTemperature}; }
+std::vector<Measure> per_frame_measures() {
+  return {Measure::kStripeWidth, Measure::kAvailableArea, Measure::kTemperature};
+}
 
-std::vector<Measure> parse_measures(const std::string& list, const std::vector<Measure>& allowed, const std::string& option) {
+std::vector<Measure> parse_measures(const std::string& list, const std::vector<Measure>& allowed,
+                                    const std::string& option) {
   std::string names;
   for (Measure m : allowed) names += (names.empty() ? "" : ", ") + std::string(measure_name(m));
   std::vector<Measure> out;
@@ -65,7 +72,9 @@ std::vector<std::pair<std::string, double>> scalar_measures(const FrameView& f, 
   const CDisks c = need_c ? select_c(f.x, f.y, f.species, ctx.radius[kC]) : CDisks{};
   for (Measure m : which) {
     switch (m) {
-      case Measure::kStripeWidth: out.emplace_back("W", stripe_width(c, ctx.box, ctx.stripe)); break;
+      case Measure::kStripeWidth:
+        out.emplace_back("W", stripe_width(c, ctx.box, ctx.stripe));
+        break;
       case Measure::kAvailableArea:
         out.emplace_back("available_area", available_area_fraction(c, ctx.box, ctx.radius[kP]));
         break;
@@ -79,7 +88,8 @@ std::vector<std::pair<std::string, double>> scalar_measures(const FrameView& f, 
         }
         break;
       }
-      case Measure::kVoronoi: break;
+      case Measure::kVoronoi:
+        break;
     }
   }
   return out;

@@ -70,7 +70,8 @@ AnalysisOutput analyze(const AnalyzeOptions& o) {
   const auto measures = parse_measures(o.measures, all_measures(), "--measure");
   if (!(o.stripe.pixel > 0)) throw std::invalid_argument("--pixel must be > 0 (units of R_c)");
   if (!(o.stripe.blur >= 0)) throw std::invalid_argument("--blur must be >= 0 (units of R_c)");
-  if (!(o.stripe.threshold > 0 && o.stripe.threshold < 1)) throw std::invalid_argument("--threshold must lie in (0, 1)");
+  if (!(o.stripe.threshold > 0 && o.stripe.threshold < 1))
+    throw std::invalid_argument("--threshold must lie in (0, 1)");
   Collected c;
   Box box;
   double compacity = NAN;
@@ -84,8 +85,7 @@ AnalysisOutput analyze(const AnalyzeOptions& o) {
       throw std::invalid_argument(o.run_file + ": no c particles, so W, area and voronoi are undefined");
     if (has(measures, Measure::kAvailableArea) && std::isnan(run.radius()[kP]))
       throw std::invalid_argument(o.run_file + ": no p particles, so the area available to p's has no R_p");
-    if (!run.complete())
-      result.warnings.push_back(o.run_file + " is not marked complete");
+    if (!run.complete()) result.warnings.push_back(o.run_file + " is not marked complete");
     MeasureContext ctx;
     ctx.box = box;
     ctx.radius = run.radius();
@@ -121,21 +121,25 @@ AnalysisOutput analyze(const AnalyzeOptions& o) {
     }
     if (c.time.empty()) {
       const auto& ts = run.times();
-      throw std::invalid_argument(o.run_file + ": no stored frame with " + number(o.from) + " <= t <= " + number(o.to) +
-                                  " s (--from/--to); the file has " + std::to_string(ts.size()) + " frames" +
-                                  (ts.empty() ? "" : ", t = " + number(ts.front()) + " .. " + number(ts.back()) + " s"));
+      throw std::invalid_argument(
+          o.run_file + ": no stored frame with " + number(o.from) + " <= t <= " + number(o.to) +
+          " s (--from/--to); the file has " + std::to_string(ts.size()) + " frames" +
+          (ts.empty() ? "" : ", t = " + number(ts.front()) + " .. " + number(ts.back()) + " s"));
     }
   }  // the read-only handle is closed before the file is reopened for writing
 
   const std::string prefix = o.prefix.empty() ? default_prefix(o.run_file) : o.prefix;
-  const std::vector<std::pair<std::string, std::string>> base_keys = {
-      {"run_file", o.run_file}, {"compacity", number(compacity)}, {"frames", std::to_string(c.time.size())},
-      {"from_s", number(c.time.front())}, {"to_s", number(c.time.back())}};
+  const std::vector<std::pair<std::string, std::string>> base_keys = {{"run_file", o.run_file},
+                                                                      {"compacity", number(compacity)},
+                                                                      {"frames", std::to_string(c.time.size())},
+                                                                      {"from_s", number(c.time.front())},
+                                                                      {"to_s", number(c.time.back())}};
   std::vector<std::pair<std::string, Table>> tables;
   std::vector<AnalysisGroup> groups;
   if (has(measures, Measure::kStripeWidth)) {
     auto keys = base_keys;
-    keys.insert(keys.end(), {{"pixel_R_c", number(o.stripe.pixel)}, {"blur_R_c", number(o.stripe.blur)},
+    keys.insert(keys.end(), {{"pixel_R_c", number(o.stripe.pixel)},
+                             {"blur_R_c", number(o.stripe.blur)},
                              {"threshold", number(o.stripe.threshold)}});
     tables.emplace_back("W", time_table(c, {{"W", "W_m"}}, keys, "mean stripe width W of the c domains along x"));
     groups.push_back(time_series("W", c.step, c.time, c.series.at("W")));
@@ -148,9 +152,11 @@ AnalysisOutput analyze(const AnalyzeOptions& o) {
   if (has(measures, Measure::kTemperature)) {
     std::vector<std::pair<std::string, std::string>> cols;
     for (const char* s : {"c", "p"})
-      for (const char* k : {"_x", "_y", ""}) cols.emplace_back(std::string("temperature_") + s + k, std::string("T_") + s + k + "_J");
-    tables.emplace_back("temperature", time_table(c, cols, base_keys,
-                                                  "granular temperature T = m <(v - <v>)^2> per species and component, J"));
+      for (const char* k : {"_x", "_y", ""})
+        cols.emplace_back(std::string("temperature_") + s + k, std::string("T_") + s + k + "_J");
+    tables.emplace_back(
+        "temperature",
+        time_table(c, cols, base_keys, "granular temperature T = m <(v - <v>)^2> per species and component, J"));
     for (const auto& col : cols) groups.push_back(time_series(col.first, c.step, c.time, c.series.at(col.first)));
   }
   if (has(measures, Measure::kVoronoi)) {
@@ -159,8 +165,10 @@ AnalysisOutput analyze(const AnalyzeOptions& o) {
     Table t;
     t.comments.push_back("granseg analyze: normalised histogram of the Voronoi densities rho_i of the c's (unit area)");
     t.keys = base_keys;
-    t.keys.insert(t.keys.end(), {{"cells", std::to_string(h.samples)}, {"above_range", std::to_string(h.above)},
-                                 {"bins", std::to_string(o.bins)}, {"rho_max", number(o.rho_max)},
+    t.keys.insert(t.keys.end(), {{"cells", std::to_string(h.samples)},
+                                 {"above_range", std::to_string(h.above)},
+                                 {"bins", std::to_string(o.bins)},
+                                 {"rho_max", number(o.rho_max)},
                                  {"peaks", std::to_string(peaks.size())}});
     AnalysisGroup g;
     g.name = "voronoi_histogram";
@@ -228,13 +236,19 @@ FitOutput fit_saturation_files(const FitOptions& o) {
     const auto y = t.column(o.column, o.files[k]);
     std::vector<double> ts, ys;
     for (std::size_t i = 0; i < time.size(); ++i)
-      if (time[i] >= o.from) { ts.push_back(time[i]); ys.push_back(y[i]); }
+      if (time[i] >= o.from) {
+        ts.push_back(time[i]);
+        ys.push_back(y[i]);
+      }
     const FitResult r = fit_saturation(ts, ys);
     const std::string p = "run_" + std::to_string(k + 1) + ".";
     out.keys.emplace_back(p + "file", o.files[k]);
     out.keys.emplace_back(p + "points", std::to_string(ts.size()));
     add_parameters(&out, p, r);
-    if (!r.converged) { failed = true; continue; }
+    if (!r.converged) {
+      failed = true;
+      continue;
+    }
     y_sat.push_back(r.parameter("y_sat").value);
     y_sat_error.push_back(r.parameter("y_sat").error);
     if (std::isnan(o.compacity))
@@ -253,7 +267,7 @@ FitOutput fit_saturation_files(const FitOptions& o) {
   // Several runs: their mean and its standard error (two runs: half their difference, Figs. 5
   // and 6); one run: its fit error.
   const RunMean point = y_sat.size() > 1 ? combine_runs(y_sat) : RunMean{y_sat[0], y_sat_error[0]};
-  out.keys.emplace_back("error_from", y_sat.size() == 2   ? "half the difference of the two runs"
+  out.keys.emplace_back("error_from", y_sat.size() == 2  ? "half the difference of the two runs"
                                       : y_sat.size() > 2 ? "the standard error of the mean over the runs"
                                                          : "the fit (one run)");
   out.columns = {"C", "y_sat", "error"};
@@ -264,17 +278,20 @@ FitOutput fit_saturation_files(const FitOptions& o) {
 
 FitOutput fit_transition_table(const FitOptions& o) {
   FitOutput result;
-  if (o.files.size() != 1) throw std::invalid_argument("fit transition takes one table, got " + std::to_string(o.files.size()));
+  if (o.files.size() != 1)
+    throw std::invalid_argument("fit transition takes one table, got " + std::to_string(o.files.size()));
   const Table t = read_table(o.files[0]);
   const auto c = t.column(o.c_column, o.files[0]);
   const auto w = t.column(o.w_column, o.files[0]);
-  const std::vector<double> err = t.has_column(o.error_column) ? t.column(o.error_column, o.files[0]) : std::vector<double>{};
+  const std::vector<double> err =
+      t.has_column(o.error_column) ? t.column(o.error_column, o.files[0]) : std::vector<double>{};
   const FitResult sq = fit_sqrt_transition(c, w, err);
   const FitResult sig = fit_sigmoid_transition(c, w, err);
   Table out;
   out.comments.push_back("granseg fit transition of " + o.files[0] + ": columns " + o.c_column + ", " + o.w_column +
                          (err.empty() ? " (no column '" + o.error_column + "': unweighted)" : ", " + o.error_column));
-  out.comments.push_back("sqrt: W = B for C < C_t, B + D sqrt(C - C_t) above; sigmoid: W = B + D / (1 + exp(-(C - C_t) / width))");
+  out.comments.push_back(
+      "sqrt: W = B for C < C_t, B + D sqrt(C - C_t) above; sigmoid: W = B + D / (1 + exp(-(C - C_t) / width))");
   add_parameters(&out, "sqrt.", sq);
   add_parameters(&out, "sigmoid.", sig);
   if (!sq.converged || !sig.converged) {

@@ -16,7 +16,7 @@ namespace granseg::analysis {
 struct AnalyzeOptions {
   std::string run_file;
   std::string measures = "W,area,voronoi,temperature";
-  std::string prefix;  // default: the run file's path without ".h5"
+  std::string prefix;                      // default: the run file's path without ".h5"
   double from = -INFINITY, to = INFINITY;  // s, frames with from <= t <= to
   StripeWidthParams stripe;
   int bins = 50;
@@ -39,13 +39,13 @@ struct AnalysisOutput {
 AnalysisOutput analyze(const AnalyzeOptions& options);
 
 struct FitOptions {
-  std::string form;                 // "saturation" or "transition"
-  std::vector<std::string> files;   // saturation: 1 or 2 runs; transition: 1 table
-  std::string column;               // saturation: the y column (e.g. W_m, available_area)
-  double from = -INFINITY;          // saturation: fit t >= from only, s
-  double compacity = NAN;           // saturation: overrides the files' "compacity" key
+  std::string form;                // "saturation" or "transition"
+  std::vector<std::string> files;  // saturation: 1 or 2 runs; transition: 1 table
+  std::string column;              // saturation: the y column (e.g. W_m, available_area)
+  double from = -INFINITY;         // saturation: fit t >= from only, s
+  double compacity = NAN;          // saturation: overrides the files' "compacity" key
   std::string c_column = "C", w_column = "W_sat", error_column = "error";  // transition
-  std::string output;               // also write the result table here
+  std::string output;                                                      // also write the result table here
 };
 
 // The fit's table (parameters as keys; the saturated value, or the fitted curves, as rows).

@@ -29,7 +29,8 @@ CDisks close_packed_cluster(int n, double radius, const Box& box) {
   for (int k = 0; k < n; ++k) {
     const auto [x, y] = sites.at(static_cast<std::size_t>(k)).second;
     if (x < radius || x > box.length_x - radius || y < radius || y > box.length_y - radius)
-      throw std::invalid_argument("close_packed_cluster: " + std::to_string(n) + " c's do not fit the box in one cluster");
+      throw std::invalid_argument("close_packed_cluster: " + std::to_string(n) +
+                                  " c's do not fit the box in one cluster");
     c.x.push_back(x);
     c.y.push_back(y);
   }

@@ -16,7 +16,8 @@ template <class T>
 std::vector<T> read_all(hid_t file, const std::string& file_path, const std::string& name, hid_t type) {
   std::vector<T> out;
   const h5::ReadStatus status = h5::read_dataset(file, name, type, &out);
-  if (status == h5::ReadStatus::kMissing) throw RunFileError(file_path + ": no dataset " + name + " (not a granseg run file?)");
+  if (status == h5::ReadStatus::kMissing)
+    throw RunFileError(file_path + ": no dataset " + name + " (not a granseg run file?)");
   if (status == h5::ReadStatus::kFailed) throw RunFileError(file_path + ": cannot read " + name);
   return out;
 }
@@ -53,9 +54,13 @@ RunFile::RunFile(const std::string& path) : path_(path) {
     species_.resize(sp.size());
     for (std::size_t i = 0; i < sp.size(); ++i) {
       if (sp[i] != kC && sp[i] != kP)
-        throw RunFileError(path + ": /particles/all/species[" + std::to_string(i) + "] = " + std::to_string(sp[i]) + " (allowed 0 = c, 1 = p)");
+        throw RunFileError(path + ": /particles/all/species[" + std::to_string(i) + "] = " + std::to_string(sp[i]) +
+                           " (allowed 0 = c, 1 = p)");
       species_[i] = static_cast<std::uint8_t>(sp[i]);
-      if (std::isnan(radius_[sp[i]])) { radius_[sp[i]] = r[i]; mass_[sp[i]] = m[i]; }
+      if (std::isnan(radius_[sp[i]])) {
+        radius_[sp[i]] = r[i];
+        mass_[sp[i]] = m[i];
+      }
       if (r[i] != radius_[sp[i]] || m[i] != mass_[sp[i]])
         throw RunFileError(path + ": particles of species " + species_name(sp[i]) + " differ in radius or mass");
     }
@@ -71,13 +76,16 @@ RunFile::RunFile(const std::string& path) : path_(path) {
       int complete = 0;
       const h5::ReadStatus compacity_status = h5::read_scalar_attribute(g, "compacity", H5T_NATIVE_DOUBLE, &compacity_);
       const h5::ReadStatus complete_status = h5::read_scalar_attribute(g, "complete", H5T_NATIVE_INT, &complete);
-      const h5::ReadStatus version_status = h5::read_scalar_attribute(g, "model_version", H5T_NATIVE_INT, &model_version_);
+      const h5::ReadStatus version_status =
+          h5::read_scalar_attribute(g, "model_version", H5T_NATIVE_INT, &model_version_);
       const h5::ReadStatus scene_status = h5::read_string_attribute(g, "scene", &scene_text_);
       H5Gclose(g);
       if (version_status != h5::ReadStatus::kOk) model_version_ = 0;
       if (scene_status != h5::ReadStatus::kOk) scene_text_.clear();
-      if (compacity_status == h5::ReadStatus::kFailed) throw RunFileError(path + ": /parameters compacity is not one number");
-      if (complete_status == h5::ReadStatus::kFailed) throw RunFileError(path + ": /parameters complete is not one integer");
+      if (compacity_status == h5::ReadStatus::kFailed)
+        throw RunFileError(path + ": /parameters compacity is not one number");
+      if (complete_status == h5::ReadStatus::kFailed)
+        throw RunFileError(path + ": /parameters complete is not one integer");
       if (compacity_status != h5::ReadStatus::kOk) compacity_ = std::numeric_limits<double>::quiet_NaN();
       complete_ = complete_status == h5::ReadStatus::kOk && complete == 1;
     }
@@ -91,7 +99,8 @@ RunFile::~RunFile() {
   if (file_ >= 0) H5Fclose(file_);
 }
 
-void RunFile::read_vectors(const std::string& name, std::size_t k, std::vector<double>* a, std::vector<double>* b) const {
+void RunFile::read_vectors(const std::string& name, std::size_t k, std::vector<double>* a,
+                           std::vector<double>* b) const {
   hid_t d = H5Dopen2(file_, name.c_str(), H5P_DEFAULT);
   if (d < 0) throw RunFileError(path_ + ": cannot open " + name);
   hid_t space = H5Dget_space(d);
@@ -101,7 +110,8 @@ void RunFile::read_vectors(const std::string& name, std::size_t k, std::vector<d
   if (rank != 3 || dims[1] != n || dims[2] != 2 || k >= dims[0]) {
     H5Sclose(space);
     H5Dclose(d);
-    throw RunFileError(path_ + ": " + name + " is not [frames][" + std::to_string(n) + "][2] with frame " + std::to_string(k));
+    throw RunFileError(path_ + ": " + name + " is not [frames][" + std::to_string(n) + "][2] with frame " +
+                       std::to_string(k));
   }
   hsize_t start[3] = {k, 0, 0}, count[3] = {1, n, 2};
   H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr);
@@ -114,7 +124,10 @@ void RunFile::read_vectors(const std::string& name, std::size_t k, std::vector<d
   if (st < 0) throw RunFileError(path_ + ": cannot read frame " + std::to_string(k) + " of " + name);
   a->resize(n);
   b->resize(n);
-  for (std::size_t i = 0; i < n; ++i) { (*a)[i] = row[2 * i]; (*b)[i] = row[2 * i + 1]; }
+  for (std::size_t i = 0; i < n; ++i) {
+    (*a)[i] = row[2 * i];
+    (*b)[i] = row[2 * i + 1];
+  }
 }
 
 void RunFile::read_frame(std::size_t k, std::vector<double>* x, std::vector<double>* y, std::vector<double>* vx,
@@ -142,8 +155,8 @@ void write_dataset(hid_t group, const char* name, hid_t type, const std::vector<
 
 }  // namespace
 
-AnalysisGroup time_series(const std::string& name, const std::vector<std::int64_t>& step, const std::vector<double>& time,
-                          const std::vector<double>& value) {
+AnalysisGroup time_series(const std::string& name, const std::vector<std::int64_t>& step,
+                          const std::vector<double>& time, const std::vector<double>& value) {
   AnalysisGroup g;
   g.name = name;
   g.integers.emplace_back("step", step);
@@ -155,7 +168,8 @@ AnalysisGroup time_series(const std::string& name, const std::vector<std::int64_
 namespace {
 
 void write_string_attribute(hid_t obj, const std::string& name, const std::string& value, const std::string& where) {
-  if (h5::write_string_attribute(obj, name.c_str(), value) < 0) throw RunFileError(where + ": cannot write attribute " + name);
+  if (h5::write_string_attribute(obj, name.c_str(), value) < 0)
+    throw RunFileError(where + ": cannot write attribute " + name);
 }
 
 void fill_group(hid_t g, const AnalysisGroup& group, const std::string& where) {
@@ -188,7 +202,8 @@ void write_analysis(const std::string& path, const std::vector<AnalysisGroup>& g
         throw;
       }
       H5Gclose(g);
-      if (H5Lexists(analysis, group.name.c_str(), H5P_DEFAULT) > 0) H5Ldelete(analysis, group.name.c_str(), H5P_DEFAULT);
+      if (H5Lexists(analysis, group.name.c_str(), H5P_DEFAULT) > 0)
+        H5Ldelete(analysis, group.name.c_str(), H5P_DEFAULT);
       if (H5Lmove(analysis, tmp.c_str(), analysis, group.name.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0)
         throw RunFileError(path + ": cannot move /analysis/" + tmp + " to /analysis/" + group.name);
     }

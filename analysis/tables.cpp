@@ -18,7 +18,8 @@ std::vector<double> Table::column(const std::string& name, const std::string& so
   }
   std::string names;
   for (const auto& c : columns) names += (names.empty() ? "" : ", ") + c;
-  throw std::invalid_argument(source + ": no column '" + name + "' (columns: " + (names.empty() ? "none" : names) + ")");
+  throw std::invalid_argument(source + ": no column '" + name + "' (columns: " + (names.empty() ? "none" : names) +
+                              ")");
 }
 
 bool Table::has_column(const std::string& name) const {
@@ -40,8 +41,7 @@ double Table::number(const std::string& name, const std::string& source) const {
     std::size_t used = 0;
     const double x = std::stod(*v, &used);
     if (used == v->size()) return x;
-  } catch (const std::exception&) {
-  }
+  } catch (const std::exception&) {}
   throw std::invalid_argument(source + ": key '" + name + "' = '" + *v + "' is not a number");
 }
 
@@ -74,7 +74,10 @@ void write_text(const std::string& path, const std::string& text) {
     if (!f) throw std::runtime_error("cannot write " + tmp);
     f << text;
     f.close();
-    if (!f) { std::filesystem::remove(tmp); throw std::runtime_error("error while writing " + tmp); }
+    if (!f) {
+      std::filesystem::remove(tmp);
+      throw std::runtime_error("error while writing " + tmp);
+    }
   }
   std::filesystem::rename(tmp, path);
 }
@@ -86,9 +89,11 @@ Table parse_block(const std::string& path, const std::vector<std::pair<int, std:
   for (const auto& [number, line] : lines) {
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     if (line[0] == '#') {
-      const std::string body = line.substr(line.find_first_not_of("# \t") == std::string::npos ? line.size() : line.find_first_not_of("# \t"));
+      const std::string body = line.substr(
+          line.find_first_not_of("# \t") == std::string::npos ? line.size() : line.find_first_not_of("# \t"));
       // A key is one word before " = "; a comment may contain " = " too ("block 0: C = 0.4").
-      if (const auto eq = body.find(" = "); eq != std::string::npos && body.substr(0, eq).find(' ') == std::string::npos) {
+      if (const auto eq = body.find(" = ");
+          eq != std::string::npos && body.substr(0, eq).find(' ') == std::string::npos) {
         t.keys.emplace_back(body.substr(0, eq), body.substr(eq + 3));
       } else if (t.rows.empty()) {
         header = body;
@@ -134,7 +139,9 @@ std::string format_tables(const std::vector<Table>& tables) {
   return out;
 }
 
-void write_tables(const std::string& path, const std::vector<Table>& tables) { write_text(path, format_tables(tables)); }
+void write_tables(const std::string& path, const std::vector<Table>& tables) {
+  write_text(path, format_tables(tables));
+}
 
 std::vector<Table> read_tables(const std::string& path) {
   std::ifstream f(path);

@@ -10,9 +10,9 @@
 namespace granseg::analysis {
 
 struct Table {
-  std::vector<std::string> comments;  // free text lines, written as "# <line>" before the header
+  std::vector<std::string> comments;                      // free text lines, written as "# <line>" before the header
   std::vector<std::pair<std::string, std::string>> keys;  // written as "# key = value"
-  std::vector<std::string> columns;   // names with units, e.g. "time_s", "W_m"
+  std::vector<std::string> columns;                       // names with units, e.g. "time_s", "W_m"
   std::vector<std::vector<double>> rows;
   // The values of the named column; throws std::invalid_argument listing the columns.
   std::vector<double> column(const std::string& name, const std::string& source) const;

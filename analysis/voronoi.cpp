@@ -62,7 +62,10 @@ std::vector<double> voronoi_densities(const CDisks& c, const Box&) {
     bool bounded = true;
     auto f = dt.incident_faces(v), done = f;
     do {
-      if (dt.is_infinite(f)) { bounded = false; break; }
+      if (dt.is_infinite(f)) {
+        bounded = false;
+        break;
+      }
       const Kernel::Point_2 q = dt.circumcenter(f);
       cell.push_back({q.x(), q.y()});
     } while (++f != done);

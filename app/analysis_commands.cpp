@@ -50,40 +50,62 @@ int run_export(const ExportOptions& o) {
 
 AnalysisCommands::AnalysisCommands(CLI::App& app) {
   auto& a = analyze_options_;
-  analyze_ = app.add_subcommand("analyze", "measure W, available area, Voronoi densities, temperatures from a run file");
+  analyze_ =
+      app.add_subcommand("analyze", "measure W, available area, Voronoi densities, temperatures from a run file");
   analyze_->add_option("run", a.run_file, "run file (H5MD) written by granseg run")->required();
   analyze_->add_option("--measure", a.measures, "comma list of W, area, voronoi, temperature")->capture_default_str();
-  analyze_->add_option("-o,--output-prefix", a.prefix, "tables go to PREFIX.<measure>.dat (default: run file without .h5)");
+  analyze_->add_option("-o,--output-prefix", a.prefix,
+                       "tables go to PREFIX.<measure>.dat (default: run file without .h5)");
   analyze_->add_option("--from", a.from, "use only stored frames with t >= this, s");
   analyze_->add_option("--to", a.to, "use only stored frames with t <= this, s");
-  analyze_->add_option("--pixel", a.stripe.pixel, "W: pixel side in units of R_c")->capture_default_str()->check(CLI::PositiveNumber);
+  analyze_->add_option("--pixel", a.stripe.pixel, "W: pixel side in units of R_c")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   analyze_->add_option("--blur", a.stripe.blur, "W: Gaussian standard deviation in units of R_c (0 = none)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   analyze_->add_option("--threshold", a.stripe.threshold, "W: blurred coverage above which a pixel is in a c domain")
-      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
-  analyze_->add_option("--bins", a.bins, "voronoi: histogram bins over [0, rho_max]")->capture_default_str()->check(CLI::Range(1, 100000));
-  analyze_->add_option("--rho-max", a.rho_max, "voronoi: upper end of the histogram")->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  analyze_->add_option("--bins", a.bins, "voronoi: histogram bins over [0, rho_max]")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  analyze_->add_option("--rho-max", a.rho_max, "voronoi: upper end of the histogram")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   analyze_->add_option("--min-peak", a.min_peak, "voronoi: ignore peaks lower than this fraction of the highest bin")
-      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   analyze_->add_flag("!--no-h5", a.write_h5, "do not write /analysis into the run file");
 
   auto& f = fit_options_;
   fit_ = app.add_subcommand("fit", "fit saturation values (W(t), available area(t)) or the W_sat(C) transition");
-  fit_->add_option("form", f.form, "saturation or transition")->required()->check(CLI::IsMember({"saturation", "transition"}));
-  fit_->add_option("tables", f.files, "saturation: one table per run (runs at the same parameters) from granseg analyze; transition: a C, W_sat, error table")->required();
+  fit_->add_option("form", f.form, "saturation or transition")
+      ->required()
+      ->check(CLI::IsMember({"saturation", "transition"}));
+  fit_->add_option("tables", f.files,
+                   "saturation: one table per run (runs at the same parameters) from granseg analyze; transition: a C, "
+                   "W_sat, error table")
+      ->required();
   fit_->add_option("--column", f.column, "saturation: the column to fit, e.g. W_m or available_area");
   fit_->add_option("--from", f.from, "saturation: fit only rows with time_s >= this, s");
   fit_->add_option("--compacity", f.compacity, "saturation: C to print (default: the tables' 'compacity' key)");
   fit_->add_option("--c-column", f.c_column, "transition: compacity column")->capture_default_str();
   fit_->add_option("--w-column", f.w_column, "transition: W_sat column")->capture_default_str();
-  fit_->add_option("--error-column", f.error_column, "transition: error column (absent: unweighted)")->capture_default_str();
+  fit_->add_option("--error-column", f.error_column, "transition: error column (absent: unweighted)")
+      ->capture_default_str();
   fit_->add_option("-o,--output", f.output, "also write the result table to this file");
 
   auto& e = export_options_;
-  export_ = app.add_subcommand("export", "write a run's stored frames as extended XYZ (OVITO, ASE) or a LAMMPS text dump "
-                                         "(OVITO, VMD, MDAnalysis)");
-  export_->add_option("run", e.run_file, "run file (H5MD) written by granseg run")->required()->check(CLI::ExistingFile);
-  export_->add_option("--format", e.format, "extxyz or lammps-dump")->required()->check(CLI::IsMember({"extxyz", "lammps-dump"}));
+  export_ = app.add_subcommand("export",
+                               "write a run's stored frames as extended XYZ (OVITO, ASE) or a LAMMPS text dump "
+                               "(OVITO, VMD, MDAnalysis)");
+  export_->add_option("run", e.run_file, "run file (H5MD) written by granseg run")
+      ->required()
+      ->check(CLI::ExistingFile);
+  export_->add_option("--format", e.format, "extxyz or lammps-dump")
+      ->required()
+      ->check(CLI::IsMember({"extxyz", "lammps-dump"}));
   export_->add_option("--frames", e.frames, "stored frames FIRST:LAST[:STRIDE], 0-based, inclusive (default: all)");
   export_->add_option("-o,--output", e.output, "output file")->required();
 }
@@ -96,16 +118,13 @@ int AnalysisCommands::run() const {
   return run_fit(fit_options_);
 }
 
-
 CLI::Validator insitu_measure_validator() {
   return CLI::Validator(
       [](std::string& s) -> std::string {
         try {
           parse_insitu_measures(s);
           return "";
-        } catch (const std::invalid_argument& e) {
-          return e.what();
-        }
+        } catch (const std::invalid_argument& e) { return e.what(); }
       },
       "W,area,temperature", "MEASURES");
 }

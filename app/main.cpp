@@ -1,6 +1,6 @@
 // The `granseg` command: configuration and files at the edge, the engine in the middle.
-#include <CLI/CLI.hpp>
 #include <hdf5.h>
+#include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <cstdlib>
@@ -33,7 +33,7 @@ struct RunArgs {
   double checkpoint_every = 0;  // simulated s; 0 = duration / 50
   double skin = 0;              // m; 0 = engine default
   bool reference = false, resume = false, quiet = false, force = false;
-  std::string measure;          // in-situ measures, comma list (analysis/insitu.hpp)
+  std::string measure;  // in-situ measures, comma list (analysis/insitu.hpp)
 };
 
 // Makes the output's directories (as the README's `-o runs/c060.h5` expects of a fresh clone)
@@ -46,13 +46,15 @@ bool claim_output(const std::string& out, RunLock& lock) {
     case RunLock::Outcome::kHeld:
       return true;
     case RunLock::Outcome::kUnsupported:
-      std::fprintf(stderr, "granseg: warning: this file system keeps no locks (%s): a second run to %s would not be stopped\n",
+      std::fprintf(stderr,
+                   "granseg: warning: this file system keeps no locks (%s): a second run to %s would not be stopped\n",
                    RunLock::lock_path(out).c_str(), out.c_str());
       return true;
     case RunLock::Outcome::kBusy:
       break;
   }
-  std::fprintf(stderr, "granseg: error: another granseg is writing %s (it holds %s); wait for it to end, or write elsewhere\n",
+  std::fprintf(stderr,
+               "granseg: error: another granseg is writing %s (it holds %s); wait for it to end, or write elsewhere\n",
                out.c_str(), RunLock::lock_path(out).c_str());
   return false;
 }
@@ -67,7 +69,8 @@ void check_output_path(const std::string& out) {
   if (out.empty() || out.back() == '/')
     throw UsageError("-o " + out + ": the run file needs a file name, not a directory");
   std::error_code ec;
-  if (std::filesystem::is_directory(out, ec)) throw UsageError("-o " + out + ": is a directory; give the run file's name");
+  if (std::filesystem::is_directory(out, ec))
+    throw UsageError("-o " + out + ": is a directory; give the run file's name");
 }
 
 // What a scene asks of the machine, refused beyond stated bounds unless --force: a value that is
@@ -82,16 +85,20 @@ void check_cost(const Scene& s) {
   const double bytes = frames / s.timing.position_every * s.particle_count() * 4 * sizeof(double);
   char m[512];
   if (!(windows <= kMaxWindows))
-    std::snprintf(m, sizeof m, "%s: timing.duration / (t_minupdate / 2) = %.3g update windows (t_minupdate = %.3g s), beyond %.0e; "
-                  "check the masses and dampings (tau = m / gamma), or run with --force", s.source.c_str(), windows,
-                  s.timing.t_minupdate, kMaxWindows);
+    std::snprintf(m, sizeof m,
+                  "%s: timing.duration / (t_minupdate / 2) = %.3g update windows (t_minupdate = %.3g s), beyond %.0e; "
+                  "check the masses and dampings (tau = m / gamma), or run with --force",
+                  s.source.c_str(), windows, s.timing.t_minupdate, kMaxWindows);
   else if (!(frames <= kMaxFrames))
-    std::snprintf(m, sizeof m, "%s: timing.duration / t_takedata = %.3g frames, beyond %.0e; raise timing.t_takedata, or run with --force",
-                  s.source.c_str(), frames, kMaxFrames);
+    std::snprintf(
+        m, sizeof m,
+        "%s: timing.duration / t_takedata = %.3g frames, beyond %.0e; raise timing.t_takedata, or run with --force",
+        s.source.c_str(), frames, kMaxFrames);
   else if (!(bytes <= kMaxOutputBytes))
-    std::snprintf(m, sizeof m, "%s: the run file would hold about %.3g GB of positions and velocities, beyond %.0f GB; raise "
-                  "timing.position_every or timing.t_takedata, or run with --force", s.source.c_str(), bytes / 1e9,
-                  kMaxOutputBytes / 1e9);
+    std::snprintf(m, sizeof m,
+                  "%s: the run file would hold about %.3g GB of positions and velocities, beyond %.0f GB; raise "
+                  "timing.position_every or timing.t_takedata, or run with --force",
+                  s.source.c_str(), bytes / 1e9, kMaxOutputBytes / 1e9);
   else
     return;
   throw UsageError(m);
@@ -125,7 +132,8 @@ int run(const RunArgs& a) {
       std::fprintf(stderr, "granseg: making the initial condition (%d particles)...\n", scene.particle_count());
     ParticleState initial = make_initial_state(scene);
     if (!a.quiet)
-      std::fprintf(stderr, "granseg: initial condition made in %.1f s\n", std::chrono::duration<double>(Clock::now() - setup).count());
+      std::fprintf(stderr, "granseg: initial condition made in %.1f s\n",
+                   std::chrono::duration<double>(Clock::now() - setup).count());
     writer.emplace(out, scene, initial, a.measure);
     engine.emplace(scene, std::move(initial), options);
   }
@@ -156,7 +164,9 @@ int run(const RunArgs& a) {
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
   writer->finish(wall);
   const Observables& totals = engine->observables();
-  std::fprintf(stderr, "granseg: wrote %s (%.6g s simulated in %.2f s wall, %llu events = %.4g per simulated s, %llu windows, %llu list rebuilds)\n",
+  std::fprintf(stderr,
+               "granseg: wrote %s (%.6g s simulated in %.2f s wall, %llu events = %.4g per simulated s, %llu windows, "
+               "%llu list rebuilds)\n",
                out.c_str(), engine->time(), wall, static_cast<unsigned long long>(totals.events),
                engine->time() > 0 ? static_cast<double>(totals.events) / engine->time() : 0.0,
                static_cast<unsigned long long>(totals.windows), static_cast<unsigned long long>(totals.rebuilds));
@@ -224,32 +234,38 @@ int main(int argc, char** argv) {
   // that fails is reported by the code that made it, in a line.
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   CLI::App app{"granseg: event-driven simulation of Ehrhardt, Stephenson & Reis, PRE 71, 041301 (2005)"};
-  app.set_version_flag("--version", std::string(GRANSEG_VERSION) + " (model " + std::to_string(GRANSEG_MODEL_VERSION) + ")");
+  app.set_version_flag("--version",
+                       std::string(GRANSEG_VERSION) + " (model " + std::to_string(GRANSEG_MODEL_VERSION) + ")");
   app.require_subcommand(1);
   RunArgs ra;
   auto* run_cmd = app.add_subcommand("run", "simulate a scene and write an H5MD run file");
-  run_cmd->add_option("scene", ra.scene_path, "scene file (TOML), e.g. paper_params/table1.toml")->required()->check(CLI::ExistingFile);
+  run_cmd->add_option("scene", ra.scene_path, "scene file (TOML), e.g. paper_params/table1.toml")
+      ->required()
+      ->check(CLI::ExistingFile);
   run_cmd->add_option("-o,--output", ra.output, "run file (default: <scene>.h5)");
   // The scene file's range for seeds; a larger number is refused, not clamped.
   run_cmd->add_option("--seed", ra.seed, "override the scene's seed (0 ... 2^62)")->check(seed_range());
   run_cmd->add_option("--duration", ra.duration, "override timing.duration, s")->check(positive("s"));
-  run_cmd->add_option("--checkpoint-every", ra.checkpoint_every, "simulated s between checkpoints/progress lines")->check(positive("s"));
-  run_cmd->add_option("--skin", ra.skin, "neighbour-list skin, m (tuning; results do not depend on it)")->check(positive("m"));
-  run_cmd->add_option("--measure", ra.measure, "measure on every frame into /observables: comma list of W, area, temperature")
+  run_cmd->add_option("--checkpoint-every", ra.checkpoint_every, "simulated s between checkpoints/progress lines")
+      ->check(positive("s"));
+  run_cmd->add_option("--skin", ra.skin, "neighbour-list skin, m (tuning; results do not depend on it)")
+      ->check(positive("m"));
+  run_cmd
+      ->add_option("--measure", ra.measure,
+                   "measure on every frame into /observables: comma list of W, area, temperature")
       ->check(app::insitu_measure_validator());
   run_cmd->add_flag("--reference", ra.reference, "use the slow reference path (all pairs, sorted list)");
   run_cmd->add_flag("--resume", ra.resume, "continue from <output>.part");
   run_cmd->add_flag("-q,--quiet", ra.quiet, "no progress lines");
-  run_cmd->add_flag("--force", ra.force, "run a scene beyond the bounds on update windows (1e9), frames (1e8) and output (100 GB)");
+  run_cmd->add_flag("--force", ra.force,
+                    "run a scene beyond the bounds on update windows (1e9), frames (1e8) and output (100 GB)");
   std::string info_path;
   auto* info_cmd = app.add_subcommand("info", "print the resolved scene and derived quantities");
   info_cmd->add_option("scene", info_path, "scene file (TOML)")->required()->check(CLI::ExistingFile);
   app::AnalysisCommands analysis_cmds(app);
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return parse_error(app, e, argc, argv);
-  }
+  } catch (const CLI::ParseError& e) { return parse_error(app, e, argc, argv); }
   try {
     if (*run_cmd) return run(ra);
     if (*info_cmd) return info(info_path);
@@ -264,11 +280,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "granseg: error: %s\n", e.what());
     return 2;
   } catch (const StorageError& e) {
-    const bool resumable = std::filesystem::exists(H5mdWriter::checkpoint_path(ra.output.empty()
-        ? std::filesystem::path(ra.scene_path).stem().string() + ".h5" : ra.output));
+    const bool resumable = std::filesystem::exists(H5mdWriter::checkpoint_path(
+        ra.output.empty() ? std::filesystem::path(ra.scene_path).stem().string() + ".h5" : ra.output));
     std::fprintf(stderr, "granseg: error: %s; %s\n", e.what(),
-                 resumable ? "the run is kept up to its last checkpoint: make room, then run the same command with --resume"
-                           : "no checkpoint was written yet: make room, then run it again");
+                 resumable
+                     ? "the run is kept up to its last checkpoint: make room, then run the same command with --resume"
+                     : "no checkpoint was written yet: make room, then run it again");
     return 1;
   } catch (const CollapseError& e) {
     std::fprintf(stderr, "granseg: error: %s\n", e.what());

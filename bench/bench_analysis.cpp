@@ -63,16 +63,23 @@ int main(int argc, char** argv) {
   species.resize(gas.size() + n_p, kP);
   std::mt19937_64 rng(2);
   std::normal_distribution<double> v(0, 0.01);
-  for (std::size_t i = 0; i < species.size(); ++i) { vx.push_back(v(rng)); vy.push_back(v(rng)); }
+  for (std::size_t i = 0; i < species.size(); ++i) {
+    vx.push_back(v(rng));
+    vy.push_back(v(rng));
+  }
   const StripeWidthParams p;
-  std::printf("measure W (pixel %.2g R_c, blur %.2g R_c, threshold %.2g): %.2f ms per frame\n", p.pixel, p.blur, p.threshold,
-              median_ms([&] { return stripe_width(gas, kTray, p); }, repeats));
+  std::printf("measure W (pixel %.2g R_c, blur %.2g R_c, threshold %.2g): %.2f ms per frame\n", p.pixel, p.blur,
+              p.threshold, median_ms([&] { return stripe_width(gas, kTray, p); }, repeats));
   std::printf("measure available area (exact, CGAL Delaunay + cell/disk clipping): %.2f ms per frame\n",
               median_ms([&] { return available_area_fraction(gas, kTray, kRp); }, repeats));
   std::printf("measure Voronoi densities (CGAL Delaunay): %.2f ms per frame\n",
               median_ms([&] { return voronoi_densities(gas, kTray)[0]; }, repeats));
   std::printf("measure temperature (11200 particles): %.3f ms per frame\n",
-              median_ms([&] { return granular_temperature(vx, vy, species, {1.68e-5, 5.2e-7})[0].x; }, repeats));
+              median_ms(
+                  [&] {
+                    return granular_temperature(vx, vy, species, {1.68e-5, 5.2e-7})[0].x;
+                  },
+                  repeats));
   const CDisks striped = stripes();
   std::printf("measure W on the striped configuration: %.2f ms per frame\n",
               median_ms([&] { return stripe_width(striped, kTray, p); }, repeats));

@@ -13,21 +13,24 @@
 
 #include "collision.hpp"
 
-#include "engine.hpp"
-#include "rng.hpp"
-#include "initial.hpp"
 #include "../tests/test_scenes.hpp"
+#include "engine.hpp"
+#include "initial.hpp"
+#include "rng.hpp"
 
 using namespace granseg;
 using Clock = std::chrono::steady_clock;
 
 namespace {
 
-struct Measure { double wall, simulated, collisions; };
+struct Measure {
+  double wall, simulated, collisions;
+};
 
 // Times `duration` simulated seconds after an untimed `warm_up`, which takes the start's
 // transient (and the first list build) out of the figure.
-Measure run_once(const Scene& s, const ParticleState& initial, const EngineOptions& o, double duration, double warm_up) {
+Measure run_once(const Scene& s, const ParticleState& initial, const EngineOptions& o, double duration,
+                 double warm_up) {
   Engine e(s, initial, o);
   NullObserver none;
   e.run_until(warm_up, none);
@@ -113,7 +116,9 @@ double plain_normal_impulse(double dx, double dy, double dvx, double dvy, double
 
 // Pairs as the window-start prediction sees them: gaps of up to a skin, random relative
 // velocities, so that some approach within the horizon and most do not.
-struct PairSample { double dx, dy, dvx, dvy; };
+struct PairSample {
+  double dx, dy, dvx, dvy;
+};
 std::vector<PairSample> pair_samples(std::size_t n) {
   std::mt19937_64 gen(7);
   std::uniform_real_distribution<double> gap(0.0, 0.5), angle(0.0, 2 * M_PI), speed(-1.0, 1.0);
@@ -126,7 +131,8 @@ std::vector<PairSample> pair_samples(std::size_t n) {
 }
 
 // Wall time of `kernel` over all samples, best of `repeats`; `sum` keeps the work observable.
-template <class Kernel> double time_kernel(const std::vector<PairSample>& p, int repeats, double* sum, Kernel kernel) {
+template <class Kernel>
+double time_kernel(const std::vector<PairSample>& p, int repeats, double* sum, Kernel kernel) {
   double best = INFINITY;
   for (int r = 0; r < repeats; ++r) {
     double acc = 0;
@@ -156,10 +162,11 @@ void eigen_cost(int repeats) {
   const double collide_plain = time_kernel(p, repeats, &imp_plain, [&](const PairSample& q) {
     return plain_normal_impulse(q.dx, q.dy, q.dvx, q.dvy, 1.0, 2.0, 0.5);
   });
-  std::printf("Eigen::Vector2d vs plain doubles, wall time ratio (1 = free): contact prediction %.3f, "
-              "pair collision %.3f; results %s\n",
-              predict_eigen / predict_plain, collide_eigen / collide_plain,
-              sum_eigen == sum_plain && imp_eigen == imp_plain ? "bit-identical" : "DIFFER");
+  std::printf(
+      "Eigen::Vector2d vs plain doubles, wall time ratio (1 = free): contact prediction %.3f, "
+      "pair collision %.3f; results %s\n",
+      predict_eigen / predict_plain, collide_eigen / collide_plain,
+      sum_eigen == sum_plain && imp_eigen == imp_plain ? "bit-identical" : "DIFFER");
 }
 
 // Cost of one Gaussian draw from each random stream (sim/rng.hpp), best of `repeats`.
@@ -176,8 +183,8 @@ void gaussian_cost(int repeats) {
       ns[k] = std::min(ns[k], 1e9 * std::chrono::duration<double>(Clock::now() - t0).count() / draws);
       sum[k] = acc;
     }
-  std::printf("Gaussian draw: gsl_mt19937 %.2f ns, boost_mt19937_64 %.2f ns, ratio %.2f (sums %.4g, %.4g)\n", ns[0], ns[1],
-              ns[0] / ns[1], sum[0], sum[1]);
+  std::printf("Gaussian draw: gsl_mt19937 %.2f ns, boost_mt19937_64 %.2f ns, ratio %.2f (sums %.4g, %.4g)\n", ns[0],
+              ns[1], ns[0] / ns[1], sum[0], sum[1]);
 }
 
 }  // namespace
@@ -200,15 +207,21 @@ int main(int argc, char** argv) {
     // The engine's three loops for a scene without forces, and the scalar partner scan,
     // interleaved run by run so that the machine's load falls on all alike; the first is the
     // default, the figure bench/targets.sh reads.
-    struct Variant { const char* name; EngineOptions options; std::vector<Measure> runs; };
-    std::vector<Variant> variants = {{"adaptive windows", fast_path(), {}},
-                                     {"free flight", with_loop(EngineOptions::ForceFreeLoop::kFreeFlight), {}},
-                                     {"windows of t_minupdate/2 = 0.05 s", with_loop(EngineOptions::ForceFreeLoop::kSceneWindows), {}}};
+    struct Variant {
+      const char* name;
+      EngineOptions options;
+      std::vector<Measure> runs;
+    };
+    std::vector<Variant> variants = {
+        {"adaptive windows", fast_path(), {}},
+        {"free flight", with_loop(EngineOptions::ForceFreeLoop::kFreeFlight), {}},
+        {"windows of t_minupdate/2 = 0.05 s", with_loop(EngineOptions::ForceFreeLoop::kSceneWindows), {}}};
     if (vector_scan_available()) variants.push_back({"adaptive windows, scalar partner scan", scalar_scan(), {}});
     for (int r = 0; r < std::max(3, repeats); ++r)
       for (Variant& v : variants) v.runs.push_back(run_once(big, ib, v.options, elastic_duration, 0));
     const Measure base = median_of(variants[0].runs);
-    std::printf("elastic disks N=10000 phi=0.6, fast path (adaptive windows): %.3g collisions per wall s\n", base.collisions / base.wall);
+    std::printf("elastic disks N=10000 phi=0.6, fast path (adaptive windows): %.3g collisions per wall s\n",
+                base.collisions / base.wall);
     for (std::size_t k = 1; k < variants.size(); ++k) {
       const Variant& v = variants[k];
       const Measure m = median_of(v.runs);
@@ -217,9 +230,11 @@ int main(int argc, char** argv) {
     }
     const Scene small = testing::elastic_gas(1000, 0.6, 1.0, 0.05);
     const ParticleState is = make_initial_state(small);
-    const Measure fs = median(small, is, fast_path(), 1.0, repeats), rs = median(small, is, reference_path(), 1.0, repeats);
+    const Measure fs = median(small, is, fast_path(), 1.0, repeats),
+                  rs = median(small, is, reference_path(), 1.0, repeats);
     std::printf("elastic disks N=1000 phi=0.6: fast %.3g, reference %.3g collisions per wall s, ratio %.1f\n",
-                fs.collisions / fs.wall, rs.collisions / rs.wall, (fs.collisions / fs.wall) / (rs.collisions / rs.wall));
+                fs.collisions / fs.wall, rs.collisions / rs.wall,
+                (fs.collisions / fs.wall) / (rs.collisions / rs.wall));
   }
   if (wanted("standard")) {  // The standard scene at C = 0.60.
     const Scene quarter = testing::standard_scene_at(0.09, 0.045, 400, 0.6043);
@@ -231,7 +246,10 @@ int main(int argc, char** argv) {
     auto with_gsl_stream = [&](Scene s, double duration) {
       s.random_stream = RandomStreamKind::kGslMt19937;
       const Measure m = median(s, make_initial_state(s), fast_path(), duration, repeats, 0.02);
-      std::printf("  the same with random_stream = gsl_mt19937 (the default up to model version 3): %.3g simulated s per wall s\n", m.simulated / m.wall);
+      std::printf(
+          "  the same with random_stream = gsl_mt19937 (the default up to model version 3): %.3g simulated s per wall "
+          "s\n",
+          m.simulated / m.wall);
     };
     with_gsl_stream(quarter, 1.0);
     const Scene full = testing::standard_scene_at(0.18, 0.09, 1600, 0.6043);
@@ -242,13 +260,17 @@ int main(int argc, char** argv) {
     with_gsl_stream(full, 0.5);
     const Scene tiny = testing::standard_scene_at(0.03, 0.015, 44, 0.6043);
     const ParticleState it = make_initial_state(tiny);
-    const Measure tf = median(tiny, it, fast_path(), 0.2, repeats), tr = median(tiny, it, reference_path(), 0.2, repeats);
-    std::printf("standard scene, 1/36 tray (N=%d): fast/reference speed ratio %.1f\n", tiny.particle_count(), tr.wall / tf.wall);
+    const Measure tf = median(tiny, it, fast_path(), 0.2, repeats),
+                  tr = median(tiny, it, reference_path(), 0.2, repeats);
+    std::printf("standard scene, 1/36 tray (N=%d): fast/reference speed ratio %.1f\n", tiny.particle_count(),
+                tr.wall / tf.wall);
   }
   if (wanted("scaling")) {
     const int rounds = std::max(3, repeats);
-    std::printf("# cost per particle: standard scene at C=0.60, tray scaled to hold N particles, timed after 0.02 s,"
-                " sizes alternated over %d rounds\n", rounds);
+    std::printf(
+        "# cost per particle: standard scene at C=0.60, tray scaled to hold N particles, timed after 0.02 s,"
+        " sizes alternated over %d rounds\n",
+        rounds);
     std::vector<Scene> scenes;
     std::vector<double> durations;
     for (int n : {1000, 3000, 10000, 30000, 100000}) {
@@ -269,13 +291,17 @@ int main(int argc, char** argv) {
     // collisions at each size.
     const double elastic_warm_up = 0.5;
     const std::vector<double> elastic_durations = {20.0, 2.0};
-    const std::vector<Scene> elastic = {testing::elastic_gas(10000, 0.6, elastic_warm_up + elastic_durations[0], 0.05),
-                                        testing::elastic_gas(100000, 0.6, elastic_warm_up + elastic_durations[1], 0.05)};
-    const std::vector<Measure> elastic_medians = alternated_medians(elastic, elastic_durations, elastic_warm_up, rounds);
+    const std::vector<Scene> elastic = {
+        testing::elastic_gas(10000, 0.6, elastic_warm_up + elastic_durations[0], 0.05),
+        testing::elastic_gas(100000, 0.6, elastic_warm_up + elastic_durations[1], 0.05)};
+    const std::vector<Measure> elastic_medians =
+        alternated_medians(elastic, elastic_durations, elastic_warm_up, rounds);
     const double at_10k_per_s = elastic_medians[0].collisions / elastic_medians[0].wall;
     const double at_100k_per_s = elastic_medians[1].collisions / elastic_medians[1].wall;
-    std::printf("elastic disks phi=0.6, alternated over %d rounds: N=10^4 %.3g, N=10^5 %.3g collisions per wall s; "
-                "time per collision at 10^5 %.2fx 10^4\n", rounds, at_10k_per_s, at_100k_per_s, at_10k_per_s / at_100k_per_s);
+    std::printf(
+        "elastic disks phi=0.6, alternated over %d rounds: N=10^4 %.3g, N=10^5 %.3g collisions per wall s; "
+        "time per collision at 10^5 %.2fx 10^4\n",
+        rounds, at_10k_per_s, at_100k_per_s, at_10k_per_s / at_100k_per_s);
   }
   return 0;
 }

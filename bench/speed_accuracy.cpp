@@ -28,21 +28,24 @@ using namespace granseg;
 
 namespace {
 
-constexpr int kObservables = 4 + 3 + 4;  // T (c x, c y, p x, p y), rates (cc, cp, pp), drive (amp c, phase c, amp p, phase p)
-const char* kObservableNames[kObservables] = {"T_cx", "T_cy", "T_px", "T_py", "rate_cc", "rate_cp", "rate_pp",
-                                              "drive_amp_c", "drive_phase_c", "drive_amp_p", "drive_phase_p"};
+constexpr int kObservables =
+    4 + 3 + 4;  // T (c x, c y, p x, p y), rates (cc, cp, pp), drive (amp c, phase c, amp p, phase p)
+const char* kObservableNames[kObservables] = {"T_cx",          "T_cy",        "T_px",         "T_py",
+                                              "rate_cc",       "rate_cp",     "rate_pp",      "drive_amp_c",
+                                              "drive_phase_c", "drive_amp_p", "drive_phase_p"};
 
 struct Setting {
-  std::string knob;   // "interval", "first_order", "noiseless", "t_icolmin", "size", "per_species"
-  double value = 0;   // t_minupdate / min tau, t_icolmin (s), area fraction of the tray
-  bool paper = false; // the paper's setting
+  std::string knob;    // "interval", "first_order", "noiseless", "t_icolmin", "size", "per_species"
+  double value = 0;    // t_minupdate / min tau, t_icolmin (s), area fraction of the tray
+  bool paper = false;  // the paper's setting
 };
 
 Scene scene_for(const Setting& s, double duration) {
   double area = 1.0 / 16;
   if (s.knob == "size") area = s.value;
   const double scale = std::sqrt(area);
-  Scene sc = testing::standard_scene(0.18 * scale, 0.09 * scale, static_cast<int>(std::lround(1600 * area)), 0, duration);
+  Scene sc =
+      testing::standard_scene(0.18 * scale, 0.09 * scale, static_cast<int>(std::lround(1600 * area)), 0, duration);
   sc.species[kP].count = static_cast<int>(std::lround(sc.p_count_for_compacity(0.6043)));
   const double tau_p = sc.species[kP].mass / sc.species[kP].damping;
   sc.timing.t_minupdate = 0.01 * tau_p;
@@ -157,9 +160,7 @@ RunOutcome run_one(const Setting& setting, std::uint64_t seed, double duration, 
     engine.run_until(duration, recorder);
     out.cpu_per_sim_second = (thread_cpu_seconds() - start) / (duration - skip);
     out.observables = recorder.result();
-  } catch (const CollapseError&) {
-    out.observables.clear();
-  }
+  } catch (const CollapseError&) { out.observables.clear(); }
   return out;
 }
 
@@ -175,7 +176,10 @@ Summary summarise(const std::vector<RunOutcome>& runs) {
   s.error.assign(kObservables + 1, 0);
   std::vector<std::vector<double>> values;
   for (const auto& r : runs) {
-    if (r.observables.empty()) { ++s.collapsed; continue; }
+    if (r.observables.empty()) {
+      ++s.collapsed;
+      continue;
+    }
     std::vector<double> v = r.observables;
     v.push_back(r.cpu_per_sim_second);
     values.push_back(v);
@@ -204,11 +208,18 @@ int main(int argc, char** argv) {
   bool quick = false;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--seeds" && i + 1 < argc) seeds = std::atoi(argv[++i]);
-    else if (a == "--duration" && i + 1 < argc) duration = std::atof(argv[++i]);
-    else if (a == "--jobs" && i + 1 < argc) jobs = std::atoi(argv[++i]);
-    else if (a == "--quick") quick = true;
-    else { std::fprintf(stderr, "%s: unknown argument '%s'\n", argv[0], a.c_str()); return 2; }
+    if (a == "--seeds" && i + 1 < argc)
+      seeds = std::atoi(argv[++i]);
+    else if (a == "--duration" && i + 1 < argc)
+      duration = std::atof(argv[++i]);
+    else if (a == "--jobs" && i + 1 < argc)
+      jobs = std::atoi(argv[++i]);
+    else if (a == "--quick")
+      quick = true;
+    else {
+      std::fprintf(stderr, "%s: unknown argument '%s'\n", argv[0], a.c_str());
+      return 2;
+    }
   }
   if (seeds < 2 || jobs < 1 || !(duration > skip)) {
     std::fprintf(stderr, "%s: need --seeds >= 2, --jobs >= 1, --duration > %g s\n", argv[0], skip);
@@ -216,8 +227,8 @@ int main(int argc, char** argv) {
   }
   // The finest setting of each knob comes first: the others are measured against it.
   std::vector<Setting> settings;
-  const std::vector<double> intervals = quick ? std::vector<double>{0.0025, 0.01, 0.04} :
-                                                std::vector<double>{0.0025, 0.005, 0.01, 0.02, 0.04, 0.08, 0.16, 0.32};
+  const std::vector<double> intervals = quick ? std::vector<double>{0.0025, 0.01, 0.04}
+                                              : std::vector<double>{0.0025, 0.005, 0.01, 0.02, 0.04, 0.08, 0.16, 0.32};
   for (double f : intervals) settings.push_back({"interval", f, f == 0.01});
   for (double f : quick ? std::vector<double>{0.01, 0.04} : std::vector<double>{0.0025, 0.01, 0.04, 0.16})
     settings.push_back({"first_order", f, false});
@@ -264,8 +275,9 @@ int main(int argc, char** argv) {
   Summary finest_interval;
   for (const std::string knob : {"interval", "first_order", "noiseless", "t_icolmin", "per_species", "size"}) {
     analysis::Table t;
-    t.comments.push_back("speed against accuracy, knob " + knob + ": standard scene, C = 0.6043, " + std::to_string(seeds) +
-                         " seeds per setting, " + std::to_string(duration) + " s runs, the first " + std::to_string(skip) +
+    t.comments.push_back("speed against accuracy, knob " + knob + ": standard scene, C = 0.6043, " +
+                         std::to_string(seeds) + " seeds per setting, " + std::to_string(duration) +
+                         " s runs, the first " + std::to_string(skip) +
                          " s skipped; rel_*: (value - finest) / finest, with the combined standard error");
     t.comments.push_back("machine: " + machine);
     t.comments.push_back("command: " + command);
@@ -289,9 +301,17 @@ int main(int argc, char** argv) {
         have_finest = true;
       }
       if (knob == "interval" && settings[i].value == 0.0025) finest_interval = s;
-      std::vector<double> row{settings[i].value, settings[i].paper ? 1.0 : 0.0, double(s.runs), double(s.collapsed),
-                              s.mean[kObservables], s.error[kObservables], 0.0};
-      for (int k = 0; k < kObservables; ++k) { row.push_back(s.mean[k]); row.push_back(s.error[k]); }
+      std::vector<double> row{settings[i].value,
+                              settings[i].paper ? 1.0 : 0.0,
+                              double(s.runs),
+                              double(s.collapsed),
+                              s.mean[kObservables],
+                              s.error[kObservables],
+                              0.0};
+      for (int k = 0; k < kObservables; ++k) {
+        row.push_back(s.mean[k]);
+        row.push_back(s.error[k]);
+      }
       // Within error: every observable within two combined standard errors of the finest (a
       // difference beyond that happens by chance for about 1 in 20 observables per setting).
       bool within = s.runs > 1 && s.collapsed == 0;
@@ -299,12 +319,12 @@ int main(int argc, char** argv) {
         // Phases are compared as differences (rad), the rest relative to the finest.
         const bool phase = std::string(kObservableNames[k]).find("phase") != std::string::npos;
         const double scale = phase ? 1.0 : finest.mean[k];
-        const double rel = (s.mean[k] - finest.mean[k]) / scale, rel_error = std::hypot(s.error[k], finest.error[k]) / std::abs(scale);
+        const double rel = (s.mean[k] - finest.mean[k]) / scale,
+                     rel_error = std::hypot(s.error[k], finest.error[k]) / std::abs(scale);
         // The c's drive response is 6 microns against the p's 0.4 mm: too small to judge here.
         const std::string name = kObservableNames[k];
         const bool judged = name != "drive_amp_c" && name != "drive_phase_c";
-        if (judged && std::isfinite(rel) && std::abs(rel) > 2 * rel_error)
-          within = false;
+        if (judged && std::isfinite(rel) && std::abs(rel) > 2 * rel_error) within = false;
         row.push_back(rel);
         row.push_back(rel_error);
       }

@@ -52,7 +52,7 @@ GRANSEG_ALWAYS_INLINE double time_to_contact_within(const Vec2& dr, const Vec2& 
 }
 
 struct PairImpulse {
-  Vec2 dv_i, dv_j;  // velocity changes
+  Vec2 dv_i, dv_j;        // velocity changes
   double normal_impulse;  // |J| along the line of centres, kg m/s (>= 0)
 };
 
@@ -73,8 +73,15 @@ inline constexpr int kWallCount = 4;
 // Time until a disk at coordinate q (along the wall normal) with velocity u touches a wall
 // at 0 (lower) or at `length` (upper), whichever it approaches.
 inline double time_to_wall(double q, double u, double radius, double length, int* which_upper) {
-  if (u < 0.0) { *which_upper = 0; return q <= radius ? 0.0 : (q - radius) / -u; }
-  if (u > 0.0) { *which_upper = 1; const double gap = length - radius - q; return gap <= 0.0 ? 0.0 : gap / u; }
+  if (u < 0.0) {
+    *which_upper = 0;
+    return q <= radius ? 0.0 : (q - radius) / -u;
+  }
+  if (u > 0.0) {
+    *which_upper = 1;
+    const double gap = length - radius - q;
+    return gap <= 0.0 ? 0.0 : gap / u;
+  }
   return kNever;
 }
 
@@ -88,13 +95,12 @@ inline double wall_velocity_at_phase(int wall, double omega, double end_amplitud
   return wall == kLeftWall ? std::max(u, 0.0) : std::min(u, 0.0);
 }
 inline double wall_velocity(int wall, double omega, double end_amplitude, double t) {
-  return end_wall_moves(wall, end_amplitude) ? wall_velocity_at_phase(wall, omega, end_amplitude, std::sin(omega * t)) : 0.0;
+  return end_wall_moves(wall, end_amplitude) ? wall_velocity_at_phase(wall, omega, end_amplitude, std::sin(omega * t))
+                                             : 0.0;
 }
 
 // Normal velocity after bouncing off a wall moving with velocity w along the normal:
 // (u' - w) = -r (u - w).
-inline double bounce_off_wall(double u, double w, double restitution) {
-  return w - restitution * (u - w);
-}
+inline double bounce_off_wall(double u, double w, double restitution) { return w - restitution * (u - w); }
 
 }  // namespace granseg

@@ -93,17 +93,23 @@ class EventLoop final : public EngineImpl {
  public:
   EventLoop(const Scene& scene, ParticleState state, std::int64_t window, std::int64_t span, std::int64_t next_frame,
             const Observables& obs, const EngineOptions& options)
-      : scene_(scene), s_(std::move(state)), rng_(scene.random_stream, scene.seed), k_(window), next_frame_(next_frame), obs_(obs) {
+      : scene_(scene),
+        s_(std::move(state)),
+        rng_(scene.random_stream, scene.seed),
+        k_(window),
+        next_frame_(next_frame),
+        obs_(obs) {
     p_.resize(s_.size());
     for (std::size_t i = 0; i < s_.size(); ++i)
-      p_[i] = {s_.x[i], s_.y[i], s_.vx[i], s_.vy[i], s_.t_pos[i], s_.t_vel[i], s_.t_coll[i], s_.counter[i], s_.species[i]};
+      p_[i] = {s_.x[i],     s_.y[i],      s_.vx[i],      s_.vy[i],     s_.t_pos[i],
+               s_.t_vel[i], s_.t_coll[i], s_.counter[i], s_.species[i]};
     vector_scan_ = options.vector_scan && vector_scan_available();
     for (int sp = 0; sp < kSpeciesCount; ++sp) {
       const SpeciesParams& p = scene_.species[sp];
       radius_[sp] = p.radius;
       mass_[sp] = p.mass;
-      const double drive = (scene_.tray.driving && p.feels_tray)
-                               ? scene_.tray.angular_frequency() * scene_.tray.amplitude : 0.0;
+      const double drive =
+          (scene_.tray.driving && p.feels_tray) ? scene_.tray.angular_frequency() * scene_.tray.amplitude : 0.0;
       axis_[sp][0] = {p.relaxation_time(), p.noise_x / p.mass, drive, scene_.tray.angular_frequency()};
       axis_[sp][1] = {p.relaxation_time(), p.noise_y / p.mass, 0.0, scene_.tray.angular_frequency()};
       active_[sp] = axis_[sp][0].active() || axis_[sp][1].active();
@@ -115,7 +121,8 @@ class EventLoop final : public EngineImpl {
     // over the species present, so that each is updated at the same fraction of its own tau.
     double tau_min = INFINITY;
     for (int sp = 0; sp < kSpeciesCount; ++sp)
-      if (scene_.species[sp].count > 0 && active_[sp]) tau_min = std::min(tau_min, scene_.species[sp].relaxation_time());
+      if (scene_.species[sp].count > 0 && active_[sp])
+        tau_min = std::min(tau_min, scene_.species[sp].relaxation_time());
     for (int sp = 0; sp < kSpeciesCount; ++sp) {
       const double ratio = scene_.species[sp].relaxation_time() / tau_min;
       update_windows_[sp] = scene_.timing.per_species_interval && std::isfinite(ratio)
@@ -131,11 +138,12 @@ class EventLoop final : public EngineImpl {
     omega_ = scene_.tray.angular_frequency();
     end_amplitude_ = scene_.tray.end_walls_move ? scene_.tray.end_wall_amplitude : 0.0;
     const double skin_over_radius = kFreeFlight ? kFreeFlightSkinOverRadius
-                                    : adaptive_  ? kAdaptiveWindowSkinOverRadius
-                                                 : kDefaultSkinOverRadius;
+                                    : adaptive_ ? kAdaptiveWindowSkinOverRadius
+                                                : kDefaultSkinOverRadius;
     shell_base_ = 0.5 * (options.skin > 0 ? options.skin : skin_over_radius * smallest_radius_);
-    max_window_events_ = static_cast<std::uint64_t>(
-        scene_.timing.max_events_per_particle_per_window * static_cast<double>(p_.size())) + 1000;
+    max_window_events_ =
+        static_cast<std::uint64_t>(scene_.timing.max_events_per_particle_per_window * static_cast<double>(p_.size())) +
+        1000;
     radius_vec_.assign(radius_.begin(), radius_.end());
     if constexpr (kFreeFlight) {
       start_free_flight();
@@ -147,8 +155,10 @@ class EventLoop final : public EngineImpl {
       for (std::size_t i = 0; i < p_.size(); ++i) drift(i, window_start());
     remember_response_at_window_start();
     if constexpr (std::is_same_v<Queue, WindowQueue>) queue_ = Queue(h_ / kCalendarDaysPerWindow, BothCurrent{&p_});
-    if constexpr (!Neighbours::kAlwaysValid) rebuild();
-    else nb_.build(s_.x, s_.y, s_.species, {scene_.box.length_x, scene_.box.length_y, &radius_vec_}, 0.0);
+    if constexpr (!Neighbours::kAlwaysValid)
+      rebuild();
+    else
+      nb_.build(s_.x, s_.y, s_.species, {scene_.box.length_x, scene_.box.length_y, &radius_vec_}, 0.0);
     predict_all();
   }
 
@@ -199,8 +209,14 @@ class EventLoop final : public EngineImpl {
   void refresh_view() const {
     for (std::size_t i = 0; i < p_.size(); ++i) {
       const Particle& q = p_[i];
-      s_.x[i] = q.x; s_.y[i] = q.y; s_.vx[i] = q.vx; s_.vy[i] = q.vy;
-      s_.t_pos[i] = q.t_pos; s_.t_vel[i] = q.t_vel; s_.t_coll[i] = q.t_coll; s_.counter[i] = q.counter;
+      s_.x[i] = q.x;
+      s_.y[i] = q.y;
+      s_.vx[i] = q.vx;
+      s_.vy[i] = q.vy;
+      s_.t_pos[i] = q.t_pos;
+      s_.t_vel[i] = q.t_vel;
+      s_.t_coll[i] = q.t_coll;
+      s_.counter[i] = q.counter;
     }
   }
   double window_end() const { return static_cast<double>(k_ + span_) * h_; }
@@ -230,7 +246,8 @@ class EventLoop final : public EngineImpl {
 
   // Pops the events before the window's end and runs those for which runs(e) holds (it does the
   // loop's own bookkeeping for the others); frames are recorded on the way.
-  template <class Runs> void run_window_events(Runs&& runs) {
+  template <class Runs>
+  void run_window_events(Runs&& runs) {
     const double t_end = window_end();
     const std::uint64_t limit = window_event_limit(), watch_from = collapse_watch_from();
     std::uint64_t window_events = 0;
@@ -245,7 +262,10 @@ class EventLoop final : public EngineImpl {
       if (++window_events == watch_from) counter_at_watch_ = counters();
       if (window_events > limit) throw collapse_error(e.time, window_events);
       // In free flight either of the two may have predicted a pair: each runs in one order.
-      if (e.is_wall()) process_wall(e); else process_pair(std::min(e.i, e.j), std::max(e.i, e.j), e.time);
+      if (e.is_wall())
+        process_wall(e);
+      else
+        process_pair(std::min(e.i, e.j), std::max(e.i, e.j), e.time);
     }
     emit_frames(t_end, false);
   }
@@ -260,19 +280,23 @@ class EventLoop final : public EngineImpl {
     const auto response_from = response_at_window_start_;
     remember_response_at_window_start();
     // The drive and the decay depend only on species and window: computed once here.
-    struct AxisWindow { double response_from, response_to, decay, noise_sd, tray_from; bool noisy; };
+    struct AxisWindow {
+      double response_from, response_to, decay, noise_sd, tray_from;
+      bool noisy;
+    };
     std::array<std::array<AxisWindow, 2>, kSpeciesCount> w{};
     for (int sp = 0; sp < kSpeciesCount; ++sp)
       for (int a = 0; a < 2; ++a) {
         const AxisLangevin& L = axis_[sp][a];
         const ExactFactors x = exact_factors(L, dt);
-        w[sp][a] = {response_from[sp][a], response_at_window_start_[sp][a], x.decay, x.noise_sd,
-                    tray_velocity(L, t_prev), L.noise_over_mass > 0};
+        w[sp][a] = {response_from[sp][a], response_at_window_start_[sp][a], x.decay,
+                    x.noise_sd,           tray_velocity(L, t_prev),         L.noise_over_mass > 0};
       }
     // Due: not updated since the start of the species' last update interval (t_prev itself for
     // one window, the same expression, so the same bits).
     std::array<double, kSpeciesCount> due{};
-    for (int sp = 0; sp < kSpeciesCount; ++sp) due[sp] = static_cast<double>(k_ - last_span_ * update_windows_[sp]) * h_;
+    for (int sp = 0; sp < kSpeciesCount; ++sp)
+      due[sp] = static_cast<double>(k_ - last_span_ * update_windows_[sp]) * h_;
     const std::size_t n = p_.size();
     for (std::size_t i = 0; i < n; ++i) {
       p_[i].x += p_[i].vx * (t - p_[i].t_pos);
@@ -358,7 +382,9 @@ class EventLoop final : public EngineImpl {
   // Both partners of a collision are updated to the same time, often from the same window
   // start: what depends only on the time, or on species and interval, is computed once and kept
   // for the next call (same functions, same arguments, so the same bits).
-  struct IntervalFactors { std::array<double, 2> decay{}, noise_sd{}; };
+  struct IntervalFactors {
+    std::array<double, 2> decay{}, noise_sd{};
+  };
   const IntervalFactors& interval_factors(int sp, double dt) {
     Memo& m = factors_memo_[sp];
     if (dt != m.dt) {
@@ -367,8 +393,8 @@ class EventLoop final : public EngineImpl {
       const ExactFactors x = exact_factors(axis_[sp][0], dt);
       m.factors.decay[0] = m.factors.decay[1] = x.decay;
       m.factors.noise_sd[0] = x.noise_sd;
-      m.factors.noise_sd[1] = axis_[sp][1].noise_over_mass == axis_[sp][0].noise_over_mass
-                                  ? x.noise_sd : exact_noise_sd(axis_[sp][1], dt);
+      m.factors.noise_sd[1] =
+          axis_[sp][1].noise_over_mass == axis_[sp][0].noise_over_mass ? x.noise_sd : exact_noise_sd(axis_[sp][1], dt);
       m.dt = dt;
     }
     return m.factors;
@@ -393,9 +419,7 @@ class EventLoop final : public EngineImpl {
   // Every time the loop asks about lies within a window or two of the window start, so the
   // drive's phase there is turned by a small angle (series) instead of taking sin and cos of
   // the large omega t.
-  Phase phase_near_window_start(double t) const {
-    return phase_after(window_phase_, omega_ * (t - window_start()));
-  }
+  Phase phase_near_window_start(double t) const { return phase_after(window_phase_, omega_ * (t - window_start())); }
 
   GRANSEG_ALWAYS_INLINE void drift(std::size_t i, double t) {
     p_[i].x += p_[i].vx * (t - p_[i].t_pos);
@@ -422,8 +446,10 @@ class EventLoop final : public EngineImpl {
       const int si = p_[i].species, sj = p_[j].species;
       const double r = (tc_applies(i, t) || tc_applies(j, t)) ? 1.0 : scene_.restitution.pair(si, sj);
       const PairImpulse imp = collide_pair(dr, dv, mass_[si], mass_[sj], r);
-      p_[i].vx += imp.dv_i.x(); p_[i].vy += imp.dv_i.y();
-      p_[j].vx += imp.dv_j.x(); p_[j].vy += imp.dv_j.y();
+      p_[i].vx += imp.dv_i.x();
+      p_[i].vy += imp.dv_i.y();
+      p_[j].vx += imp.dv_j.x();
+      p_[j].vy += imp.dv_j.y();
       obs_.virial += dr.norm() * imp.normal_impulse;
       p_[i].t_coll = p_[j].t_coll = t;
       ++obs_.collisions[si != sj ? kCP : (si == kC ? kCC : kPP)];
@@ -482,12 +508,16 @@ class EventLoop final : public EngineImpl {
   }
 
   // Separation and relative velocity of i and j at the later of their two clocks.
-  struct Relative { Vec2 dr, dv; double t_ref, contact; };
+  struct Relative {
+    Vec2 dr, dv;
+    double t_ref, contact;
+  };
   GRANSEG_ALWAYS_INLINE Relative relative(std::uint32_t i, std::uint32_t j) const {
     const double t_ref = larger(p_[i].t_pos, p_[j].t_pos);
     const double di = t_ref - p_[i].t_pos, dj = t_ref - p_[j].t_pos;
-    return {Vec2(p_[i].x + p_[i].vx * di - (p_[j].x + p_[j].vx * dj), p_[i].y + p_[i].vy * di - (p_[j].y + p_[j].vy * dj)),
-            Vec2(p_[i].vx - p_[j].vx, p_[i].vy - p_[j].vy), t_ref, radius_[p_[i].species] + radius_[p_[j].species]};
+    return {
+        Vec2(p_[i].x + p_[i].vx * di - (p_[j].x + p_[j].vx * dj), p_[i].y + p_[i].vy * di - (p_[j].y + p_[j].vy * dj)),
+        Vec2(p_[i].vx - p_[j].vx, p_[i].vy - p_[j].vy), t_ref, radius_[p_[i].species] + radius_[p_[j].species]};
   }
 
   // time_to_contact_within's two cheap rejections, with the same arithmetic, so that a pair
@@ -499,7 +529,8 @@ class EventLoop final : public EngineImpl {
 
   // Gathers into candidate_ the j for which keep(j) holds, without a branch: the slot is always
   // written and kept only if it passes. Returns their number.
-  template <class Range, class Keep> std::uint32_t gather_candidates(Range&& for_each, Keep&& keep) {
+  template <class Range, class Keep>
+  std::uint32_t gather_candidates(Range&& for_each, Keep&& keep) {
     if (candidate_.size() < nb_.row_capacity()) candidate_.resize(nb_.row_capacity());
     std::uint32_t candidates = 0;
     for_each([&](std::uint32_t j) {
@@ -517,16 +548,16 @@ class EventLoop final : public EngineImpl {
     if constexpr (std::is_same_v<Neighbours, ShellLists>) {
       if (vector_scan_) {
         if (candidate_.size() < nb_.row_capacity()) candidate_.resize(nb_.row_capacity());
-        return scan_approaching_avx512(p_.data(), nb_.row(i), nb_.row_size(i), p_[i], radius_, bound, skip, candidate_.data());
+        return scan_approaching_avx512(p_.data(), nb_.row(i), nb_.row_size(i), p_[i], radius_, bound, skip,
+                                       candidate_.data());
       }
     }
 #endif
-    return gather_candidates(
-        [&](auto&& f) { nb_.for_each_neighbour(i, f); },
-        [&](std::uint32_t j) {
-          const Relative r = relative(i, j);
-          return (j != skip) & may_touch_within(r.dr, r.dv, r.contact, bound - r.t_ref);
-        });
+    return gather_candidates([&](auto&& f) { nb_.for_each_neighbour(i, f); },
+                             [&](std::uint32_t j) {
+                               const Relative r = relative(i, j);
+                               return (j != skip) & may_touch_within(r.dr, r.dv, r.contact, bound - r.t_ref);
+                             });
   }
 
   void push_pair(std::uint32_t a, std::uint32_t b, double t_end) {
@@ -589,7 +620,8 @@ class EventLoop final : public EngineImpl {
     }
     for (std::size_t k = 0; k < pairs; ++k) {
       const std::uint32_t i = pair_i_[k], j = pair_j_[k];
-      const Vec2 dr = Vec2(p_[i].x, p_[i].y) - Vec2(p_[j].x, p_[j].y), dv = Vec2(p_[i].vx, p_[i].vy) - Vec2(p_[j].vx, p_[j].vy);
+      const Vec2 dr = Vec2(p_[i].x, p_[i].y) - Vec2(p_[j].x, p_[j].y),
+                 dv = Vec2(p_[i].vx, p_[i].vy) - Vec2(p_[j].vx, p_[j].vy);
       const double t = t0 + time_to_contact_within(dr, dv, radius_[p_[i].species] + radius_[p_[j].species], horizon);
       if (t < t_end) queue_.push({t, i, j, p_[i].counter, p_[j].counter});
     }
@@ -604,7 +636,8 @@ class EventLoop final : public EngineImpl {
     if constexpr (!Neighbours::kAlwaysValid)
       if (!nb_.shell_near_wall(i)) return false;
     const double radius = radius_[p_[i].species];
-    const double reach_x = std::abs(p_[i].vx) * horizon * (1 + 1e-9), reach_y = std::abs(p_[i].vy) * horizon * (1 + 1e-9);
+    const double reach_x = std::abs(p_[i].vx) * horizon * (1 + 1e-9),
+                 reach_y = std::abs(p_[i].vy) * horizon * (1 + 1e-9);
     // One test of the nearer wall per axis instead of four short-circuit branches.
     const double gap_x = std::min(p_[i].x, scene_.box.length_x - p_[i].x) - radius;
     const double gap_y = std::min(p_[i].y, scene_.box.length_y - p_[i].y) - radius;
@@ -614,7 +647,9 @@ class EventLoop final : public EngineImpl {
   void repredict(std::uint32_t i, std::uint32_t skip) {
     const double t_end = window_end();
     if constexpr (Neighbours::kAlwaysValid) {
-      nb_.for_each_neighbour(i, [&](std::uint32_t j) { if (j != skip) push_pair(i, j, t_end); });
+      nb_.for_each_neighbour(i, [&](std::uint32_t j) {
+        if (j != skip) push_pair(i, j, t_end);
+      });
     } else {
       const std::uint32_t candidates = scan_approaching(i, t_end, skip);
       for (std::uint32_t k = 0; k < candidates; ++k) push_pair(i, candidate_[k], t_end);
@@ -627,7 +662,8 @@ class EventLoop final : public EngineImpl {
   // The shells start around every particle's position now (each at its own clock), and every
   // particle gets its first event.
   void start_free_flight() {
-    if constexpr (std::is_same_v<Queue, FreeFlightQueue>) queue_ = Queue(h_ / kCalendarDaysPerWindow, StillCurrent{&p_});
+    if constexpr (std::is_same_v<Queue, FreeFlightQueue>)
+      queue_ = Queue(h_ / kCalendarDaysPerWindow, StillCurrent{&p_});
     const std::size_t n = p_.size();
     centre_x_.resize(n);
     centre_y_.resize(n);
@@ -662,7 +698,10 @@ class EventLoop final : public EngineImpl {
   void schedule_next(std::uint32_t i) {
     Event next{kNever, i, kShellExitPartner, p_[i].counter, 0};
     auto consider = [&](double t, std::uint32_t partner) {
-      if (t < next.time || (t == next.time && partner < next.j)) { next.time = t; next.j = partner; }
+      if (t < next.time || (t == next.time && partner < next.j)) {
+        next.time = t;
+        next.j = partner;
+      }
     };
     if constexpr (!Neighbours::kAlwaysValid)
       next.time = p_[i].t_pos + nb_.time_to_leave(i, p_[i].x, p_[i].y, p_[i].vx, p_[i].vy);
@@ -710,7 +749,8 @@ class EventLoop final : public EngineImpl {
   // Would particle i, flying straight to the window end, leave its shell? Its distance from the
   // centre is convex along the flight and it is inside now, so the end point decides.
   GRANSEG_ALWAYS_INLINE bool leaves_shell(std::size_t i) const {
-    if constexpr (Neighbours::kAlwaysValid) return false;
+    if constexpr (Neighbours::kAlwaysValid)
+      return false;
     else {
       const double dt = window_end() - p_[i].t_pos;
       return nb_.outside_shell(static_cast<std::uint32_t>(i), p_[i].x + p_[i].vx * dt, p_[i].y + p_[i].vy * dt);
@@ -735,8 +775,10 @@ class EventLoop final : public EngineImpl {
   void recentre(std::uint32_t i) {
     if constexpr (!Neighbours::kAlwaysValid) {
       double cx, cy;
-      if (shell_centre(i, nb_.shell(), &cx, &cy)) nb_.recentre(i, cx, cy);
-      else rebuild();
+      if (shell_centre(i, nb_.shell(), &cx, &cy))
+        nb_.recentre(i, cx, cy);
+      else
+        rebuild();
       ++obs_.rebuilds;
     }
   }
@@ -798,7 +840,11 @@ class EventLoop final : public EngineImpl {
       for (int w = 0; w < 4; ++w) f.wall_pressure[w] = obs_.wall_impulse[w] / (f.interval * lengths[w]);
     }
     refresh_view();
-    f.x = &frame_x_; f.y = &frame_y_; f.vx = &s_.vx; f.vy = &s_.vy; f.species = &s_.species;
+    f.x = &frame_x_;
+    f.y = &frame_y_;
+    f.vx = &s_.vx;
+    f.vy = &s_.vy;
+    f.species = &s_.species;
     f.totals = &obs_;
     observer_->on_frame(f);
     obs_.virial = 0;
@@ -831,7 +877,8 @@ class EventLoop final : public EngineImpl {
         << " per particle). Most active particles:";
     for (std::size_t k = 0; k < shown; ++k)
       msg << " #" << order[k] << " (" << species_name(p_[order[k]].species) << ", in " << busy(order[k])
-          << " of the window's last " << events - collapse_watch_from() << " events, at x = " << p_[order[k]].x << " m, y = " << p_[order[k]].y << " m)";
+          << " of the window's last " << events - collapse_watch_from() << " events, at x = " << p_[order[k]].x
+          << " m, y = " << p_[order[k]].y << " m)";
     msg << ". Enable the TC model (timing.tc_model = true) or raise restitution.";
     return CollapseError(msg.str());
   }
@@ -853,7 +900,10 @@ class EventLoop final : public EngineImpl {
   std::array<std::array<ResponseGain, 2>, kSpeciesCount> gain_{};
   std::array<bool, kSpeciesCount> active_{};
   std::array<std::array<double, 2>, kSpeciesCount> response_at_window_start_{};
-  struct Memo { double dt = NAN; IntervalFactors factors; };
+  struct Memo {
+    double dt = NAN;
+    IntervalFactors factors;
+  };
   std::array<Memo, kSpeciesCount> factors_memo_{};
   double response_memo_time_ = NAN, phase_memo_time_ = NAN;
   Phase phase_memo_{0, 1}, window_phase_{0, 1};
@@ -865,21 +915,21 @@ class EventLoop final : public EngineImpl {
   bool adaptive_ = false;
   std::int64_t span_ = 1, last_span_ = 1;
   std::array<std::int64_t, kSpeciesCount> update_windows_{1, 1};  // windows between a species' updates
-  double smallest_radius_ = 0;  // of the species present, m
+  double smallest_radius_ = 0;                                    // of the species present, m
   Observables obs_;
   double shell_base_ = 0;
   std::uint64_t max_window_events_ = 0;
   std::vector<double> centre_x_, centre_y_, frame_x_, frame_y_;
   std::vector<std::uint32_t> leaving_;
   std::vector<std::uint32_t> candidate_ = std::vector<std::uint32_t>(64);
-  std::vector<std::uint32_t> pair_i_, pair_j_;  // the window-start prediction's candidate pairs
+  std::vector<std::uint32_t> pair_i_, pair_j_;   // the window-start prediction's candidate pairs
   std::vector<std::uint32_t> counter_at_watch_;  // the counters halfway to the collapse limit
   Observer* observer_ = nullptr;
 };
 
 template <class Loop>
-std::unique_ptr<EngineImpl> make_loop_of(const Scene& scene, ParticleState state, std::int64_t window, std::int64_t span,
-                                         std::int64_t next_frame, const Observables& obs,
+std::unique_ptr<EngineImpl> make_loop_of(const Scene& scene, ParticleState state, std::int64_t window,
+                                         std::int64_t span, std::int64_t next_frame, const Observables& obs,
                                          const std::vector<unsigned char>* rng_state, const EngineOptions& options) {
   auto loop = std::make_unique<Loop>(scene, std::move(state), window, span, next_frame, obs, options);
   if (rng_state) loop->restore_rng(*rng_state);
@@ -893,7 +943,8 @@ std::unique_ptr<EngineImpl> make_loop(const Scene& scene, ParticleState state, s
   if (state.size() != static_cast<std::size_t>(scene.particle_count()))
     throw std::invalid_argument("engine: the state holds " + std::to_string(state.size()) +
                                 " particles but the scene asks for " + std::to_string(scene.particle_count()));
-  const bool free_flight = in_free_flight(scene) && options.force_free_loop == EngineOptions::ForceFreeLoop::kFreeFlight;
+  const bool free_flight =
+      in_free_flight(scene) && options.force_free_loop == EngineOptions::ForceFreeLoop::kFreeFlight;
   auto* make = free_flight ? (options.reference_path ? &make_loop_of<EventLoop<AllPairs, SortedListQueue, true>>
                                                      : &make_loop_of<EventLoop<ShellLists, FreeFlightQueue, true>>)
                            : (options.reference_path ? &make_loop_of<EventLoop<AllPairs, SortedListQueue, false>>
@@ -925,7 +976,8 @@ Engine::Engine(const Scene& scene, ParticleState initial, EngineOptions options)
 }
 
 Engine::Engine(const Scene& scene, const Checkpoint& cp, EngineOptions options)
-    : impl_(make_loop(scene, cp.state, cp.window, cp.window_span, cp.next_frame, cp.observables, &cp.rng_state, options)) {}
+    : impl_(make_loop(scene, cp.state, cp.window, cp.window_span, cp.next_frame, cp.observables, &cp.rng_state,
+                      options)) {}
 
 Engine::~Engine() = default;
 Engine::Engine(Engine&&) noexcept = default;
@@ -946,7 +998,10 @@ double Engine::max_overlap() const {
   const double t = impl_->time();
   const std::size_t n = s.size();
   std::vector<double> x(n), y(n);
-  for (std::size_t i = 0; i < n; ++i) { x[i] = s.x[i] + s.vx[i] * (t - s.t_pos[i]); y[i] = s.y[i] + s.vy[i] * (t - s.t_pos[i]); }
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = s.x[i] + s.vx[i] * (t - s.t_pos[i]);
+    y[i] = s.y[i] + s.vy[i] * (t - s.t_pos[i]);
+  }
   double worst = -INFINITY;
   for (std::size_t i = 0; i < n; ++i) {
     const double ri = sc.species[s.species[i]].radius;

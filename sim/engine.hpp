@@ -49,9 +49,9 @@ struct CollapseError : std::runtime_error {
 // Everything needed to continue a run bit-identically, taken at an update-window boundary.
 struct Checkpoint {
   ParticleState state;
-  std::int64_t window = 0;        // index k of the current window start, T_k = k * h
-  std::int64_t window_span = 1;   // the current window's length in h (adaptive windows; else 1)
-  std::int64_t next_frame = 0;    // index of the next frame to record
+  std::int64_t window = 0;       // index k of the current window start, T_k = k * h
+  std::int64_t window_span = 1;  // the current window's length in h (adaptive windows; else 1)
+  std::int64_t next_frame = 0;   // index of the next frame to record
   Observables observables;
   std::vector<unsigned char> rng_state;
 };
@@ -70,9 +70,9 @@ class Engine {
   // Advances window by window until the current window starts at or after t_end, handing
   // every frame (each t_takedata, from t = 0) with time <= t_end to `observer`.
   void run_until(double t_end, Observer& observer);
-  double time() const;              // start of the current window, s
-  double update_window() const;     // t_minupdate / 2, s
-  double window_length() const;     // the current window's length, s (update_window() unless adaptive)
+  double time() const;           // start of the current window, s
+  double update_window() const;  // t_minupdate / 2, s
+  double window_length() const;  // the current window's length, s (update_window() unless adaptive)
   const ParticleState& state() const;
   const Observables& observables() const;
   Checkpoint checkpoint() const;

@@ -22,7 +22,7 @@ struct Event {
   // With update windows i < j for pairs; in free flight i is the particle the event was
   // predicted for. j = kWallPartner + wall for wall contacts, kShellExitPartner for shell exits.
   std::uint32_t i, j;
-  std::uint32_t ci, cj;   // the particles' counters when predicted
+  std::uint32_t ci, cj;  // the particles' counters when predicted
   bool is_pair() const { return j < kWallPartner; }
   bool is_wall() const { return j >= kWallPartner && j < kShellExitPartner; }
   bool is_shell_exit() const { return j == kShellExitPartner; }
@@ -52,9 +52,11 @@ class SortedListQueue {
   void clear() { list_.clear(); }
   std::size_t size() const { return list_.size(); }
   // Adds the events for which keep(e) holds, all at once (one sort instead of an insertion each).
-  template <class Range, class Keep> void push_all(const Range& events, Keep&& keep) {
+  template <class Range, class Keep>
+  void push_all(const Range& events, Keep&& keep) {
     const std::size_t before = list_.size();
-    for (const Event& e : events) if (keep(e)) list_.push_back(e);
+    for (const Event& e : events)
+      if (keep(e)) list_.push_back(e);
     if (list_.size() != before) std::sort(list_.begin(), list_.end(), Later{});
   }
 
@@ -75,7 +77,8 @@ class SortedListQueue {
 // spent 12 % of an elastic run comparing events, and in the update windows a tenth of the
 // mispredicted branches (docs/performance.md). The day adapts to hold about kEventsPerDay
 // events. Pops in the same total order as SortedListQueue, whatever the day.
-template <class Keep> class CalendarQueue {
+template <class Keep>
+class CalendarQueue {
  public:
   static constexpr std::int64_t kDefaultDays = 1024;
   static constexpr double kEventsPerDay = 16;
@@ -93,12 +96,18 @@ template <class Keep> class CalendarQueue {
     ++pushed_since_clear_;
     if (!cleared_ && ++pushed_ == kPushesPerCheck) adapt_day();
   }
-  const Event& top() { settle(); return today_list_.top(); }
+  const Event& top() {
+    settle();
+    return today_list_.top();
+  }
   void pop() {
     now_ = today_list_.top().time;
     today_list_.pop();
   }
-  bool empty() { settle(); return today_list_.empty(); }
+  bool empty() {
+    settle();
+    return today_list_.empty();
+  }
   // Drops every event, and sets the day from the pushes since the last clear. The update
   // windows clear the queue at every window's end: their pushes come fast at the window's start
   // and slow towards its end (fewer predictions fall before it), so a day fitted to 1024 pushes
@@ -120,9 +129,13 @@ template <class Keep> class CalendarQueue {
  private:
   void bin(const Event& e) {
     const std::int64_t d = day_of(e.time);
-    if (d <= today_) today_list_.push(e);
-    else if (d - today_ < ring()) { days_[slot(d)].push_back(e); ++waiting_; }
-    else later_.push_back(e);
+    if (d <= today_)
+      today_list_.push(e);
+    else if (d - today_ < ring()) {
+      days_[slot(d)].push_back(e);
+      ++waiting_;
+    } else
+      later_.push_back(e);
   }
 
   // Day d holds times t >= d * day as the product rounds, so a heap top earlier than the end of
@@ -177,7 +190,8 @@ template <class Keep> class CalendarQueue {
     for (; !today_list_.empty(); today_list_.pop()) all.push_back(today_list_.top());
     waiting_ = 0;
     set_day(length);
-    for (const Event& e : all) if (keep_(e)) bin(e);
+    for (const Event& e : all)
+      if (keep_(e)) bin(e);
   }
 
   // A day of `length` s from now on; the caller has taken every event out of the days.
@@ -190,7 +204,8 @@ template <class Keep> class CalendarQueue {
   // The far events that now lie within the ring go to their days. Done every ring() days, and
   // an event goes far only if ring() or more days ahead, so none is binned late.
   void rebin_later() {
-    for (const Event& e : take_later()) if (keep_(e)) bin(e);
+    for (const Event& e : take_later())
+      if (keep_(e)) bin(e);
   }
 
   // Hands out the far events and leaves later_ empty. The two buffers trade places, so both keep
@@ -209,7 +224,7 @@ template <class Keep> class CalendarQueue {
     rebin_later();
   }
 
-  double day_ = 1, per_day_ = 1;  // day length and its inverse, s and 1/s
+  double day_ = 1, per_day_ = 1;   // day length and its inverse, s and 1/s
   double now_ = -INFINITY;         // time of the last event popped
   double checked_at_ = -INFINITY;  // now_ when the day was last checked
   std::uint64_t pushed_ = 0;       // since then
@@ -218,7 +233,7 @@ template <class Keep> class CalendarQueue {
   std::uint64_t pushed_since_clear_ = 0;
   Keep keep_{};
   std::int64_t today_ = -1;
-  std::size_t waiting_ = 0;  // events in days_
+  std::size_t waiting_ = 0;     // events in days_
   SortedListQueue today_list_;  // the events of the days begun, earliest last
   std::vector<std::vector<Event>> days_ = std::vector<std::vector<Event>>(kDefaultDays);
   std::vector<Event> later_, spare_;

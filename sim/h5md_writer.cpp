@@ -30,7 +30,8 @@ void attr_array(hid_t obj, const char* name, hid_t type, const std::vector<T>& v
   if (H5Aexists(obj, name) > 0) H5Adelete(obj, name);
   hid_t a = H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
   check(H5Awrite(a, type, values.data()), "writing an attribute");
-  H5Aclose(a); H5Sclose(space);
+  H5Aclose(a);
+  H5Sclose(space);
 }
 
 template <class T>
@@ -39,12 +40,15 @@ void dataset(hid_t parent, const char* name, hid_t type, const std::vector<T>& v
 }
 
 // Closes an HDF5 object however the reading that needs it ends.
-template <herr_t (*Close)(hid_t)> struct Handle {
+template <herr_t (*Close)(hid_t)>
+struct Handle {
   explicit Handle(hid_t object) : id(object) {}
   hid_t id;
   Handle(const Handle&) = delete;
   Handle& operator=(const Handle&) = delete;
-  ~Handle() { if (id >= 0) Close(id); }
+  ~Handle() {
+    if (id >= 0) Close(id);
+  }
 };
 using FileHandle = Handle<H5Fclose>;
 using GroupHandle = Handle<H5Gclose>;
@@ -94,7 +98,8 @@ void append_row(hid_t d, const void* row, hid_t type) {
   H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr);
   hid_t mem = H5Screate_simple(rank, count, nullptr);
   check(H5Dwrite(d, type, mem, space, H5P_DEFAULT, row), "appending a time series row");
-  H5Sclose(mem); H5Sclose(space);
+  H5Sclose(mem);
+  H5Sclose(space);
 }
 
 }  // namespace
@@ -113,7 +118,9 @@ H5mdWriter::H5mdWriter(const std::string& path, const Scene& scene, const Partic
   hid_t creator = make_group(h5md, "creator");
   attr_string(creator, "name", "granseg");
   attr_string(creator, "version", GRANSEG_VERSION);
-  H5Gclose(creator); H5Gclose(author); H5Gclose(h5md);
+  H5Gclose(creator);
+  H5Gclose(author);
+  H5Gclose(h5md);
 
   hid_t particles = make_group(file_, "particles");
   hid_t all = make_group(particles, "all");
@@ -127,7 +134,9 @@ H5mdWriter::H5mdWriter(const std::string& path, const Scene& scene, const Partic
     hid_t a = H5Acreate2(box, "boundary", type, space, H5P_DEFAULT, H5P_DEFAULT);
     const char values[2][5] = {{'n', 'o', 'n', 'e', 0}, {'n', 'o', 'n', 'e', 0}};
     H5Awrite(a, type, values);
-    H5Aclose(a); H5Sclose(space); H5Tclose(type);
+    H5Aclose(a);
+    H5Sclose(space);
+    H5Tclose(type);
   }
   dataset<double>(box, "edges", H5T_NATIVE_DOUBLE, {scene.box.length_x, scene.box.length_y});
   std::vector<int> species(initial.species.begin(), initial.species.end());
@@ -140,7 +149,9 @@ H5mdWriter::H5mdWriter(const std::string& path, const Scene& scene, const Partic
   dataset<int>(all, "species", H5T_NATIVE_INT, species);
   dataset<double>(all, "radius", H5T_NATIVE_DOUBLE, radius);
   dataset<double>(all, "mass", H5T_NATIVE_DOUBLE, mass);
-  H5Gclose(box); H5Gclose(all); H5Gclose(particles);
+  H5Gclose(box);
+  H5Gclose(all);
+  H5Gclose(particles);
 
   hid_t params = make_group(file_, "parameters");
   attr_string(params, "scene", scene_text_);
@@ -156,7 +167,12 @@ H5mdWriter::H5mdWriter(const std::string& path, const Scene& scene, const Partic
 }
 
 H5mdWriter::H5mdWriter(H5mdWriter&& o) noexcept
-    : path_(std::move(o.path_)), scene_text_(std::move(o.scene_text_)), file_(o.file_), n_(o.n_), position_every_(o.position_every_), open_(std::move(o.open_)) {
+    : path_(std::move(o.path_)),
+      scene_text_(std::move(o.scene_text_)),
+      file_(o.file_),
+      n_(o.n_),
+      position_every_(o.position_every_),
+      open_(std::move(o.open_)) {
   o.file_ = -1;
   o.open_.clear();
 }
@@ -182,7 +198,8 @@ hid_t H5mdWriter::series(const std::string& group, const std::string& name, hid_
     hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
     H5Pset_chunk(plist, rank, chunk);
     d = H5Dcreate2(g, name.c_str(), type, space, H5P_DEFAULT, plist, H5P_DEFAULT);
-    H5Pclose(plist); H5Sclose(space);
+    H5Pclose(plist);
+    H5Sclose(space);
   }
   H5Gclose(g);
   if (d < 0) throw std::runtime_error("cannot create dataset " + key);
@@ -217,7 +234,10 @@ void H5mdWriter::on_frame(const Frame& f) {
     H5Gclose(make_group(file_, group));
     append_element(group, f.index, f.time);
     std::vector<double> row(2 * n_);
-    for (std::size_t i = 0; i < n_; ++i) { row[2 * i] = a[i]; row[2 * i + 1] = b[i]; }
+    for (std::size_t i = 0; i < n_; ++i) {
+      row[2 * i] = a[i];
+      row[2 * i + 1] = b[i];
+    }
     append_row(series(group, "value", H5T_NATIVE_DOUBLE, 2), row.data(), H5T_NATIVE_DOUBLE);
   };
   if (positions) {
@@ -269,7 +289,8 @@ void write_checkpoint_file(const std::string& file_path, const std::string& scen
   std::vector<std::uint64_t> counts(o.collisions.begin(), o.collisions.end());
   counts.insert(counts.end(), {o.events, o.windows, o.rebuilds});
   dataset<std::uint64_t>(g, "counts", H5T_NATIVE_UINT64, counts);
-  std::vector<double> sums = {o.virial, o.wall_impulse[0], o.wall_impulse[1], o.wall_impulse[2], o.wall_impulse[3], o.since};
+  std::vector<double> sums = {o.virial,          o.wall_impulse[0], o.wall_impulse[1],
+                              o.wall_impulse[2], o.wall_impulse[3], o.since};
   dataset<double>(g, "accumulators", H5T_NATIVE_DOUBLE, sums);
   attr_array<long long>(g, "window", H5T_NATIVE_LLONG, {static_cast<long long>(cp.window)});
   attr_array<long long>(g, "window_span", H5T_NATIVE_LLONG, {static_cast<long long>(cp.window_span)});
@@ -310,7 +331,8 @@ std::string stored_scene_of(hid_t file, const PartReader& read) {
     read.fail("parameters/scene", "is missing or unreadable");
   if (h5::read_scalar_attribute(params.id, "model_version", H5T_NATIVE_INT, &model_version) != h5::ReadStatus::kOk ||
       model_version != GRANSEG_MODEL_VERSION)
-    read.fail("parameters/model_version", "is not this program's model version " + std::to_string(GRANSEG_MODEL_VERSION));
+    read.fail("parameters/model_version",
+              "is not this program's model version " + std::to_string(GRANSEG_MODEL_VERSION));
   return scene_text;
 }
 
@@ -328,7 +350,8 @@ std::string read_checkpoint(const std::string& part, const std::string& checkpoi
   }
   const hid_t part_file = h5::open_file_quietly(part, H5F_ACC_RDONLY);
   if (part_file < 0)
-    throw std::runtime_error("cannot resume: " + part + " is not a readable HDF5 file (cut short by a kill while it "
+    throw std::runtime_error("cannot resume: " + part +
+                             " is not a readable HDF5 file (cut short by a kill while it "
                              "was written?): run afresh, without --resume");
   const FileHandle closes_part{part_file};
   const PartReader part_read{part};
@@ -336,7 +359,8 @@ std::string read_checkpoint(const std::string& part, const std::string& checkpoi
   // command line gives them) and the same model, else the result would be neither run.
   const std::string stored_scene = stored_scene_of(part_file, part_read);
   if (scene_settings(stored_scene) != scene_settings(scene_to_toml(scene)))
-    part_read.fail("parameters/scene", "differs from " + scene.source + " with the options given (another scene, seed or duration)");
+    part_read.fail("parameters/scene",
+                   "differs from " + scene.source + " with the options given (another scene, seed or duration)");
   // The in-situ series must go on as they began (written before these were recorded: none).
   std::string stored_measures;
   const GroupHandle params{H5Gopen2(part_file, "parameters", H5P_DEFAULT)};
@@ -344,10 +368,11 @@ std::string read_checkpoint(const std::string& part, const std::string& checkpoi
     part_read.fail("parameters/insitu_measures", "cannot be read");
   if (stored_measures != insitu_measures)
     part_read.fail("parameters/insitu_measures", "is '" + stored_measures + "', but this command measures '" +
-                                                    insitu_measures + "' (give the killed run's --measure)");
+                                                     insitu_measures + "' (give the killed run's --measure)");
   if (!std::filesystem::exists(checkpoint_file)) {
     if (H5Lexists(part_file, "checkpoint", H5P_DEFAULT) > 0)
-      throw std::runtime_error("cannot resume: " + part + " holds its checkpoint inside, as granseg wrote them up to "
+      throw std::runtime_error("cannot resume: " + part +
+                               " holds its checkpoint inside, as granseg wrote them up to "
                                "program version 0.1.0 (docs/output.md); this one resumes only from " +
                                checkpoint_file + ": run afresh");
     throw std::runtime_error("cannot resume: " + part + " has no checkpoint yet (no " + checkpoint_file +
@@ -356,7 +381,8 @@ std::string read_checkpoint(const std::string& part, const std::string& checkpoi
   const PartReader read{checkpoint_file};
   const hid_t file = h5::open_file_quietly(checkpoint_file, H5F_ACC_RDONLY);
   if (file < 0)
-    throw std::runtime_error("cannot resume: " + checkpoint_file + " is not a readable HDF5 file: run afresh, without --resume");
+    throw std::runtime_error("cannot resume: " + checkpoint_file +
+                             " is not a readable HDF5 file: run afresh, without --resume");
   const FileHandle closes{file};
   // Written by the run that wrote the .part (a fresh run removes an old checkpoint first).
   if (stored_scene_of(file, read) != stored_scene) read.fail("parameters/scene", "differs from " + part + "'s");
@@ -379,7 +405,9 @@ std::string read_checkpoint(const std::string& part, const std::string& checkpoi
   const auto sums = read.dataset_of<double>(g, "accumulators", H5T_NATIVE_DOUBLE, 6);
   Observables& o = cp->observables;
   for (int k = 0; k < kCollisionKinds; ++k) o.collisions[k] = counts[k];
-  o.events = counts[kCollisionKinds]; o.windows = counts[kCollisionKinds + 1]; o.rebuilds = counts[kCollisionKinds + 2];
+  o.events = counts[kCollisionKinds];
+  o.windows = counts[kCollisionKinds + 1];
+  o.rebuilds = counts[kCollisionKinds + 2];
   o.virial = sums[0];
   for (int k = 0; k < 4; ++k) o.wall_impulse[k] = sums[1 + k];
   o.since = sums[5];
@@ -409,16 +437,21 @@ H5mdWriter H5mdWriter::resume(const std::string& path, const Scene& scene, Check
   std::vector<std::string> groups = {"/particles/all/position", "/particles/all/velocity"};
   if (H5Lexists(w.file_, "observables", H5P_DEFAULT) > 0) {
     hid_t obs = H5Gopen2(w.file_, "observables", H5P_DEFAULT);
-    H5Literate(obs, H5_INDEX_NAME, H5_ITER_NATIVE, nullptr,
-               [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
-                 static_cast<std::vector<std::string>*>(data)->push_back(std::string("/observables/") + name);
-                 return 0;
-               }, &groups);
+    H5Literate(
+        obs, H5_INDEX_NAME, H5_ITER_NATIVE, nullptr,
+        [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
+          static_cast<std::vector<std::string>*>(data)->push_back(std::string("/observables/") + name);
+          return 0;
+        },
+        &groups);
     H5Gclose(obs);
   }
   // Every series is read and checked before any is cut, so that a damaged one stops the resume
   // with the file as it was, not part-way through.
-  struct Cut { std::string group; hsize_t keep; };
+  struct Cut {
+    std::string group;
+    hsize_t keep;
+  };
   std::vector<Cut> cuts;
   const PartReader read{part};
   for (const auto& grp : groups) {

@@ -50,11 +50,16 @@ double relax_overlaps(ParticleState& s, const std::array<double, 2>& radii, doub
       if (overlap <= 0) return;
       // Slightly more than half the overlap each, so touching pairs end up apart.
       const double push = 0.55 * overlap / std::max(d, 1e-12 * contact);
-      dx[i] += ex * push; dy[i] += ey * push;
-      dx[j] -= ex * push; dy[j] -= ey * push;
+      dx[i] += ex * push;
+      dy[i] += ey * push;
+      dx[j] -= ex * push;
+      dy[j] -= ey * push;
     });
     if (worst <= 0) return worst;
-    for (std::size_t i = 0; i < n; ++i) { s.x[i] += dx[i]; s.y[i] += dy[i]; }
+    for (std::size_t i = 0; i < n; ++i) {
+      s.x[i] += dx[i];
+      s.y[i] += dy[i];
+    }
   }
   return worst;
 }
@@ -62,7 +67,8 @@ double relax_overlaps(ParticleState& s, const std::array<double, 2>& radii, doub
 std::array<double, 2> radii_of(const Scene& scene) { return {scene.species[kC].radius, scene.species[kP].radius}; }
 
 void assign_species(ParticleState& s, int n_c) {
-  for (std::size_t i = 0; i < s.size(); ++i) s.species[i] = static_cast<std::uint8_t>(static_cast<int>(i) < n_c ? kC : kP);
+  for (std::size_t i = 0; i < s.size(); ++i)
+    s.species[i] = static_cast<std::uint8_t>(static_cast<int>(i) < n_c ? kC : kP);
 }
 
 // Start in each free particle's steady state: periodic tray response plus thermal spread
@@ -98,8 +104,9 @@ ParticleState random_relaxed(const Scene& scene) {
   const double worst = relax_overlaps(s, radii_of(scene), lx, ly, 20000);
   if (worst > 0) {
     std::ostringstream m;
-    m << scene.source << ": the random_relaxed generator could not remove all overlaps at compacity C = "
-      << scene.compacity() << " (largest overlap left " << worst
+    m << scene.source
+      << ": the random_relaxed generator could not remove all overlaps at compacity C = " << scene.compacity()
+      << " (largest overlap left " << worst
       << " of a contact distance after 20000 sweeps); lower the compacity (key 'composition.compacity' or "
          "'species.p.count')";
     throw SceneError(m.str());
@@ -159,7 +166,8 @@ ParticleState compress_reduced(const Scene& scene, std::uint64_t seed) {
     std::ostringstream m;
     m << scene.source << ": key 'composition.compacity' (or 'species.p.count'): compacity C = " << scene.compacity()
       << " cannot be packed by the paper_replicas generator: even its starting box (twice the area) holds "
-         "overlaps at C = " << reached;
+         "overlaps at C = "
+      << reached;
     throw SceneError(m.str());
   }
   while (length > width) {
@@ -174,8 +182,8 @@ ParticleState compress_reduced(const Scene& scene, std::uint64_t seed) {
       std::ostringstream m;
       // The reduced system holds each species' count over the tiles rounded up, so its own
       // compacity (the target) lies a little above the scene's.
-      m << scene.source << ": key 'composition.compacity' (or 'species.p.count'): compacity C = "
-        << scene.compacity() << " cannot be packed by the paper_replicas generator: its reduced system (counts per tile "
+      m << scene.source << ": key 'composition.compacity' (or 'species.p.count'): compacity C = " << scene.compacity()
+        << " cannot be packed by the paper_replicas generator: its reduced system (counts per tile "
         << "rounded up) needs C = " << covered / (width * height) << " and its compression jammed at C = " << reached
         << "; lower the compacity, or use generator 'random_relaxed', which may reach a little more";
       throw SceneError(m.str());
@@ -233,7 +241,8 @@ ParticleState tile(const Scene& scene, const ParticleState& reduced, std::uint64
   std::vector<std::vector<bool>> dropped(tiles, std::vector<bool>(reduced.size(), false));
   for (int sp = 0; sp < kSpeciesCount; ++sp) {
     std::vector<std::size_t> members;
-    for (std::size_t i = 0; i < reduced.size(); ++i) if (reduced.species[i] == sp) members.push_back(i);
+    for (std::size_t i = 0; i < reduced.size(); ++i)
+      if (reduced.species[i] == sp) members.push_back(i);
     const int surplus = static_cast<int>(members.size()) * tiles - scene.species[sp].count;
     std::vector<int> order(tiles);
     std::iota(order.begin(), order.end(), 0);

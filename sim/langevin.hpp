@@ -10,10 +10,10 @@ namespace granseg {
 
 // What one velocity component of one species needs for the update.
 struct AxisLangevin {
-  double tau = INFINITY;         // m / gamma, s (infinite: no damping)
-  double noise_over_mass = 0;    // sigma / m, m s^(-3/2)
-  double drive_velocity = 0;     // omega A if this component feels the tray, else 0 (m/s)
-  double omega = 0;              // rad/s
+  double tau = INFINITY;       // m / gamma, s (infinite: no damping)
+  double noise_over_mass = 0;  // sigma / m, m s^(-3/2)
+  double drive_velocity = 0;   // omega A if this component feels the tray, else 0 (m/s)
+  double omega = 0;            // rad/s
   bool active() const { return std::isfinite(tau) || noise_over_mass > 0; }
 };
 
@@ -27,7 +27,9 @@ inline double tray_velocity(const AxisLangevin& a, double t) {
 // the solution that the exact update relaxes around. Without damping there is no response.
 // sin and cos of the drive's phase omega t: computed once where several responses at one time
 // are wanted (both partners of a collision).
-struct Phase { double sin, cos; };
+struct Phase {
+  double sin, cos;
+};
 inline Phase phase_of(double omega, double t) { return {std::sin(omega * t), std::cos(omega * t)}; }
 
 // Inside one update window the drive turns by less than 0.02 rad and dt/tau stays below 0.01,
@@ -65,7 +67,9 @@ GRANSEG_ALWAYS_INLINE double one_minus_exp_minus(double u) {
 
 // The response is gain (sin - omega tau cos): its two constants, kept per species by the
 // engine so that a collision's responses need no division. Without damping there is no response.
-struct ResponseGain { double gain = 0, omega_tau = 0; };
+struct ResponseGain {
+  double gain = 0, omega_tau = 0;
+};
 inline ResponseGain response_gain(const AxisLangevin& a) {
   if (a.drive_velocity == 0 || !std::isfinite(a.tau)) return {};
   const double wt = a.omega * a.tau;
@@ -87,7 +91,9 @@ inline double periodic_response(const AxisLangevin& a, double t) {
 //  - noise_sd, the standard deviation of the velocity noise gathered over dt,
 //    (sigma/m) sqrt(tau (1 - e^(-2 dt/tau))), with 1 - e^(-2 dt/tau) = m (2 - m); it tends to
 //    (sigma/m) sqrt(2 dt) as tau -> inf (no damping).
-struct ExactFactors { double decay, noise_sd; };
+struct ExactFactors {
+  double decay, noise_sd;
+};
 GRANSEG_ALWAYS_INLINE ExactFactors exact_factors(const AxisLangevin& a, double dt) {
   if (!std::isfinite(a.tau)) return {1.0, a.noise_over_mass * std::sqrt(2.0 * dt)};
   const double u = dt / a.tau;
@@ -101,8 +107,8 @@ inline double exact_noise_sd(const AxisLangevin& a, double dt) { return exact_fa
 
 // Exact update: v(t+dt) = u(t+dt) + (v(t) - u(t)) e^(-dt/tau) + sd * xi, xi ~ N(0, 1).
 // The response values and factors are arguments so a sweep can compute them once per species.
-inline double exact_update(double v, double response_from, double response_to, double decay,
-                           double noise_sd, double xi) {
+inline double exact_update(double v, double response_from, double response_to, double decay, double noise_sd,
+                           double xi) {
   return response_to + (v - response_from) * decay + noise_sd * xi;
 }
 
@@ -114,8 +120,6 @@ inline double first_order_update(const AxisLangevin& a, double v, double tray_fr
 }
 
 // Stationary per-component velocity variance of a free particle, sigma^2 / (m gamma) (m^2/s^2).
-inline double stationary_variance(const AxisLangevin& a) {
-  return a.noise_over_mass * a.noise_over_mass * a.tau;
-}
+inline double stationary_variance(const AxisLangevin& a) { return a.noise_over_mass * a.noise_over_mass * a.tau; }
 
 }  // namespace granseg

@@ -92,7 +92,8 @@ void ShellLists::build(const std::vector<double>& cx, const std::vector<double>&
   // Cells at least one reach wide, so the 3x3 block around a centre's cell holds every centre
   // in reach; never smaller than needed to keep their number near N.
   const double r_max = std::max(radius[0], radius[1]);
-  const double range = std::max(2.0 * r_max + 2.0 * shell, std::sqrt(geometry.length_x * geometry.length_y / (2.0 * n + 1)));
+  const double range =
+      std::max(2.0 * r_max + 2.0 * shell, std::sqrt(geometry.length_x * geometry.length_y / (2.0 * n + 1)));
   nx_ = std::max(1, static_cast<int>(geometry.length_x / range));
   ny_ = std::max(1, static_cast<int>(geometry.length_y / range));
   cell_x_ = geometry.length_x / nx_;
@@ -155,7 +156,10 @@ void ShellLists::recentre(std::uint32_t i, double cx, double cy) {
   const std::uint32_t found = gather_in_reach(i);
   for (std::uint32_t k = 0; k < found; ++k) {
     const std::uint32_t j = in_reach_[k];
-    if (mark_[j] != epoch_) { insert(i, j); insert(j, i); }
+    if (mark_[j] != epoch_) {
+      insert(i, j);
+      insert(j, i);
+    }
   }
 }
 
@@ -244,8 +248,7 @@ void ShellLists::erase(std::uint32_t i, std::uint32_t j) {
 void ShellLists::grow() {
   const std::uint32_t wider = 2 * capacity_;
   std::vector<std::uint32_t> list(count_.size() * std::size_t(wider));
-  for (std::size_t i = 0; i < count_.size(); ++i)
-    std::copy_n(&list_[i * capacity_], count_[i], &list[i * wider]);
+  for (std::size_t i = 0; i < count_.size(); ++i) std::copy_n(&list_[i * capacity_], count_[i], &list[i * wider]);
   list_.swap(list);
   capacity_ = wider;
 }

@@ -21,7 +21,7 @@
 namespace granseg {
 
 struct DiskGeometry {
-  double length_x, length_y;   // box, m
+  double length_x, length_y;                     // box, m
   const std::vector<double>* radius_of_species;  // radius per species id, m
 };
 
@@ -29,13 +29,15 @@ class VerletList {
  public:
   static constexpr bool kAlwaysValid = false;
   // Builds the list from positions (x, y) and species; skin in m.
-  void build(const std::vector<double>& x, const std::vector<double>& y,
-             const std::vector<std::uint8_t>& species, const DiskGeometry& geometry, double skin);
-  template <class F> void for_each_neighbour(std::uint32_t i, F&& f) const {
+  void build(const std::vector<double>& x, const std::vector<double>& y, const std::vector<std::uint8_t>& species,
+             const DiskGeometry& geometry, double skin);
+  template <class F>
+  void for_each_neighbour(std::uint32_t i, F&& f) const {
     for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) f(list_[k]);
   }
   // Each unordered pair once, as (i, j) with i < j.
-  template <class F> void for_each_pair(F&& f) const {
+  template <class F>
+  void for_each_pair(F&& f) const {
     const std::uint32_t n = static_cast<std::uint32_t>(start_.size()) - 1;
     for (std::uint32_t i = 0; i < n; ++i)
       for (std::uint32_t k = first_upper_[i]; k < start_[i + 1]; ++k) f(i, list_[k]);
@@ -50,8 +52,8 @@ class ShellLists {
  public:
   static constexpr bool kAlwaysValid = false;
   // Centres every shell at (cx, cy), shell radius `shell` in m.
-  void build(const std::vector<double>& cx, const std::vector<double>& cy,
-             const std::vector<std::uint8_t>& species, const DiskGeometry& geometry, double shell);
+  void build(const std::vector<double>& cx, const std::vector<double>& cy, const std::vector<std::uint8_t>& species,
+             const DiskGeometry& geometry, double shell);
   double shell() const { return shell_; }
   // False if no point of i's shell lets i touch a wall: then i cannot reach one while inside.
   bool shell_near_wall(std::uint32_t i) const { return near_wall_[i] != 0; }
@@ -74,7 +76,8 @@ class ShellLists {
   }
   // Moves i's shell to (cx, cy) and rebuilds i's list and its place in its partners' lists.
   void recentre(std::uint32_t i, double cx, double cy);
-  template <class F> void for_each_neighbour(std::uint32_t i, F&& f) const {
+  template <class F>
+  void for_each_neighbour(std::uint32_t i, F&& f) const {
     const std::uint32_t* row = &list_[std::size_t(i) * capacity_];
     for (std::uint32_t k = 0; k < count_[i]; ++k) f(row[k]);
   }
@@ -82,7 +85,8 @@ class ShellLists {
   const std::uint32_t* row(std::uint32_t i) const { return &list_[std::size_t(i) * capacity_]; }
   std::uint32_t row_size(std::uint32_t i) const { return count_[i]; }
   // The partners j > i: over all i, each pair once.
-  template <class F> void for_each_upper_neighbour(std::uint32_t i, F&& f) const {
+  template <class F>
+  void for_each_upper_neighbour(std::uint32_t i, F&& f) const {
     const std::uint32_t* row = &list_[std::size_t(i) * capacity_];
     for (std::uint32_t k = lower_[i]; k < count_[i]; ++k) f(row[k]);
   }
@@ -126,7 +130,7 @@ class ShellLists {
   // the costliest load of a shell move (docs/performance.md).
   std::vector<std::uint32_t> cell_slots_;
   std::uint32_t cell_stride_ = 4;
-  std::vector<std::uint32_t> cell_;  // the cell of each centre
+  std::vector<std::uint32_t> cell_;      // the cell of each centre
   std::vector<std::uint32_t> in_reach_;  // gather_in_reach's partners
 };
 
@@ -134,13 +138,19 @@ class AllPairs {
  public:
   static constexpr bool kAlwaysValid = true;
   void build(const std::vector<double>& x, const std::vector<double>&, const std::vector<std::uint8_t>&,
-             const DiskGeometry&, double) { n_ = static_cast<std::uint32_t>(x.size()); }
-  template <class F> void for_each_neighbour(std::uint32_t i, F&& f) const {
-    for (std::uint32_t j = 0; j < n_; ++j) if (j != i) f(j);
+             const DiskGeometry&, double) {
+    n_ = static_cast<std::uint32_t>(x.size());
+  }
+  template <class F>
+  void for_each_neighbour(std::uint32_t i, F&& f) const {
+    for (std::uint32_t j = 0; j < n_; ++j)
+      if (j != i) f(j);
   }
   std::uint32_t row_capacity() const { return n_; }
-  template <class F> void for_each_pair(F&& f) const {
-    for (std::uint32_t i = 0; i < n_; ++i) for (std::uint32_t j = i + 1; j < n_; ++j) f(i, j);
+  template <class F>
+  void for_each_pair(F&& f) const {
+    for (std::uint32_t i = 0; i < n_; ++i)
+      for (std::uint32_t j = i + 1; j < n_; ++j) f(i, j);
   }
 
  private:

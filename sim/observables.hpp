@@ -18,13 +18,13 @@ inline const char* collision_kind_name(int k) {
 struct Observables {
   // Cumulative over the run.
   std::array<std::uint64_t, kCollisionKinds> collisions{};  // collisions that happened, per kind
-  std::uint64_t events = 0;   // popped valid events (collisions, wall hits and skipped contacts)
-  std::uint64_t windows = 0;  // update sweeps
-  std::uint64_t rebuilds = 0; // neighbour-list rebuilds
+  std::uint64_t events = 0;    // popped valid events (collisions, wall hits and skipped contacts)
+  std::uint64_t windows = 0;   // update sweeps
+  std::uint64_t rebuilds = 0;  // neighbour-list rebuilds
   // Accumulated since the previous frame; the frame turns them into rates.
-  double virial = 0;                          // sum over pair collisions of r_ij . J_i, kg m^2/s
-  std::array<double, 4> wall_impulse{};       // normal momentum given to each wall, kg m/s
-  double since = 0;                           // time the accumulators started, s
+  double virial = 0;                     // sum over pair collisions of r_ij . J_i, kg m^2/s
+  std::array<double, 4> wall_impulse{};  // normal momentum given to each wall, kg m/s
+  double since = 0;                      // time the accumulators started, s
 };
 
 // One recorded instant. Positions are the particles' positions at `time` (drifted, not stored).

@@ -32,10 +32,14 @@ class RandomStream {
   RandomStream(RandomStreamKind kind, std::uint64_t seed)
       : boost_(kind == RandomStreamKind::kBoostMt19937_64),
         gsl_(boost_ ? nullptr : gsl_rng_alloc(gsl_rng_mt19937), gsl_rng_free) {
-    if (boost_) engine_.seed(seed);
-    else gsl_rng_set(gsl_.get(), static_cast<unsigned long>(seed));
+    if (boost_)
+      engine_.seed(seed);
+    else
+      gsl_rng_set(gsl_.get(), static_cast<unsigned long>(seed));
   }
-  GRANSEG_ALWAYS_INLINE double gaussian() { return boost_ ? gaussian_(engine_) : gsl_ran_gaussian_ziggurat(gsl_.get(), 1.0); }
+  GRANSEG_ALWAYS_INLINE double gaussian() {
+    return boost_ ? gaussian_(engine_) : gsl_ran_gaussian_ziggurat(gsl_.get(), 1.0);
+  }
   double uniform() { return boost_ ? uniform_(engine_) : gsl_rng_uniform(gsl_.get()); }  // [0, 1)
   std::vector<unsigned char> save() const {
     if (boost_) {  // Boost's text form of the engine's state

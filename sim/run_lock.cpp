@@ -26,7 +26,8 @@ RunLock::Outcome RunLock::try_acquire(const std::string& run_path) {
     }
     // The holder before may have removed the file between our open and our lock: then the lock
     // is on a file no one else will see, and the path is tried again.
-    struct stat held {}, at_path {};
+    struct stat held {
+    }, at_path{};
     if (fstat(fd, &held) == 0 && stat(path.c_str(), &at_path) == 0 && held.st_dev == at_path.st_dev &&
         held.st_ino == at_path.st_ino) {
       fd_ = fd;

@@ -14,13 +14,13 @@ inline constexpr int kSpeciesCount = 2;
 inline const char* species_name(int s) { return s == kC ? "c" : "p"; }
 
 struct SpeciesParams {
-  double mass = 0;        // kg
-  double radius = 0;      // m
-  double damping = 0;     // gamma, kg/s
-  double noise_x = 0;     // sigma_x, N s^(1/2): <eta_x(t) eta_x(t')> = 2 sigma_x^2 delta(t - t')
-  double noise_y = 0;     // sigma_y, N s^(1/2)
-  bool feels_tray = true; // Figs. 10-12 drive only the p's
-  int count = 0;          // number of particles of this species
+  double mass = 0;         // kg
+  double radius = 0;       // m
+  double damping = 0;      // gamma, kg/s
+  double noise_x = 0;      // sigma_x, N s^(1/2): <eta_x(t) eta_x(t')> = 2 sigma_x^2 delta(t - t')
+  double noise_y = 0;      // sigma_y, N s^(1/2)
+  bool feels_tray = true;  // Figs. 10-12 drive only the p's
+  int count = 0;           // number of particles of this species
 
   double relaxation_time() const { return damping > 0 ? mass / damping : INFINITY; }  // tau = m / gamma, s
 };
@@ -35,21 +35,21 @@ struct Restitution {
 };
 
 struct Tray {
-  bool driving = true;             // base moves with velocity omega A sin(omega t) along x
-  double frequency = 12.0;         // f, Hz
-  double amplitude = 1.74e-3;      // A, m (displacement amplitude)
-  bool end_walls_move = true;      // end walls carry velocity in collisions
+  bool driving = true;                  // base moves with velocity omega A sin(omega t) along x
+  double frequency = 12.0;              // f, Hz
+  double amplitude = 1.74e-3;           // A, m (displacement amplitude)
+  bool end_walls_move = true;           // end walls carry velocity in collisions
   double end_wall_amplitude = 1.74e-4;  // A1, m (paper: A / 10)
   double angular_frequency() const { return 2.0 * M_PI * frequency; }
 };
 
 struct Timing {
-  double duration = 1.0;        // simulated time, s
-  double t_minupdate = 0;       // s; every particle not updated for t_minupdate/2 is updated
-  double t_icolmin = 5e-5;      // TC model window, s
+  double duration = 1.0;    // simulated time, s
+  double t_minupdate = 0;   // s; every particle not updated for t_minupdate/2 is updated
+  double t_icolmin = 5e-5;  // TC model window, s
   bool tc_model = true;
-  double t_takedata = 0.1;      // s between frames (observables, in-situ measurements)
-  int position_every = 1;       // positions and velocities stored every this many frames
+  double t_takedata = 0.1;  // s between frames (observables, in-situ measurements)
+  int position_every = 1;   // positions and velocities stored every this many frames
   VelocityUpdate velocity_update = VelocityUpdate::kExact;
   // Each species updated when not updated within floor(its tau / min tau) windows, instead of
   // every window: the same h / tau for every species (docs/model.md, "Per-species interval").

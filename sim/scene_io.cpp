@@ -32,8 +32,10 @@ using Origins = std::map<std::string, std::string>;
 void record_origins(const toml::table& t, const std::string& prefix, const std::string& file, Origins* out) {
   for (const auto& [k, node] : t) {
     const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-    if (const auto* sub = node.as_table()) record_origins(*sub, key, file, out);
-    else (*out)[key] = where(node, file);
+    if (const auto* sub = node.as_table())
+      record_origins(*sub, key, file, out);
+    else
+      (*out)[key] = where(node, file);
   }
 }
 
@@ -141,15 +143,20 @@ class Reader {
     // Numbers as numbers (1e-06, not 0.000001), to enough digits to tell a bound from a value.
     s.precision(6);
     s << (lo_open ? "(" : "[") << lo << ", ";
-    if (std::isinf(hi)) s << "inf)";
-    else s << hi << "]";
+    if (std::isinf(hi))
+      s << "inf)";
+    else
+      s << hi << "]";
     if (unit && *unit) s << " " << unit;
     return s.str();
   }
   void walk(const toml::table& t, const std::string& prefix) const {
     for (const auto& [k, node] : t) {
       const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-      if (const auto* sub = node.as_table(); sub && !used_.count(key)) { walk(*sub, key); continue; }
+      if (const auto* sub = node.as_table(); sub && !used_.count(key)) {
+        walk(*sub, key);
+        continue;
+      }
       if (!used_.count(key))
         throw SceneError(at(key, node) + ": unknown key '" + key + "' (see docs/scenes.md for the keys)");
     }
@@ -167,7 +174,8 @@ Scene scene_from_table(const toml::table& root, const std::string& source, Origi
   constexpr double inf = INFINITY;
   s.seed = static_cast<std::uint64_t>(r.integer("seed", 1, 0, (std::int64_t(1) << 62), false));
   s.random_stream = r.choice("random_stream", "boost_mt19937_64", {"boost_mt19937_64", "gsl_mt19937"}) == "gsl_mt19937"
-                        ? RandomStreamKind::kGslMt19937 : RandomStreamKind::kBoostMt19937_64;
+                        ? RandomStreamKind::kGslMt19937
+                        : RandomStreamKind::kBoostMt19937_64;
   s.box.length_x = r.number("box.length_x", 0, 0, inf, true, "m", true);
   s.box.length_y = r.number("box.length_y", 0, 0, inf, true, "m", true);
   for (int sp = 0; sp < kSpeciesCount; ++sp) {
@@ -182,7 +190,8 @@ Scene scene_from_table(const toml::table& root, const std::string& source, Origi
     q.count = static_cast<int>(r.integer(p + "count", -1, 0, 10'000'000, false));
   }
   const toml::node* c_node = r.find("composition.compacity");
-  if (s.species[kC].count < 0) throw SceneError(source + ": missing key 'species.c.count' (allowed integers 0 ... 10000000)");
+  if (s.species[kC].count < 0)
+    throw SceneError(source + ": missing key 'species.c.count' (allowed integers 0 ... 10000000)");
   if (c_node) {
     const double c = r.number("composition.compacity", 0, 0, M_PI / (2 * std::sqrt(3.0)), true, "");
     if (s.species[kP].count >= 0)
@@ -229,12 +238,13 @@ Scene scene_from_table(const toml::table& root, const std::string& source, Origi
   tm.t_icolmin = r.number("timing.t_icolmin", 5e-5, 0, inf, false, "s");
   tm.tc_model = r.boolean("timing.tc_model", true);
   tm.velocity_update = r.choice("timing.velocity_update", "exact", {"exact", "first_order"}) == "exact"
-                           ? VelocityUpdate::kExact : VelocityUpdate::kFirstOrder;
+                           ? VelocityUpdate::kExact
+                           : VelocityUpdate::kFirstOrder;
   tm.per_species_interval = r.boolean("timing.per_species_interval", false);
-  tm.max_events_per_particle_per_window =
-      r.number("timing.max_events_per_particle_per_window", 200, 0, inf, true, "");
+  tm.max_events_per_particle_per_window = r.number("timing.max_events_per_particle_per_window", 200, 0, inf, true, "");
   double tau_min = inf;
-  for (const auto& q : s.species) if (q.count > 0) tau_min = std::min(tau_min, q.relaxation_time());
+  for (const auto& q : s.species)
+    if (q.count > 0) tau_min = std::min(tau_min, q.relaxation_time());
   // The update rules assume t_minupdate < tau (the first-order decay 1 - dt/tau stays positive
   // over a whole interval), so the fraction's range is open at 1 as well as at 0.
   if (const toml::node* n = r.find("timing.t_minupdate_tau_fraction"); n && n->is_number()) {
@@ -261,12 +271,15 @@ Scene scene_from_table(const toml::table& root, const std::string& source, Origi
   } else if (std::isfinite(tau_min)) {
     tm.t_minupdate = fraction * tau_min;
   } else {
-    throw SceneError(source + ": missing key 'timing.t_minupdate' (no species has damping, so it cannot be "
+    throw SceneError(source +
+                     ": missing key 'timing.t_minupdate' (no species has damping, so it cannot be "
                      "derived from tau; allowed (0, inf) s)");
   }
 
-  s.initial.generator = r.choice("initial.generator", "paper_replicas", {"paper_replicas", "random_relaxed"}) ==
-                                "paper_replicas" ? InitialGenerator::kPaperReplicas : InitialGenerator::kRandomRelaxed;
+  s.initial.generator =
+      r.choice("initial.generator", "paper_replicas", {"paper_replicas", "random_relaxed"}) == "paper_replicas"
+          ? InitialGenerator::kPaperReplicas
+          : InitialGenerator::kRandomRelaxed;
   s.initial.replicas_per_side = static_cast<int>(r.integer("initial.replicas_per_side", 5, 1, 20, false));
   s.initial.equilibration_time = r.number("initial.equilibration_time", 1.0, 0, inf, false, "s");
   s.initial.velocity_rms = r.number("initial.velocity_rms", 0, 0, inf, false, "m/s");
@@ -289,12 +302,12 @@ double Scene::p_count_for_compacity(double c) const {
   return (c * box.area() - area_c) / (M_PI * species[kP].radius * species[kP].radius);
 }
 
-
 void validate_scene(const Scene& s) {
   auto fail = [&](const std::string& key, const std::string& what) {
     throw SceneError(s.source + ": key '" + key + "' " + what);
   };
-  if (s.particle_count() < 1) fail("species.c.count", "and 'species.p.count': the scene holds no particles (allowed >= 1 in total)");
+  if (s.particle_count() < 1)
+    fail("species.c.count", "and 'species.p.count': the scene holds no particles (allowed >= 1 in total)");
   for (int sp = 0; sp < kSpeciesCount; ++sp) {
     const auto& q = s.species[sp];
     const std::string p = std::string("species.") + species_name(sp) + ".";
@@ -307,7 +320,8 @@ void validate_scene(const Scene& s) {
   const double c = s.compacity();
   if (c >= M_PI / (2 * std::sqrt(3.0))) {
     std::ostringstream m;
-    m << "gives compacity C = " << c << ": particles cannot fit (allowed C < pi/(2 sqrt 3) = 0.9069, hexagonal close packing)";
+    m << "gives compacity C = " << c
+      << ": particles cannot fit (allowed C < pi/(2 sqrt 3) = 0.9069, hexagonal close packing)";
     fail("species.p.count", m.str());
   }
   for (double r : {s.restitution.cc, s.restitution.cp, s.restitution.pp, s.restitution.cw, s.restitution.pw})
@@ -321,8 +335,10 @@ void validate_scene(const Scene& s) {
     const int n = s.initial.replicas_per_side;
     for (const auto& q : s.species)
       if (q.count > 0 && (2.2 * q.radius >= s.box.length_x / n || 2.2 * q.radius >= s.box.length_y / n))
-        fail("initial.replicas_per_side", "= " + std::to_string(n) + " makes the reduced box (box / replicas_per_side) "
-             "too small for a disk: allowed replicas_per_side < min(Lx, Ly) / (2.2 R_max), or generator 'random_relaxed'");
+        fail("initial.replicas_per_side", "= " + std::to_string(n) +
+                                              " makes the reduced box (box / replicas_per_side) "
+                                              "too small for a disk: allowed replicas_per_side < min(Lx, Ly) / (2.2 "
+                                              "R_max), or generator 'random_relaxed'");
   }
   if (!(s.timing.duration > 0)) fail("timing.duration", "must be > 0 s");
 }
@@ -339,8 +355,8 @@ Scene parse_scene(const std::string& toml_text, const std::string& source_name) 
   try {
     t = toml::parse(toml_text, source_name);
   } catch (const toml::parse_error& e) {
-    throw SceneError(source_name + ":" + std::to_string(e.source().begin.line) + ": TOML syntax error: " +
-                     std::string(e.description()));
+    throw SceneError(source_name + ":" + std::to_string(e.source().begin.line) +
+                     ": TOML syntax error: " + std::string(e.description()));
   }
   if (t.get("extends")) throw SceneError(source_name + ": 'extends' needs a scene file, not text");
   return scene_from_table(t, source_name);
@@ -365,22 +381,33 @@ std::string scene_to_toml(const Scene& s) {
   toml::table species;
   for (int sp = 0; sp < kSpeciesCount; ++sp) {
     const auto& q = s.species[sp];
-    species.insert(species_name(sp), toml::table{{"mass", q.mass}, {"radius", q.radius}, {"damping", q.damping},
-                                                 {"noise_x", q.noise_x}, {"noise_y", q.noise_y},
-                                                 {"feels_tray", q.feels_tray}, {"count", q.count}});
+    species.insert(species_name(sp), toml::table{{"mass", q.mass},
+                                                 {"radius", q.radius},
+                                                 {"damping", q.damping},
+                                                 {"noise_x", q.noise_x},
+                                                 {"noise_y", q.noise_y},
+                                                 {"feels_tray", q.feels_tray},
+                                                 {"count", q.count}});
   }
   root.insert("species", species);
   const auto& e = s.restitution;
   root.insert("restitution", toml::table{{"cc", e.cc}, {"cp", e.cp}, {"pp", e.pp}, {"cw", e.cw}, {"pw", e.pw}});
   const auto& tr = s.tray;
-  root.insert("tray", toml::table{{"driving", tr.driving}, {"frequency", tr.frequency}, {"amplitude", tr.amplitude},
-                                  {"end_walls_move", tr.end_walls_move}, {"end_wall_amplitude", tr.end_wall_amplitude}});
+  root.insert("tray", toml::table{{"driving", tr.driving},
+                                  {"frequency", tr.frequency},
+                                  {"amplitude", tr.amplitude},
+                                  {"end_walls_move", tr.end_walls_move},
+                                  {"end_wall_amplitude", tr.end_wall_amplitude}});
   const auto& tm = s.timing;
-  root.insert("timing", toml::table{{"duration", tm.duration}, {"t_minupdate", tm.t_minupdate},
-                                    {"t_icolmin", tm.t_icolmin}, {"tc_model", tm.tc_model},
-                                    {"t_takedata", tm.t_takedata}, {"position_every", tm.position_every},
-                                    {"velocity_update", tm.velocity_update == VelocityUpdate::kExact ? "exact" : "first_order"},
-                                    {"max_events_per_particle_per_window", tm.max_events_per_particle_per_window}});
+  root.insert("timing",
+              toml::table{{"duration", tm.duration},
+                          {"t_minupdate", tm.t_minupdate},
+                          {"t_icolmin", tm.t_icolmin},
+                          {"tc_model", tm.tc_model},
+                          {"t_takedata", tm.t_takedata},
+                          {"position_every", tm.position_every},
+                          {"velocity_update", tm.velocity_update == VelocityUpdate::kExact ? "exact" : "first_order"},
+                          {"max_events_per_particle_per_window", tm.max_events_per_particle_per_window}});
   // Written only when set: the scenes without it keep their resolved text, and so their runs'
   // cache keys.
   if (tm.per_species_interval) root["timing"].as_table()->insert("per_species_interval", true);

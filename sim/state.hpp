@@ -9,11 +9,11 @@
 namespace granseg {
 
 struct ParticleState {
-  std::vector<double> x, y;      // position at time t_pos, m
-  std::vector<double> vx, vy;    // velocity, m/s
-  std::vector<double> t_pos;     // time the stored position refers to, s
-  std::vector<double> t_vel;     // time of the last Langevin update, s
-  std::vector<double> t_coll;    // time of the last collision (TC model), s
+  std::vector<double> x, y;            // position at time t_pos, m
+  std::vector<double> vx, vy;          // velocity, m/s
+  std::vector<double> t_pos;           // time the stored position refers to, s
+  std::vector<double> t_vel;           // time of the last Langevin update, s
+  std::vector<double> t_coll;          // time of the last collision (TC model), s
   std::vector<std::uint32_t> counter;  // bumped at every velocity change inside a window
   std::vector<std::uint8_t> species;   // kC or kP
 

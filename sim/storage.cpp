@@ -22,8 +22,8 @@ void ensure_room(const std::string& file, std::uintmax_t bytes) {
   rlimit limit{};
   if (getrlimit(RLIMIT_FSIZE, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY && size + bytes > limit.rlim_cur)
     throw StorageError(file + ": the file-size limit (ulimit -f) of " + megabytes(static_cast<double>(limit.rlim_cur)) +
-                       " would be passed (the file has " + megabytes(static_cast<double>(size)) + ", the next write needs up to " +
-                       megabytes(static_cast<double>(bytes)) + ")");
+                       " would be passed (the file has " + megabytes(static_cast<double>(size)) +
+                       ", the next write needs up to " + megabytes(static_cast<double>(bytes)) + ")");
   const fs::path directory = fs::absolute(fs::path(file), ec).parent_path();
   struct statvfs fsys {};
   if (statvfs(directory.c_str(), &fsys) == 0) {

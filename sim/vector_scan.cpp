@@ -23,7 +23,8 @@ std::uint32_t scan_approaching_avx512(const ParticleRecord* particles, const std
   const __m256i skipped = _mm256_set1_epi32(static_cast<int>(skip));
   // Gathers address record j's field at base + 8 * (8 j) bytes.
   const double* base = &particles[0].x;
-  const int* species_word = reinterpret_cast<const int*>(reinterpret_cast<const char*>(particles) + offsetof(ParticleRecord, species));
+  const int* species_word =
+      reinterpret_cast<const int*>(reinterpret_cast<const char*>(particles) + offsetof(ParticleRecord, species));
   std::uint32_t found = 0;
   for (std::uint32_t k = 0; k < count; k += 8) {
     const __mmask8 in_row = count - k >= 8 ? __mmask8(0xFF) : static_cast<__mmask8>((1u << (count - k)) - 1);
@@ -37,15 +38,19 @@ std::uint32_t scan_approaching_avx512(const ParticleRecord* particles, const std
     const __m512d t_b = _mm512_mask_i32gather_pd(zero, lanes, at, base + 4, 8);
     // The species is the low byte of its 32-bit word (the rest is padding).
     const __m256i species_b = _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), lanes, at, species_word, 8);
-    const __m512d radius_b = _mm512_mask_blend_pd(_mm256_test_epi32_mask(species_b, _mm256_set1_epi32(0xFF)), radius_c, radius_p);
+    const __m512d radius_b =
+        _mm512_mask_blend_pd(_mm256_test_epi32_mask(species_b, _mm256_set1_epi32(0xFF)), radius_c, radius_p);
     const __m512d t_ref = _mm512_max_pd(t_a, t_b);
     const __m512d da = _mm512_sub_pd(t_ref, t_a), db = _mm512_sub_pd(t_ref, t_b);
-    const __m512d dx = _mm512_sub_pd(_mm512_add_pd(x_a, _mm512_mul_pd(vx_a, da)), _mm512_add_pd(x_b, _mm512_mul_pd(vx_b, db)));
-    const __m512d dy = _mm512_sub_pd(_mm512_add_pd(y_a, _mm512_mul_pd(vy_a, da)), _mm512_add_pd(y_b, _mm512_mul_pd(vy_b, db)));
+    const __m512d dx =
+        _mm512_sub_pd(_mm512_add_pd(x_a, _mm512_mul_pd(vx_a, da)), _mm512_add_pd(x_b, _mm512_mul_pd(vx_b, db)));
+    const __m512d dy =
+        _mm512_sub_pd(_mm512_add_pd(y_a, _mm512_mul_pd(vy_a, da)), _mm512_add_pd(y_b, _mm512_mul_pd(vy_b, db)));
     const __m512d dvx = _mm512_sub_pd(vx_a, vx_b), dvy = _mm512_sub_pd(vy_a, vy_b);
     const __m512d contact = _mm512_add_pd(radius_a, radius_b);
     const __m512d b = _mm512_add_pd(_mm512_mul_pd(dx, dvx), _mm512_mul_pd(dy, dvy));
-    const __m512d c = _mm512_sub_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(contact, contact));
+    const __m512d c =
+        _mm512_sub_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(contact, contact));
     const __m512d reach = _mm512_mul_pd(_mm512_mul_pd(minus_two, b), _mm512_sub_pd(until, t_ref));
     // (b < 0) & !(c > reach), as the scalar test: NGT is true for unordered too.
     const __mmask8 kept = lanes & _mm512_cmp_pd_mask(b, zero, _CMP_LT_OQ) & _mm512_cmp_pd_mask(c, reach, _CMP_NGT_UQ);

@@ -15,6 +15,18 @@ function(granseg_test name label)
 endfunction()
 
 granseg_test(test_primitives engine unit)
+# The C++ sources follow .clang-format (make format applies it): checked with every make test.
+file(GLOB_RECURSE granseg_sources CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/sim/*.cpp ${PROJECT_SOURCE_DIR}/sim/*.hpp ${PROJECT_SOURCE_DIR}/analysis/*.cpp
+     ${PROJECT_SOURCE_DIR}/analysis/*.hpp ${PROJECT_SOURCE_DIR}/app/*.cpp ${PROJECT_SOURCE_DIR}/app/*.hpp
+     ${PROJECT_SOURCE_DIR}/figures/*.cpp ${PROJECT_SOURCE_DIR}/figures/*.hpp ${PROJECT_SOURCE_DIR}/tests/*.cpp
+     ${PROJECT_SOURCE_DIR}/tests/*.hpp ${PROJECT_SOURCE_DIR}/bench/*.cpp)
+find_program(GRANSEG_CLANG_FORMAT clang-format)
+if(GRANSEG_CLANG_FORMAT)
+  add_test(NAME format_check COMMAND ${GRANSEG_CLANG_FORMAT} --style=file:${PROJECT_SOURCE_DIR}/.clang-format --dry-run
+                                     --Werror ${granseg_sources})
+  set_tests_properties(format_check PROPERTIES LABELS "format;unit")
+endif()
 granseg_test(test_physics engine)
 granseg_test(test_engine engine)
 granseg_test(test_scene_file engine unit)

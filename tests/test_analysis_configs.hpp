@@ -9,7 +9,7 @@ namespace granseg::testing {
 
 inline constexpr double kRc = 7.5e-4;  // R_c, m (Table I)
 inline constexpr double kRp = 5.4e-4;  // R_p, m
-inline const Box kTray{0.18, 0.09};      // the experimental tray, m
+inline const Box kTray{0.18, 0.09};    // the experimental tray, m
 
 // Touching disks of radius r in columns along y: column i at x0 + i sqrt(3) r, disks at
 // y0 + 2 r j, odd columns shifted up by r. Each disk owns the hexagon 2 sqrt(3) r^2.
@@ -44,7 +44,10 @@ inline analysis::CDisks square_lattice(double x0, double y0, int nx, int ny, dou
   analysis::CDisks c;
   c.radius = r;
   for (int i = 0; i < nx; ++i)
-    for (int j = 0; j < ny; ++j) { c.x.push_back(x0 + i * spacing); c.y.push_back(y0 + j * spacing); }
+    for (int j = 0; j < ny; ++j) {
+      c.x.push_back(x0 + i * spacing);
+      c.y.push_back(y0 + j * spacing);
+    }
   return c;
 }
 
@@ -59,7 +62,10 @@ inline analysis::CDisks random_gas(const Box& box, int n, double r, std::uint64_
     bool free = true;
     for (std::size_t k = 0; k < c.size() && free; ++k)
       free = (c.x[k] - x) * (c.x[k] - x) + (c.y[k] - y) * (c.y[k] - y) >= 4 * r * r;
-    if (free) { c.x.push_back(x); c.y.push_back(y); }
+    if (free) {
+      c.x.push_back(x);
+      c.y.push_back(y);
+    }
   }
   return c;
 }

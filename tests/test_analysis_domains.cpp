@@ -40,7 +40,8 @@ TEST(Clusters, SquareLatticeIsOneClusterBelowTheBondAndSingletonsAbove) {
   // Spacing 2.5 mm < 2.58 mm bonds the four neighbours (the diagonal, 3.5 mm, does not);
   // spacing 2.7 mm bonds none.
   const int n = 10 * 8;
-  ClusterStats s = c_clusters(granseg::testing::square_lattice(0.01, 0.01, 10, 8, 2.5e-3, kRc), kTray, kBond, 1, 2 * kRp);
+  ClusterStats s =
+      c_clusters(granseg::testing::square_lattice(0.01, 0.01, 10, 8, 2.5e-3, kRc), kTray, kBond, 1, 2 * kRp);
   EXPECT_EQ(s.sizes, std::vector<int>{n});
   EXPECT_DOUBLE_EQ(s.mean_size_per_c, n);
   EXPECT_DOUBLE_EQ(s.largest_fraction, 1.0);
@@ -53,8 +54,8 @@ TEST(Clusters, SquareLatticeIsOneClusterBelowTheBondAndSingletonsAbove) {
 TEST(Clusters, TwoHexPatchesGiveTheirSizes) {
   // Touching c's (neighbours 2 R_c = 1.5 mm apart) in patches of 6 x 5 = 30 and 3 x 4 = 12,
   // more than a bond apart and far from the walls.
-  const CDisks c = join(granseg::testing::hex_columns(0.02, 0.03, 6, 5, kRc),
-                        granseg::testing::hex_columns(0.10, 0.04, 3, 4, kRc));
+  const CDisks c =
+      join(granseg::testing::hex_columns(0.02, 0.03, 6, 5, kRc), granseg::testing::hex_columns(0.10, 0.04, 3, 4, kRc));
   const ClusterStats s = c_clusters(c, kTray, kBond, 1, 2 * kRp);
   EXPECT_EQ(s.sizes, (std::vector<int>{30, 12}));
   EXPECT_DOUBLE_EQ(s.mean_size_per_c, (30.0 * 30 + 12 * 12) / (30 + 12));
@@ -65,15 +66,15 @@ TEST(Clusters, TwoHexPatchesGiveTheirSizes) {
 TEST(Clusters, APatchTouchingAWallIsAttachedAndACentralOneIsNot) {
   // The 30-patch's first column touches x = 0 (centres at x = R_c, gap 0); the 12-patch is
   // central; a lone c sits R_p from the floor (gap R_p <= 2 R_p).
-  CDisks c = join(granseg::testing::hex_columns(kRc, 0.03, 6, 5, kRc),
-                  granseg::testing::hex_columns(0.10, 0.04, 3, 4, kRc));
+  CDisks c =
+      join(granseg::testing::hex_columns(kRc, 0.03, 6, 5, kRc), granseg::testing::hex_columns(0.10, 0.04, 3, 4, kRc));
   c.x.push_back(0.15);
   c.y.push_back(kRc + kRp);
   const double n = 43;
   EXPECT_DOUBLE_EQ(c_clusters(c, kTray, kBond, 1, 2 * kRp).wall_attached_fraction, 31 / n);
-  EXPECT_DOUBLE_EQ(c_clusters(c, kTray, kBond, 2, 2 * kRp).wall_attached_fraction, 30 / n);   // the lone c is too small
-  EXPECT_DOUBLE_EQ(c_clusters(c, kTray, kBond, 31, 2 * kRp).wall_attached_fraction, 0.0);     // so is the patch
-  EXPECT_DOUBLE_EQ(c_clusters(c, kTray, kBond, 1, 0.5 * kRp).wall_attached_fraction, 30 / n); // the lone c is too far
+  EXPECT_DOUBLE_EQ(c_clusters(c, kTray, kBond, 2, 2 * kRp).wall_attached_fraction, 30 / n);  // the lone c is too small
+  EXPECT_DOUBLE_EQ(c_clusters(c, kTray, kBond, 31, 2 * kRp).wall_attached_fraction, 0.0);    // so is the patch
+  EXPECT_DOUBLE_EQ(c_clusters(c, kTray, kBond, 1, 0.5 * kRp).wall_attached_fraction, 30 / n);  // the lone c is too far
   // Moved 3 R_p off the wall, the patch is no longer attached at touch 2 R_p.
   c = join(granseg::testing::hex_columns(kRc + 3 * kRp, 0.03, 6, 5, kRc),
            granseg::testing::hex_columns(0.10, 0.04, 3, 4, kRc));
@@ -81,7 +82,8 @@ TEST(Clusters, APatchTouchingAWallIsAttachedAndACentralOneIsNot) {
   // The same patch against the far walls x = Lx and y = Ly.
   c = granseg::testing::hex_columns(kTray.length_x - kRc - 5 * std::sqrt(3.0) * kRc, 0.03, 6, 5, kRc);
   EXPECT_DOUBLE_EQ(c_clusters(c, kTray, kBond, 1, 2 * kRp).wall_attached_fraction, 1.0);
-  c = granseg::testing::hex_columns(0.05, kTray.length_y - kRc - 9 * kRc, 6, 5, kRc);  // top c's of odd columns at Ly - R_c
+  c = granseg::testing::hex_columns(0.05, kTray.length_y - kRc - 9 * kRc, 6, 5,
+                                    kRc);  // top c's of odd columns at Ly - R_c
   EXPECT_DOUBLE_EQ(c_clusters(c, kTray, kBond, 1, 2 * kRp).wall_attached_fraction, 1.0);
 }
 
@@ -91,7 +93,8 @@ TEST(Clusters, NoCsGiveNaNAndABadBondThrows) {
   const ClusterStats s = c_clusters(none, kTray, kBond, 1, 2 * kRp);
   EXPECT_TRUE(s.sizes.empty());
   EXPECT_TRUE(std::isnan(s.mean_size_per_c) && std::isnan(s.largest_fraction) && std::isnan(s.wall_attached_fraction));
-  EXPECT_THROW(c_clusters(granseg::testing::square_lattice(0.01, 0.01, 2, 2, 2e-3, kRc), kTray, 0.0, 1, 0), std::invalid_argument);
+  EXPECT_THROW(c_clusters(granseg::testing::square_lattice(0.01, 0.01, 2, 2, 2e-3, kRc), kTray, 0.0, 1, 0),
+               std::invalid_argument);
 }
 
 // ---------------- density at the walls ----------------
@@ -103,8 +106,14 @@ TEST(WallDensity, CsInTheYStripsAndACornerAgainstTheBulk) {
   CDisks c;
   c.radius = kRc;
   for (double x : {0.05, 0.09, 0.13})
-    for (double y : {0.005, 0.085}) { c.x.push_back(x); c.y.push_back(y); }  // 6 in the y strips only
-  for (int k = 0; k < 10; ++k) { c.x.push_back(0.03 + 0.012 * k); c.y.push_back(0.045); }  // 10 in the bulk
+    for (double y : {0.005, 0.085}) {
+      c.x.push_back(x);
+      c.y.push_back(y);
+    }  // 6 in the y strips only
+  for (int k = 0; k < 10; ++k) {
+    c.x.push_back(0.03 + 0.012 * k);
+    c.y.push_back(0.045);
+  }  // 10 in the bulk
   // y: (6 / 0.0036) / (10 / 0.0112) = 28/15; x: none.
   WallDensity w = wall_density(c, kTray, strip);
   EXPECT_EQ(w.x_walls, 0.0);
@@ -207,7 +216,8 @@ TEST(DomainAnisotropy, VerticalBandsHaveTheSquareWaveLengthAndSpanTheHeight) {
 TEST(DomainAnisotropy, BandsTurnedByNinetyDegreesGiveARatioBelowOne) {
   // The transposed image in the transposed box: the lengths swap (the sums run in another order).
   const DomainAnisotropy upright = domain_anisotropy(vertical_bands(), kTray, kPixel);
-  const DomainAnisotropy turned = domain_anisotropy(transposed(vertical_bands()), Box{kTray.length_y, kTray.length_x}, kPixel);
+  const DomainAnisotropy turned =
+      domain_anisotropy(transposed(vertical_bands()), Box{kTray.length_y, kTray.length_x}, kPixel);
   EXPECT_NEAR(turned.length_y, upright.length_x, 1e-12 * upright.length_x);
   EXPECT_EQ(turned.length_x, std::numeric_limits<double>::infinity());
   EXPECT_LT(turned.ratio(), 1.0);
@@ -229,7 +239,8 @@ TEST(DomainAnisotropy, SquareLatticeInASquareBoxIsIsotropic) {
   // A 30 x 30 lattice of c's 3 mm apart at ((i + 1/2) 3 mm, ...) in a 9 cm square: the image is
   // symmetric under x <-> y, so the two lengths agree up to the order of the sums (1e-12).
   const Box square{0.09, 0.09};
-  const DomainAnisotropy a = domain_anisotropy(granseg::testing::square_lattice(1.5e-3, 1.5e-3, 30, 30, 3e-3, kRc), square, kPixel);
+  const DomainAnisotropy a =
+      domain_anisotropy(granseg::testing::square_lattice(1.5e-3, 1.5e-3, 30, 30, 3e-3, kRc), square, kPixel);
   EXPECT_NEAR(a.ratio(), 1.0, 1e-12);
   // Each disk is 4 pixels across and the period 8 pixels: the 1/e point falls inside a disk.
   EXPECT_GT(a.length_x, 0.0);
@@ -250,7 +261,10 @@ TEST(DomainAnisotropy, RoundHexPatchIsNearlyIsotropic) {
   CDisks patch;
   patch.radius = kRc;
   for (std::size_t k = 0; k < lattice.size(); ++k)
-    if (std::hypot(lattice.x[k] - cx, lattice.y[k] - cy) < r) { patch.x.push_back(lattice.x[k]); patch.y.push_back(lattice.y[k]); }
+    if (std::hypot(lattice.x[k] - cx, lattice.y[k] - cy) < r) {
+      patch.x.push_back(lattice.x[k]);
+      patch.y.push_back(lattice.y[k]);
+    }
   const DomainAnisotropy a = domain_anisotropy(patch, square, kPixel);
   EXPECT_NEAR(a.ratio(), 1.0, 0.10);
   EXPECT_GT(a.length_x, 2 * kRc);

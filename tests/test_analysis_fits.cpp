@@ -124,7 +124,8 @@ TEST(FitTransition, WeightedErrorsTrustTheErrorBars) {
   std::vector<double> ct, ct_err;
   for (int k = 0; k < 200; ++k) {
     std::vector<double> w;
-    for (std::size_t i = 0; i < c.size(); ++i) w.push_back(sigmoid(c[i], 2.0, 6.0, 0.58, 0.025) + std::normal_distribution<double>(0, err[i])(rng));
+    for (std::size_t i = 0; i < c.size(); ++i)
+      w.push_back(sigmoid(c[i], 2.0, 6.0, 0.58, 0.025) + std::normal_distribution<double>(0, err[i])(rng));
     const FitResult r = fit_sigmoid_transition(c, w, err);
     ASSERT_TRUE(r.converged) << r.reason;
     EXPECT_TRUE(r.weighted);

@@ -9,11 +9,11 @@
 #include <limits>
 #include <sstream>
 
-#include "offline.hpp"
 #include "engine.hpp"
 #include "h5md_writer.hpp"
 #include "insitu.hpp"
 #include "measures.hpp"
+#include "offline.hpp"
 #include "run_file.hpp"
 #include "tables.hpp"
 #include "test_scenes.hpp"
@@ -27,8 +27,8 @@ namespace {
 struct TempDir {
   fs::path path;
   TempDir() {
-    path = fs::temp_directory_path() / ("granseg_analysis_" + std::to_string(::getpid()) + "_" +
-                                        std::to_string(std::rand()));
+    path = fs::temp_directory_path() /
+           ("granseg_analysis_" + std::to_string(::getpid()) + "_" + std::to_string(std::rand()));
     fs::create_directories(path);
   }
   ~TempDir() { fs::remove_all(path); }
@@ -200,7 +200,8 @@ TEST(AnalysisIo, CommandWritesTablesAndRefusesBadInput) {
 
   // All measures: the tables exist with their headers, the histogram has unit area.
   ASSERT_EQ(shell(exe + " analyze " + run + " -o " + dir / "all", &out), 0) << out;
-  for (const char* m : {"W", "area", "temperature", "voronoi", "voronoi_frames"}) EXPECT_TRUE(fs::exists(dir / ("all." + std::string(m) + ".dat"))) << m;
+  for (const char* m : {"W", "area", "temperature", "voronoi", "voronoi_frames"})
+    EXPECT_TRUE(fs::exists(dir / ("all." + std::string(m) + ".dat"))) << m;
   const Table h = read_table(dir / "all.voronoi.dat");
   EXPECT_EQ(h.columns, (std::vector<std::string>{"rho", "density"}));
   double area = 0;
@@ -216,7 +217,11 @@ TEST(AnalysisIo, CommandWritesTablesAndRefusesBadInput) {
   write_table(dir / "a.W.dat", t);
   for (auto& r : t.rows) r[1] += 2e-4;
   write_table(dir / "b.W.dat", t);
-  ASSERT_EQ(shell(exe + " fit saturation " + dir / "a.W.dat" + " " + dir / "b.W.dat" + " --column W_m -o " + dir / "sat.dat", &out), 0) << out;
+  ASSERT_EQ(
+      shell(exe + " fit saturation " + dir / "a.W.dat" + " " + dir / "b.W.dat" + " --column W_m -o " + dir / "sat.dat",
+            &out),
+      0)
+      << out;
   const Table sat = read_table(dir / "sat.dat");
   ASSERT_EQ(sat.rows.size(), 1u);
   EXPECT_NEAR(sat.rows[0][0], 0.6, 1e-12);

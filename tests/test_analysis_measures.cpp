@@ -7,12 +7,12 @@
 #include <numeric>
 #include <random>
 
-#include "test_analysis_configs.hpp"
 #include "histogram.hpp"
 #include "polygon.hpp"
 #include "reference_states.hpp"
 #include "stripe_width.hpp"
 #include "temperature.hpp"
+#include "test_analysis_configs.hpp"
 #include "voronoi.hpp"
 
 using namespace granseg;
@@ -37,7 +37,10 @@ double blurred_band_width(double width, const StripeWidthParams& p) {
 
 TEST(StripeWidth, RunLengthsOfAHandMadeMaskAreCountedExactly) {
   PixelImage im;
-  im.nx = 10; im.ny = 3; im.dx = 0.5; im.dy = 1;
+  im.nx = 10;
+  im.ny = 3;
+  im.dx = 0.5;
+  im.dy = 1;
   im.value.assign(30, 0.0);
   for (int i : {1, 2, 3}) im.at(i, 0) = 1;       // one run of 3
   for (int i : {0, 5, 6, 9}) im.at(i, 1) = 0.9;  // runs of 1, 2, 1 (edges count)
@@ -82,7 +85,8 @@ TEST(StripeWidth, TwoHexStripesGiveTheirMeanWidth) {
   const CDisks wide = granseg::testing::hex_columns(0.10, kRc, 20, 60, kRc, 59);
   c.x.insert(c.x.end(), wide.x.begin(), wide.x.end());
   c.y.insert(c.y.end(), wide.y.begin(), wide.y.end());
-  const double expected = 0.5 * (blurred_band_width(6 * std::sqrt(3.0) * kRc, p) + blurred_band_width(20 * std::sqrt(3.0) * kRc, p));
+  const double expected =
+      0.5 * (blurred_band_width(6 * std::sqrt(3.0) * kRc, p) + blurred_band_width(20 * std::sqrt(3.0) * kRc, p));
   EXPECT_NEAR(stripe_width(c, kTray, p), expected, p.pixel * kRc);
 }
 
@@ -109,7 +113,9 @@ TEST(StripeWidth, FiniteHexSlabMatchesTheBlurredRectangle) {
     // At the row's centre x the profile is highest; solve for the half-width where it
     // drops to the threshold (bisection on the symmetric x profile).
     const double mid = 0.5 * (a + b);
-    auto value = [&](double x) { return kHexDensity * fy * (gsl_cdf_ugaussian_P((x - a) / sigma) - gsl_cdf_ugaussian_P((x - b) / sigma)); };
+    auto value = [&](double x) {
+      return kHexDensity * fy * (gsl_cdf_ugaussian_P((x - a) / sigma) - gsl_cdf_ugaussian_P((x - b) / sigma));
+    };
     if (value(mid) <= p.threshold) continue;
     double in = mid, out = b + 10 * sigma;
     for (int k = 0; k < 100; ++k) (value(0.5 * (in + out)) > p.threshold ? in : out) = 0.5 * (in + out);
@@ -128,7 +134,8 @@ TEST(StripeWidth, UniformGasGivesSmallStableW) {
   // independent gases agree to within 15% of their mean.
   const StripeWidthParams p;
   std::vector<double> w;
-  for (std::uint64_t seed = 1; seed <= 5; ++seed) w.push_back(stripe_width(granseg::testing::random_gas(kTray, 1600, kRc, seed), kTray, p));
+  for (std::uint64_t seed = 1; seed <= 5; ++seed)
+    w.push_back(stripe_width(granseg::testing::random_gas(kTray, 1600, kRc, seed), kTray, p));
   const double mean = std::accumulate(w.begin(), w.end(), 0.0) / w.size();
   for (double v : w) {
     EXPECT_LT(v, 3 * kRc);
@@ -240,9 +247,8 @@ TEST(VoronoiDensity, RulesOnAGasUnboundedCellsAreTheHullAndClippedCellsTileTheBo
   // Hull vertices by Andrew's monotone chain, independent of CGAL (random points: no three collinear).
   std::vector<std::size_t> order(c.size());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return c.x[a] < c.x[b] || (c.x[a] == c.x[b] && c.y[a] < c.y[b]);
-  });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return c.x[a] < c.x[b] || (c.x[a] == c.x[b] && c.y[a] < c.y[b]); });
   auto cross = [&](std::size_t o, std::size_t a, std::size_t b) {
     return (c.x[a] - c.x[o]) * (c.y[b] - c.y[o]) - (c.y[a] - c.y[o]) * (c.x[b] - c.x[o]);
   };
@@ -336,7 +342,10 @@ TEST(AvailableArea, AgreesWithMonteCarloWithinItsBinomialError) {
   std::uniform_real_distribution<double> ux(0, box.length_x), uy(0, box.length_y);
   CDisks c;
   c.radius = kRc;
-  for (int k = 0; k < 40; ++k) { c.x.push_back(ux(rng)); c.y.push_back(uy(rng)); }
+  for (int k = 0; k < 40; ++k) {
+    c.x.push_back(ux(rng));
+    c.y.push_back(uy(rng));
+  }
   const double exact = available_area_fraction(c, box, kRp);
   const int m = 400000;
   int free = 0;
@@ -357,10 +366,10 @@ TEST(AvailableArea, AgreesWithMonteCarloWithinItsBinomialError) {
 TEST(Polygon, DiskPolygonAreaLimits) {
   const Polygon square = rectangle(0, 0, 2, 2);
   EXPECT_NEAR(disk_polygon_intersection_area({1, 1}, 0.5, square), M_PI * 0.25, 1e-15);  // disk inside
-  EXPECT_NEAR(disk_polygon_intersection_area({1, 1}, 10, square), 4, 1e-14);            // square inside
+  EXPECT_NEAR(disk_polygon_intersection_area({1, 1}, 10, square), 4, 1e-14);             // square inside
   EXPECT_NEAR(disk_polygon_intersection_area({0, 0}, 1, square), M_PI / 4, 1e-15);       // quarter disk at a corner
   EXPECT_NEAR(disk_polygon_intersection_area({5, 5}, 1, square), 0, 1e-15);              // apart
-  const Polygon half = clip_to_nearer(square, {0, 1}, {2, 1});                            // x <= 1
+  const Polygon half = clip_to_nearer(square, {0, 1}, {2, 1});                           // x <= 1
   EXPECT_NEAR(polygon_area(half), 2, 1e-15);
 }
 
@@ -372,10 +381,16 @@ TEST(Temperature, VarianceAboutTheSpeciesMeanTimesMass) {
   std::vector<std::uint8_t> sp;
   for (int k = 0; k < 10; ++k) {
     const double s = k % 2 ? 1 : -1;
-    vx.push_back(0.3 + 0.01 * s); vy.push_back(-0.2 + 0.02 * s); sp.push_back(kC);
-    vx.push_back(0.05 * s); vy.push_back(0.0); sp.push_back(kP);
+    vx.push_back(0.3 + 0.01 * s);
+    vy.push_back(-0.2 + 0.02 * s);
+    sp.push_back(kC);
+    vx.push_back(0.05 * s);
+    vy.push_back(0.0);
+    sp.push_back(kP);
   }
-  vx.push_back(0.05); vy.push_back(0.0); sp.push_back(kP);  // an 11th p: mean shifts, checked below
+  vx.push_back(0.05);
+  vy.push_back(0.0);
+  sp.push_back(kP);  // an 11th p: mean shifts, checked below
   const std::array<double, 2> m = {1.68e-5, 5.2e-7};
   const auto t = granular_temperature(vx, vy, sp, m);
   EXPECT_EQ(t[kC].count, 10);
@@ -431,7 +446,8 @@ TEST(ReferenceStates, OneClusterOfOneAndTwoCsExcludesTheirDisksExactly) {
   // excludes more than a cell), and all its c's are at least 2 R_c apart.
   const CDisks c = close_packed_cluster(400, kRc, kTray);
   for (std::size_t i = 0; i < c.size(); ++i)
-    for (std::size_t j = i + 1; j < c.size(); ++j) ASSERT_GE(std::hypot(c.x[i] - c.x[j], c.y[i] - c.y[j]), d * (1 - 1e-12));
+    for (std::size_t j = i + 1; j < c.size(); ++j)
+      ASSERT_GE(std::hypot(c.x[i] - c.x[j], c.y[i] - c.y[j]), d * (1 - 1e-12));
   const double hexagon_limit = 1 - 400 * 2 * std::sqrt(3.0) * kRc * kRc / kTray.area();
   const double area = one_cluster_available_area(400, kRc, kRp, kTray);
   EXPECT_LT(area, hexagon_limit);

@@ -305,19 +305,24 @@ std::vector<Table> voronoi_tables(const std::vector<Hist>& hs, bool peaks_first)
       for (std::size_t i = 0; i < h.peaks.size(); ++i)
         peaks.rows.push_back({h.c, double(rule), double(i), h.peaks[i].first, 2.0, 0.1, 0.0, h.peaks[i].second});
   }
-  if (peaks_first) blocks.insert(blocks.begin(), peaks);
-  else blocks.push_back(peaks);
+  if (peaks_first)
+    blocks.insert(blocks.begin(), peaks);
+  else
+    blocks.push_back(peaks);
   return blocks;
 }
 // The paper's picture: one low peak at low C, two in between, the main one high at high C, and a
 // low-density peak at every C.
 std::vector<Hist> crossover() {
-  return {{0.401, {{0.18, 12}}, 0.18}, {0.582, {{0.14, 9}, {0.6, 4}}, 0.14}, {0.627, {{0.1, 8}, {0.7, 5}}, 0.7},
+  return {{0.401, {{0.18, 12}}, 0.18},
+          {0.582, {{0.14, 9}, {0.6, 4}}, 0.14},
+          {0.627, {{0.1, 8}, {0.7, 5}}, 0.7},
           {0.740, {{0.06, 10}, {0.78, 6}}, 0.78}};
 }
 // No segregation: every histogram peaked at low density.
 std::vector<Hist> mixed_everywhere() {
-  return {{0.401, {{0.18, 12}}, 0.18}, {0.582, {{0.2, 11}}, 0.2}, {0.627, {{0.22, 11}}, 0.22}, {0.740, {{0.25, 10}}, 0.25}};
+  return {
+      {0.401, {{0.18, 12}}, 0.18}, {0.582, {{0.2, 11}}, 0.2}, {0.627, {{0.22, 11}}, 0.22}, {0.740, {{0.25, 10}}, 0.25}};
 }
 TEST_F(Controls, Fig7CrossoverPasses) {
   write("fig7.dat", voronoi_tables(crossover(), false));
@@ -343,7 +348,9 @@ TEST_F(Controls, Fig8LowDensityPeakAtEveryCPasses) {
 }
 TEST_F(Controls, Fig8FailsOnTheExperimentsSinglePeakMovingRight) {
   // The experiment's Fig. 8: one maximum that moves steadily to the right, no isolated c's.
-  write("fig8.dat", voronoi_tables({{0.401, {{0.18, 12}}, 0.18}, {0.582, {{0.4, 9}}, 0.4}, {0.627, {{0.6, 8}}, 0.6},
+  write("fig8.dat", voronoi_tables({{0.401, {{0.18, 12}}, 0.18},
+                                    {0.582, {{0.4, 9}}, 0.4},
+                                    {0.627, {{0.6, 8}}, 0.6},
                                     {0.740, {{0.78, 10}}, 0.78}},
                                    true));
   const auto r = check("fig8");
@@ -354,22 +361,22 @@ TEST_F(Controls, Fig8FailsOnTheExperimentsSinglePeakMovingRight) {
 // ---- Figs. 9-12: late available area -----------------------------------------------------------
 
 TEST_F(Controls, Fig9LowNoiseSegregatesEverywherePasses) {
-  write("fig9.dat", {series("sigma -> 0.1 sigma", {area_point(0.401, 0.25), area_point(0.491, 0.35), area_point(0.582, 0.45),
-                                                   area_point(0.672, 0.55)}),
+  write("fig9.dat", {series("sigma -> 0.1 sigma", {area_point(0.401, 0.25), area_point(0.491, 0.35),
+                                                   area_point(0.582, 0.45), area_point(0.672, 0.55)}),
                      series("standard", {area_point(0.401, 0.0), area_point(0.672, 0.25)})});
   EXPECT_TRUE(check("fig9").passed) << check("fig9").measured;
 }
 TEST_F(Controls, Fig9FailsWhenLowNoiseChangesNothing) {
   // The low-noise curve equal to the standard parameters' (mixed at low C, as the standard).
-  write("fig9.dat", {series("sigma -> 0.1 sigma", {area_point(0.401, 0.0), area_point(0.491, 0.05), area_point(0.582, 0.15),
-                                                   area_point(0.672, 0.25)}),
+  write("fig9.dat", {series("sigma -> 0.1 sigma", {area_point(0.401, 0.0), area_point(0.491, 0.05),
+                                                   area_point(0.582, 0.15), area_point(0.672, 0.25)}),
                      series("standard", {area_point(0.401, 0.0), area_point(0.672, 0.25)})});
   EXPECT_FALSE(condition(check("fig9"), "all_segregated"));
 }
 TEST_F(Controls, Fig9FailsWhenTheStandardNoiseSegregatesToo) {
   // Noise without effect: the standard parameters segregate at the lowest C as well.
-  write("fig9.dat", {series("sigma -> 0.1 sigma", {area_point(0.401, 0.25), area_point(0.491, 0.35), area_point(0.582, 0.45),
-                                                   area_point(0.672, 0.55)}),
+  write("fig9.dat", {series("sigma -> 0.1 sigma", {area_point(0.401, 0.25), area_point(0.491, 0.35),
+                                                   area_point(0.582, 0.45), area_point(0.672, 0.55)}),
                      series("standard", {area_point(0.401, 0.25), area_point(0.672, 0.55)})});
   EXPECT_FALSE(condition(check("fig9"), "noise_prevents"));
 }
@@ -405,19 +412,24 @@ TEST_F(Controls, Fig12FailsWithBothSpeciesUndriven) {
   EXPECT_FALSE(check("fig12").passed);
 }
 TEST_F(Controls, Fig11SegregatedAtLowNoiseMixedAtHighPasses) {
-  write("fig11.dat", {series(layout::kMainSeries, {area_point(0.1, 0.4), area_point(0.3, 0.35), area_point(1, 0.07), area_point(3, -0.1)})});
+  write("fig11.dat", {series(layout::kMainSeries,
+                             {area_point(0.1, 0.4), area_point(0.3, 0.35), area_point(1, 0.07), area_point(3, -0.1)})});
   EXPECT_TRUE(check("fig11").passed) << check("fig11").measured;
 }
 TEST_F(Controls, Fig11FailsWhenNoiseDoesNotMatter) {
-  write("fig11.dat", {series(layout::kMainSeries, {area_point(0.1, 0.3), area_point(0.3, 0.3), area_point(1, 0.3), area_point(3, 0.3)})});
+  write("fig11.dat", {series(layout::kMainSeries,
+                             {area_point(0.1, 0.3), area_point(0.3, 0.3), area_point(1, 0.3), area_point(3, 0.3)})});
   EXPECT_FALSE(check("fig11").passed);
 }
 
 // ---- Figs. 13-15: where the c's go -------------------------------------------------------------
 
 Table walls(double rise, double x_late, double y_late) {
-  return domains(0.604, rise, {{"wall_density_x", 1.0, x_late, 0.1}, {"wall_density_y", 1.0, y_late, 0.1},
-                               {"groups", 1.0, 4.0, 0.5}, {"wall_attached_fraction", 0.1, 0.3, 0.03}});
+  return domains(0.604, rise,
+                 {{"wall_density_x", 1.0, x_late, 0.1},
+                  {"wall_density_y", 1.0, y_late, 0.1},
+                  {"groups", 1.0, 4.0, 0.5},
+                  {"wall_attached_fraction", 0.1, 0.3, 0.03}});
 }
 TEST_F(Controls, Fig13CongregationAtTheWallsPasses) {
   write("fig13.summary.dat", {walls(0.3, 2.7, 3.2)});
@@ -451,13 +463,15 @@ TEST_F(Controls, Fig15GroupsSomeAtTheWallsPasses) {
 }
 TEST_F(Controls, Fig15FailsOnOneClusterAtTheWall) {
   // Everything in one group attached to a wall: no groups in the centre.
-  write("fig15.summary.dat", {domains(0.604, 0.5, {{"groups", 1.0, 1.0, 0.1}, {"wall_attached_fraction", 0.1, 1.0, 0.01}})});
+  write("fig15.summary.dat",
+        {domains(0.604, 0.5, {{"groups", 1.0, 1.0, 0.1}, {"wall_attached_fraction", 0.1, 1.0, 0.01}})});
   const auto r = check("fig15");
   EXPECT_FALSE(condition(r, "groups"));
   EXPECT_FALSE(condition(r, "some_at_walls"));
 }
 TEST_F(Controls, Fig15FailsWithoutCoagulation) {
-  write("fig15.summary.dat", {domains(0.604, 0.01, {{"groups", 0.5, 0.5, 0.2}, {"wall_attached_fraction", 0.0, 0.0, 0.01}})});
+  write("fig15.summary.dat",
+        {domains(0.604, 0.01, {{"groups", 0.5, 0.5, 0.2}, {"wall_attached_fraction", 0.0, 0.0, 0.01}})});
   EXPECT_FALSE(check("fig15").passed);
 }
 
@@ -473,7 +487,8 @@ TEST_F(Controls, AClaimsFileWithAConditionTheCodeDoesNotCheckIsAnError) {
   {
     std::ofstream f(claims);
     f << "[defaults]\nz_rise = 3.0\nsegregation_index = 0.1\n"
-         "[fig10]\nquote = \"q\"\nconditions = [ { id = \"mixed_low\" }, { id = \"segregated_high\" }, { id = \"typo\" } ]\n";
+         "[fig10]\nquote = \"q\"\nconditions = [ { id = \"mixed_low\" }, { id = \"segregated_high\" }, { id = \"typo\" "
+         "} ]\n";
   }
   write("fig10.dat", scan({0.0, 0.02, 0.1, 0.3}));
   EXPECT_THROW(granseg::figures::check_claim("fig10", dir_.string(), "quick", claims.string()), std::runtime_error);

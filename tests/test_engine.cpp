@@ -222,7 +222,10 @@ std::size_t expect_lists_hold_pairs_in_reach(const ShellLists& lists, const std:
         in_reach.push_back(static_cast<std::uint32_t>(j));
     }
     EXPECT_EQ(partners, in_reach) << "particle " << i;
-    lists.for_each_upper_neighbour(static_cast<std::uint32_t>(i), [&](std::uint32_t j) { EXPECT_GT(j, static_cast<std::uint32_t>(i)); ++found; });
+    lists.for_each_upper_neighbour(static_cast<std::uint32_t>(i), [&](std::uint32_t j) {
+      EXPECT_GT(j, static_cast<std::uint32_t>(i));
+      ++found;
+    });
     expected += in_reach.size();
   }
   EXPECT_EQ(2 * found, expected);
@@ -241,7 +244,11 @@ TEST(ShellLists, AfterManyRecentringsTheListsHoldExactlyThePairsInReach) {
   std::uniform_real_distribution<double> ux(0, lx), uy(0, ly), step(-3 * shell, 3 * shell);
   std::vector<double> cx(n), cy(n);
   std::vector<std::uint8_t> sp(n);
-  for (int i = 0; i < n; ++i) { cx[i] = ux(gen); cy[i] = uy(gen); sp[i] = i % 5 == 0 ? kC : kP; }
+  for (int i = 0; i < n; ++i) {
+    cx[i] = ux(gen);
+    cy[i] = uy(gen);
+    sp[i] = i % 5 == 0 ? kC : kP;
+  }
   ShellLists lists;
   lists.build(cx, cy, sp, {lx, ly, &radius}, shell);
   std::uniform_int_distribution<int> pick(0, n - 1);
@@ -265,7 +272,11 @@ TEST(ShellLists, ShellsCrowdedIntoOneCellAndOutAgainAreAllListed) {
   std::uniform_real_distribution<double> ux(0, lx), uy(0, ly), near(0.0301, 0.0306);
   std::vector<double> cx(n), cy(n);
   std::vector<std::uint8_t> sp(n);
-  for (int i = 0; i < n; ++i) { cx[i] = ux(gen); cy[i] = uy(gen); sp[i] = i % 5 == 0 ? kC : kP; }
+  for (int i = 0; i < n; ++i) {
+    cx[i] = ux(gen);
+    cy[i] = uy(gen);
+    sp[i] = i % 5 == 0 ? kC : kP;
+  }
   ShellLists lists;
   lists.build(cx, cy, sp, {lx, ly, &radius}, shell);
   for (int i = 0; i < 60; ++i) {
@@ -300,8 +311,9 @@ double position_gap(const Engine& a, const Engine& b) {
   double gap = 0;
   const ParticleState &sa = a.state(), &sb = b.state();
   for (std::size_t i = 0; i < sa.size(); ++i)
-    gap = std::max({gap, std::abs(sa.x[i] + sa.vx[i] * (a.time() - sa.t_pos[i]) - (sb.x[i] + sb.vx[i] * (b.time() - sb.t_pos[i]))),
-                    std::abs(sa.y[i] + sa.vy[i] * (a.time() - sa.t_pos[i]) - (sb.y[i] + sb.vy[i] * (b.time() - sb.t_pos[i])))});
+    gap = std::max(
+        {gap, std::abs(sa.x[i] + sa.vx[i] * (a.time() - sa.t_pos[i]) - (sb.x[i] + sb.vx[i] * (b.time() - sb.t_pos[i]))),
+         std::abs(sa.y[i] + sa.vy[i] * (a.time() - sa.t_pos[i]) - (sb.y[i] + sb.vy[i] * (b.time() - sb.t_pos[i])))});
   return gap;
 }
 
@@ -344,7 +356,8 @@ TEST(ForceFree, ReferencePathAgreesBitForBitWithInelasticDisksAndTheTcModel) {
 
 TEST(ForceFree, ResumingContinuesBitIdentically) {
   for (Loop loop : {Loop::kFreeFlight, Loop::kAdaptiveWindows})
-    for (const Scene& s : {elastic_gas(300, 0.5, 2.0), elastic_gas(300, 0.1, 2.0), dense_inelastic_p_in_free_flight(true)}) {
+    for (const Scene& s :
+         {elastic_gas(300, 0.5, 2.0), elastic_gas(300, 0.1, 2.0), dense_inelastic_p_in_free_flight(true)}) {
       const auto [whole, resumed] = run_whole_and_resumed(s, 0.1, 0.2, options_for(loop));
       EXPECT_TRUE(same_state(whole.state(), resumed.state())) << s.source << " loop " << static_cast<int>(loop);
       EXPECT_EQ(whole.observables().collisions, resumed.observables().collisions) << s.source;
@@ -363,7 +376,8 @@ TEST(ForceFree, AdaptiveWindowsGrowWhereCollisionsAreRareWithinTheFlightLimit) {
   b.run_until(2.0, none);
   EXPECT_GT(a.window_length(), a.update_window());
   double speed2 = 0;
-  for (std::size_t i = 0; i < a.state().size(); ++i) speed2 += a.state().vx[i] * a.state().vx[i] + a.state().vy[i] * a.state().vy[i];
+  for (std::size_t i = 0; i < a.state().size(); ++i)
+    speed2 += a.state().vx[i] * a.state().vx[i] + a.state().vy[i] * a.state().vy[i];
   EXPECT_LE(std::sqrt(speed2 / a.state().size()) * a.window_length(), 0.5);
   EXPECT_EQ(b.window_length(), b.update_window());
 }
@@ -405,7 +419,8 @@ std::string part_of_killed_run(const Scene& s, const std::string& stem, double c
 }
 
 // Edits the checkpoint group of a run's checkpoint file in place.
-template <class Edit> void damage_checkpoint(const std::string& path, Edit edit) {
+template <class Edit>
+void damage_checkpoint(const std::string& path, Edit edit) {
   hid_t f = H5Fopen(H5mdWriter::checkpoint_path(path).c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   hid_t g = H5Gopen2(f, "checkpoint", H5P_DEFAULT);
   edit(g);
@@ -417,9 +432,7 @@ std::string resume_error(const std::string& path, const Scene& s) {
   Checkpoint cp;
   try {
     H5mdWriter::resume(path, s, &cp);
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
+  } catch (const std::runtime_error& e) { return e.what(); }
   return "";
 }
 
@@ -456,11 +469,13 @@ TEST(RunFileResume, ADamagedSeriesStopsTheResumeBeforeAnySeriesIsCut) {
   hid_t f = H5Fopen(part.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   std::vector<std::string> observables;
   hid_t obs = H5Gopen2(f, "observables", H5P_DEFAULT);
-  H5Literate(obs, H5_INDEX_NAME, H5_ITER_INC, nullptr,
-             [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
-               static_cast<std::vector<std::string>*>(data)->push_back(name);
-               return 0;
-             }, &observables);
+  H5Literate(
+      obs, H5_INDEX_NAME, H5_ITER_INC, nullptr,
+      [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
+        static_cast<std::vector<std::string>*>(data)->push_back(name);
+        return 0;
+      },
+      &observables);
   ASSERT_FALSE(observables.empty());
   const std::string damaged = "/observables/" + observables.back() + "/step";
   H5Ldelete(obs, (observables.back() + "/step").c_str(), H5P_DEFAULT);
@@ -472,9 +487,7 @@ TEST(RunFileResume, ADamagedSeriesStopsTheResumeBeforeAnySeriesIsCut) {
   std::string error;
   try {
     H5mdWriter::resume(path, s, &cp);
-  } catch (const std::runtime_error& e) {
-    error = e.what();
-  }
+  } catch (const std::runtime_error& e) { error = e.what(); }
   EXPECT_NE(error.find("cannot resume from " + part + ": " + damaged + " is missing"), std::string::npos) << error;
   EXPECT_GT(frames, static_cast<hsize_t>(cp.next_frame));  // there were frames to cut
   EXPECT_EQ(series_length(part, "/particles/all/position/step"), frames);
@@ -554,7 +567,8 @@ TEST(RunFileResume, RefusesAnotherRunAndDamagedCheckpointsNamingTheItem) {
   }
   Scene other_seed = s;
   other_seed.seed += 1;
-  EXPECT_NE(resume_error(path, other_seed).find(part + ": parameters/scene differs from resume-test scene"), std::string::npos)
+  EXPECT_NE(resume_error(path, other_seed).find(part + ": parameters/scene differs from resume-test scene"),
+            std::string::npos)
       << resume_error(path, other_seed);
   Scene moved = s;  // the same scene reached by another path resumes
   moved.source = "./resume-test scene";
@@ -565,7 +579,8 @@ TEST(RunFileResume, RefusesAnotherRunAndDamagedCheckpointsNamingTheItem) {
 
   const std::string checkpoint = H5mdWriter::checkpoint_path(path);
   damage_checkpoint(path, [](hid_t g) { H5Adelete(g, "window"); });
-  EXPECT_NE(resume_error(path, s).find(checkpoint + ": checkpoint/window is missing"), std::string::npos) << resume_error(path, s);
+  EXPECT_NE(resume_error(path, s).find(checkpoint + ": checkpoint/window is missing"), std::string::npos)
+      << resume_error(path, s);
   damage_checkpoint(path, [](hid_t g) {
     const std::vector<double> wrong = {1.0, 2.0};
     H5Ldelete(g, "vx", H5P_DEFAULT);
@@ -576,7 +591,8 @@ TEST(RunFileResume, RefusesAnotherRunAndDamagedCheckpointsNamingTheItem) {
     H5Dclose(d);
     H5Sclose(space);
   });
-  EXPECT_NE(resume_error(path, s).find("checkpoint/vx holds 2 values, not 100"), std::string::npos) << resume_error(path, s);
+  EXPECT_NE(resume_error(path, s).find("checkpoint/vx holds 2 values, not 100"), std::string::npos)
+      << resume_error(path, s);
   std::filesystem::remove(checkpoint);
   EXPECT_NE(resume_error(path, s).find(part + " has no checkpoint yet"), std::string::npos) << resume_error(path, s);
   {  // a .part of granseg 0.1.0, which kept its checkpoint inside
@@ -584,7 +600,8 @@ TEST(RunFileResume, RefusesAnotherRunAndDamagedCheckpointsNamingTheItem) {
     H5Gclose(H5Gcreate2(f, "checkpoint", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
     H5Fclose(f);
   }
-  EXPECT_NE(resume_error(path, s).find(part + " holds its checkpoint inside"), std::string::npos) << resume_error(path, s);
+  EXPECT_NE(resume_error(path, s).find(part + " holds its checkpoint inside"), std::string::npos)
+      << resume_error(path, s);
   std::filesystem::remove(part);
   EXPECT_NE(resume_error(path, s).find("there is no " + part + " (no run to this file was started)"), std::string::npos)
       << resume_error(path, s);

@@ -2,8 +2,8 @@
 // initial condition (the paper's replica protocol) without overlaps.
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <cmath>
+#include <filesystem>
 
 #include "engine.hpp"
 #include "initial.hpp"
@@ -20,8 +20,8 @@ std::vector<std::string> scene_files() {
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(std::string(GRANSEG_SOURCE_DIR) + "/paper_params"))
     // Every scene; figures.toml, studies.toml and claims.toml describe the figures, not a scene.
-    if (e.path().extension() == ".toml" && e.path().filename() != "figures.toml" && e.path().filename() != "claims.toml" &&
-        e.path().filename() != "studies.toml")
+    if (e.path().extension() == ".toml" && e.path().filename() != "figures.toml" &&
+        e.path().filename() != "claims.toml" && e.path().filename() != "studies.toml")
       names.push_back(e.path().filename());
   std::sort(names.begin(), names.end());
   return names;
@@ -115,8 +115,11 @@ TEST(StudyScenes, EachChangesTheQuantityItNames) {
   const double half_power = 1 / std::sqrt(2.0);
   for (const std::string fig : {"fig10", "fig12"}) {
     SCOPED_TRACE(fig);
-    const Scene base = load_scene(scene_path(fig == "fig10" ? "fig10_identical_p_driven.toml" : "fig12_identical_inelastic.toml"));
-    const auto study = [&](const std::string& what) { return load_scene(scene_path("studies/" + fig + "_" + what + ".toml")); };
+    const Scene base =
+        load_scene(scene_path(fig == "fig10" ? "fig10_identical_p_driven.toml" : "fig12_identical_inelastic.toml"));
+    const auto study = [&](const std::string& what) {
+      return load_scene(scene_path("studies/" + fig + "_" + what + ".toml"));
+    };
 
     const Scene dot = study("noise_dot_product");
     expect_same_noise(dot, base, half_power, half_power, half_power, half_power);
@@ -153,7 +156,9 @@ TEST(StudyScenes, EachChangesTheQuantityItNames) {
 
   const Scene fig14 = load_scene(scene_path("fig14_asymmetric_noise.toml"));
   const Scene standard = load_scene(scene_path("quarter_tray.toml"));
-  const auto study14 = [&](const std::string& what) { return load_scene(scene_path("studies/fig14_" + what + ".toml")); };
+  const auto study14 = [&](const std::string& what) {
+    return load_scene(scene_path("studies/fig14_" + what + ".toml"));
+  };
   expect_same_noise(study14("noise_dot_product"), fig14, half_power, half_power, half_power, half_power);
   const Scene both = study14("p_both_axes");
   expect_same_noise(both, standard, 0.05, 1, 2, 2);

@@ -23,7 +23,10 @@ struct Recorder final : Observer {
   std::vector<double> kinetic, wall_pressure_x, wall_pressure_y;
   void on_frame(const Frame& f) override {
     time.push_back(f.time);
-    x.push_back(*f.x); y.push_back(*f.y); vx.push_back(*f.vx); vy.push_back(*f.vy);
+    x.push_back(*f.x);
+    y.push_back(*f.y);
+    vx.push_back(*f.vx);
+    vy.push_back(*f.vy);
     double k = 0;
     for (const auto& ke : f.kinetic_energy) k += ke[0] + ke[1];
     kinetic.push_back(k);
@@ -31,7 +34,6 @@ struct Recorder final : Observer {
     wall_pressure_y.push_back(0.5 * (f.wall_pressure[2] + f.wall_pressure[3]));
   }
 };
-
 
 // Free particles: tiny disks far apart in a large box, so that nothing collides.
 Scene free_particles(int n_c, int n_p, double duration) {
@@ -45,7 +47,10 @@ Scene free_particles(int n_c, int n_p, double duration) {
 ParticleState centred(const Scene& s) {
   ParticleState st = make_initial_state(s);
   // Start near the middle so that diffusion does not reach the walls in the run.
-  for (std::size_t i = 0; i < st.size(); ++i) { st.x[i] = 1.5 + 0.25 * st.x[i]; st.y[i] = 1.5 + 0.25 * st.y[i]; }
+  for (std::size_t i = 0; i < st.size(); ++i) {
+    st.x[i] = 1.5 + 0.25 * st.x[i];
+    st.y[i] = 1.5 + 0.25 * st.y[i];
+  }
   return st;
 }
 
@@ -70,12 +75,16 @@ void expect_stationary_variance(RandomStreamKind stream) {
     std::size_t count = 0;
     for (const auto& vy : rec.vy)
       for (std::size_t i = 0; i < vy.size(); ++i)
-        if (engine.state().species[i] == sp) { sum += vy[i] * vy[i]; ++count; }
+        if (engine.state().species[i] == sp) {
+          sum += vy[i] * vy[i];
+          ++count;
+        }
     const std::size_t frames = rec.vy.size();
     const double n = static_cast<double>(count) / frames;
     double corr = 0;
     for (std::size_t k = 0; k < frames; ++k)
-      for (std::size_t l = 0; l < frames; ++l) corr += std::exp(-2 * std::abs(rec.time[k] - rec.time[l]) / q.relaxation_time());
+      for (std::size_t l = 0; l < frames; ++l)
+        corr += std::exp(-2 * std::abs(rec.time[k] - rec.time[l]) / q.relaxation_time());
     const double standard_error = expected * std::sqrt(2.0 / n * corr) / frames;
     EXPECT_NEAR(sum / count, expected, 4 * standard_error) << "species " << species_name(sp);
   }
@@ -83,7 +92,9 @@ void expect_stationary_variance(RandomStreamKind stream) {
 
 }  // namespace
 
-TEST(FreeParticles, StationaryVarianceIsSigmaSquaredOverMGamma) { expect_stationary_variance(RandomStreamKind::kGslMt19937); }
+TEST(FreeParticles, StationaryVarianceIsSigmaSquaredOverMGamma) {
+  expect_stationary_variance(RandomStreamKind::kGslMt19937);
+}
 
 // The faster stream gives the same physics (a different realisation).
 TEST(FreeParticles, StationaryVarianceIsSigmaSquaredOverMGammaWithTheBoostStream) {
@@ -105,10 +116,18 @@ TEST(FreeParticles, TrayResponseHasTheExactAmplitudeAndPhase) {
     for (std::size_t k = 0; k < frames; ++k) {
       double v = 0;
       int cnt = 0;
-      for (std::size_t i = 0; i < rec.vx[k].size(); ++i) if (engine.state().species[i] == sp) { v += rec.vx[k][i]; ++cnt; }
+      for (std::size_t i = 0; i < rec.vx[k].size(); ++i)
+        if (engine.state().species[i] == sp) {
+          v += rec.vx[k][i];
+          ++cnt;
+        }
       v /= cnt;
       const double sn = std::sin(w * rec.time[k]), cs = std::cos(w * rec.time[k]);
-      ss += sn * sn; sc += sn * cs; cc += cs * cs; ys += v * sn; yc += v * cs;
+      ss += sn * sn;
+      sc += sn * cs;
+      cc += cs * cs;
+      ys += v * sn;
+      yc += v * cs;
     }
     const double det = ss * cc - sc * sc;
     const double a = (ys * cc - yc * sc) / det, b = (yc * ss - ys * sc) / det;
@@ -181,7 +200,8 @@ TEST_P(HardDiskPressure, WallPressureFollowsTheHendersonEquationOfState) {
   int used = 0;
   for (std::size_t k = 10; k < rec.time.size(); ++k, ++used) {  // after 20 time units of equilibration
     for (std::size_t i = 0; i < rec.x[k].size(); ++i)
-      if (rec.x[k][i] > margin && rec.x[k][i] < side - margin && rec.y[k][i] > margin && rec.y[k][i] < side - margin) inside += 1;
+      if (rec.x[k][i] > margin && rec.x[k][i] < side - margin && rec.y[k][i] > margin && rec.y[k][i] < side - margin)
+        inside += 1;
     pressure += 0.5 * (rec.wall_pressure_x[k] + rec.wall_pressure_y[k]);
   }
   const double n_bulk = inside / used / ((side - 2 * margin) * (side - 2 * margin));
@@ -199,15 +219,20 @@ TEST(ElasticDisks, VelocitiesRelaxToMaxwellBoltzmann) {
   // Start far from Gaussian: every disk at speed 1 in a random direction (kurtosis of v_x 1.5).
   for (std::size_t i = 0; i < st.size(); ++i) {
     const double a = 2 * M_PI * (i * 0.6180339887498949 - std::floor(i * 0.6180339887498949));
-    st.vx[i] = std::cos(a); st.vy[i] = std::sin(a);
+    st.vx[i] = std::cos(a);
+    st.vy[i] = std::sin(a);
   }
   Engine engine(s, st);
   Recorder rec;
   engine.run_until(s.timing.duration, rec);
   const auto& vx = rec.vx.back();
   double m2 = 0, m4 = 0;
-  for (double v : vx) { m2 += v * v; m4 += v * v * v * v; }
-  m2 /= vx.size(); m4 /= vx.size();
+  for (double v : vx) {
+    m2 += v * v;
+    m4 += v * v * v * v;
+  }
+  m2 /= vx.size();
+  m4 /= vx.size();
   // Kurtosis of a Gaussian is 3, with standard error sqrt(24/N) for N samples.
   EXPECT_NEAR(m4 / (m2 * m2), 3.0, 4 * std::sqrt(24.0 / vx.size()));
   EXPECT_NEAR(m2, 0.5, 4 * 0.5 * std::sqrt(2.0 / vx.size()));  // equipartition: <v_x^2> = |v|^2/2
@@ -231,7 +256,10 @@ TEST(InelasticCooling, HaffsLawWithTheEnskogCoolingRate) {
   int m = 0;
   for (std::size_t k = 2; k < rec.time.size(); ++k, ++m) {
     const double t = rec.time[k], yk = 1 / std::sqrt(rec.kinetic[k] / 3000);
-    st += t; sy += yk; stt += t * t; sty += t * yk;
+    st += t;
+    sy += yk;
+    stt += t * t;
+    sty += t * yk;
   }
   const double slope = (m * sty - st * sy) / (m * stt - st * st);
   ASSERT_LT(rec.kinetic.back(), 0.3 * rec.kinetic.front());  // it really cooled

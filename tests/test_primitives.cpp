@@ -5,7 +5,6 @@
 #include <limits>
 #include <random>
 
-
 #include "collision.hpp"
 #include "event_queue.hpp"
 #include "langevin.hpp"
@@ -28,7 +27,12 @@ TEST(TimeToContact, WithinAHorizonAgreesWithTheUnboundedTime) {
     const Vec2 dr(3 * u(gen), 3 * u(gen)), dv(u(gen), u(gen));
     const double t = time_to_contact(dr, dv, 1.0), h = 2.0;
     const double tw = time_to_contact_within(dr, dv, 1.0, h);
-    if (t <= h) { EXPECT_EQ(tw, t); ++hits; } else { EXPECT_EQ(tw, kNever); }
+    if (t <= h) {
+      EXPECT_EQ(tw, t);
+      ++hits;
+    } else {
+      EXPECT_EQ(tw, kNever);
+    }
   }
   EXPECT_GT(hits, 1000);
 }
@@ -37,7 +41,7 @@ TEST(TimeToContact, GrazingAndMissing) {
   // Offset by exactly the contact distance: touches tangentially at x-separation 0.
   EXPECT_NEAR(time_to_contact(Vec2(-2, 1), Vec2(1, 0), 1.0), 2.0, 1e-7);
   EXPECT_EQ(time_to_contact(Vec2(-2, 1.01), Vec2(1, 0), 1.0), kNever);
-  EXPECT_EQ(time_to_contact(Vec2(2, 0), Vec2(1, 0), 1.0), kNever);  // receding
+  EXPECT_EQ(time_to_contact(Vec2(2, 0), Vec2(1, 0), 1.0), kNever);    // receding
   EXPECT_EQ(time_to_contact(Vec2(0.999, 0), Vec2(-1, 0), 1.0), 0.0);  // overlapping and approaching
 }
 
@@ -103,9 +107,12 @@ TEST(Langevin, ExactUpdateComposesOverSplitIntervals) {
   // Mean: one step of 2 dt equals two steps of dt. Variance: sd(2dt)^2 = sd(dt)^2 e^(-2dt/tau) + sd(dt)^2.
   const AxisLangevin a = p_axis_x();
   const double t0 = 0.01, dt = 2.6e-4, v0 = 0.03;
-  const double one = exact_update(v0, periodic_response(a, t0), periodic_response(a, t0 + 2 * dt), decay_factor(a, 2 * dt), 0, 0);
-  const double half = exact_update(v0, periodic_response(a, t0), periodic_response(a, t0 + dt), decay_factor(a, dt), 0, 0);
-  const double two = exact_update(half, periodic_response(a, t0 + dt), periodic_response(a, t0 + 2 * dt), decay_factor(a, dt), 0, 0);
+  const double one =
+      exact_update(v0, periodic_response(a, t0), periodic_response(a, t0 + 2 * dt), decay_factor(a, 2 * dt), 0, 0);
+  const double half =
+      exact_update(v0, periodic_response(a, t0), periodic_response(a, t0 + dt), decay_factor(a, dt), 0, 0);
+  const double two =
+      exact_update(half, periodic_response(a, t0 + dt), periodic_response(a, t0 + 2 * dt), decay_factor(a, dt), 0, 0);
   EXPECT_NEAR(one, two, 1e-15);
   const double s1 = exact_noise_sd(a, dt), s2 = exact_noise_sd(a, 2 * dt), d = decay_factor(a, dt);
   EXPECT_NEAR(s2 * s2, s1 * s1 * d * d + s1 * s1, 1e-15);
@@ -122,7 +129,8 @@ TEST(Langevin, FirstOrderAgreesWithExactToFirstOrder) {
   const AxisLangevin a = p_axis_x();
   const double t0 = 0.02, v0 = 0.05;
   for (double dt : {1e-4, 1e-5}) {
-    const double exact = exact_update(v0, periodic_response(a, t0), periodic_response(a, t0 + dt), decay_factor(a, dt), 0, 0);
+    const double exact =
+        exact_update(v0, periodic_response(a, t0), periodic_response(a, t0 + dt), decay_factor(a, dt), 0, 0);
     const double euler = first_order_update(a, v0, tray_velocity(a, t0), dt, 0);
     EXPECT_LT(std::abs(exact - euler), 2 * (dt / a.tau) * (dt / a.tau) * 1.0 + 1e-3 * dt);
   }
@@ -226,7 +234,11 @@ TEST(Neighbours, VerletListHoldsExactlyThePairsWithinTheSkin) {
   std::vector<double> x(n), y(n);
   std::vector<std::uint8_t> sp(n);
   std::uniform_real_distribution<double> ux(0, lx), uy(0, ly);
-  for (int i = 0; i < n; ++i) { x[i] = ux(gen); y[i] = uy(gen); sp[i] = i % 5 == 0 ? 0 : 1; }
+  for (int i = 0; i < n; ++i) {
+    x[i] = ux(gen);
+    y[i] = uy(gen);
+    sp[i] = i % 5 == 0 ? 0 : 1;
+  }
   VerletList list;
   list.build(x, y, sp, {lx, ly, &radius}, skin);
   std::size_t expected = 0, found = 0;

@@ -24,9 +24,7 @@ std::string table1_with(const std::string& from, const std::string& to) {
 std::string error_of(const std::string& text) {
   try {
     parse_scene(text, "bad.toml");
-  } catch (const SceneError& e) {
-    return e.what();
-  }
+  } catch (const SceneError& e) { return e.what(); }
   return "";
 }
 }  // namespace
@@ -54,7 +52,9 @@ TEST(SceneFile, ExtendsOverridesOnlyWhatItStates) {
 }
 
 TEST(SceneFile, RefusesBadInputNamingFileKeyAndRange) {
-  struct Case { std::string from, to, must_contain; };
+  struct Case {
+    std::string from, to, must_contain;
+  };
   const std::vector<Case> cases = {
       {"mass = 1.68e-5", "mass = -1.68e-5", "'species.c.mass' = -1.68e-05 is out of range: allowed (0, inf) kg"},
       {"radius = 5.4e-4", "radius = 0", "'species.p.radius' = 0 is out of range"},
@@ -65,7 +65,8 @@ TEST(SceneFile, RefusesBadInputNamingFileKeyAndRange) {
       {"duration = 200.0", "", "missing key 'timing.duration'"},
       {"velocity_update = \"exact\"", "velocity_update = \"rk4\"", "must be one of \"exact\", \"first_order\""},
       {"count = 1600", "count = 1600.5", "'species.c.count' must be an integer"},
-      {"seed = 1", "seed = 1\nrandom_stream = \"mt19937\"", "'random_stream' must be one of \"boost_mt19937_64\", \"gsl_mt19937\""},
+      {"seed = 1", "seed = 1\nrandom_stream = \"mt19937\"",
+       "'random_stream' must be one of \"boost_mt19937_64\", \"gsl_mt19937\""},
       // Bounds print as numbers: tau_p = 0.052 s bounds t_minupdate, not "0.052000".
       {"t_minupdate_tau_fraction = 0.01", "t_minupdate = 0.06", "allowed (0, 0.052] s"},
       // A compacity that needs more p's than a count may hold is refused, not wrapped into an int.
@@ -85,7 +86,10 @@ TEST(SceneFile, ExtendsRefusesADirectoryOrAMissingFile) {
   std::filesystem::create_directories(dir);
   const std::string scene = ::testing::TempDir() + "/granseg_extends.toml";
   for (const std::string& target : {dir, dir + "/absent.toml"}) {
-    { std::ofstream f(scene); f << "extends = \"" << target << "\"\n"; }
+    {
+      std::ofstream f(scene);
+      f << "extends = \"" << target << "\"\n";
+    }
     try {
       load_scene(scene);
       ADD_FAILURE() << "extends = " << target << " was accepted";
@@ -104,13 +108,17 @@ TEST(SceneFile, ErrorsThroughExtendsNameTheFileAndLineThatSetTheKey) {
   const std::string dir = ::testing::TempDir();
   const std::string middle = dir + "/granseg_middle.toml", top = dir + "/granseg_top.toml";
   auto error_with = [&](const std::string& middle_text) {
-    { std::ofstream f(middle); f << "extends = \"" << source_dir() << "/paper_params/table1.toml\"\n" << middle_text; }
-    { std::ofstream f(top); f << "extends = \"" << middle << "\"\n[box]\nlength_x = 0.2\n"; }
+    {
+      std::ofstream f(middle);
+      f << "extends = \"" << source_dir() << "/paper_params/table1.toml\"\n" << middle_text;
+    }
+    {
+      std::ofstream f(top);
+      f << "extends = \"" << middle << "\"\n[box]\nlength_x = 0.2\n";
+    }
     try {
       load_scene(top);
-    } catch (const SceneError& e) {
-      return std::string(e.what());
-    }
+    } catch (const SceneError& e) { return std::string(e.what()); }
     return std::string();
   };
   const std::string bad = error_with("[species.c]\nmass = -1.0\n");
@@ -118,8 +126,14 @@ TEST(SceneFile, ErrorsThroughExtendsNameTheFileAndLineThatSetTheKey) {
   const std::string unknown = error_with("\n[species.c]\nmasss = 1.0\n");
   EXPECT_EQ(unknown.rfind(middle + ":4: unknown key 'species.c.masss'", 0), 0u) << unknown;
   // A key the top file sets is still placed there.
-  { std::ofstream f(middle); f << "extends = \"" << source_dir() << "/paper_params/table1.toml\"\n"; }
-  { std::ofstream f(top); f << "extends = \"" << middle << "\"\n[box]\nlength_x = -0.2\n"; }
+  {
+    std::ofstream f(middle);
+    f << "extends = \"" << source_dir() << "/paper_params/table1.toml\"\n";
+  }
+  {
+    std::ofstream f(top);
+    f << "extends = \"" << middle << "\"\n[box]\nlength_x = -0.2\n";
+  }
   try {
     load_scene(top);
     ADD_FAILURE() << "a negative length was accepted";

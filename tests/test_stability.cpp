@@ -60,12 +60,14 @@ TEST(UpdateInterval, FirstOrderVarianceBiasIsTheExactArOneValue) {
   const int steps = 400000;
   for (double a : {0.01, 0.2, 0.5, 1.0}) {
     const double dt = a * kFree.tau;
-    const Moments first = iterate([&](double v, double xi) { return first_order_update(kFree, v, 0.0, dt, xi); }, steps, 11);
+    const Moments first =
+        iterate([&](double v, double xi) { return first_order_update(kFree, v, 0.0, dt, xi); }, steps, 11);
     const double expected = 2.0 / (2.0 - a);
     EXPECT_NEAR(first.variance, expected, 4 * variance_error(expected, 1 - a, steps)) << "a = " << a;
 
     const double decay = decay_factor(kFree, dt), sd = exact_noise_sd(kFree, dt);
-    const Moments exact = iterate([&](double v, double xi) { return exact_update(v, 0.0, 0.0, decay, sd, xi); }, steps, 12);
+    const Moments exact =
+        iterate([&](double v, double xi) { return exact_update(v, 0.0, 0.0, decay, sd, xi); }, steps, 12);
     EXPECT_NEAR(exact.variance, 1.0, 4 * variance_error(1.0, decay, steps)) << "a = " << a;
   }
 }
@@ -88,7 +90,8 @@ namespace {
 Scene free_particles(int n, double h_over_tau, double s2, bool driven, VelocityUpdate update) {
   Scene s = granseg::testing::standard_scene(10.0, 10.0, 0, n, 1.0);
   const double mass = 1e-3, tau = 1.0;
-  s.species[kP] = {mass, 1e-6, mass / tau, std::sqrt(s2 * mass * mass / tau), std::sqrt(s2 * mass * mass / tau), driven, n};
+  s.species[kP] = {mass,   1e-6, mass / tau, std::sqrt(s2 * mass * mass / tau), std::sqrt(s2 * mass * mass / tau),
+                   driven, n};
   s.tray.driving = driven;
   s.tray.end_walls_move = false;
   s.timing.tc_model = false;
@@ -142,7 +145,10 @@ TEST(UpdateInterval, StraightFlightDiffusionIsTheExactArOneSumAndExceedsOrnstein
     double sum_squares = 0;
     int samples = 0;
     std::vector<double> x0(n), y0(n);
-    for (int i = 0; i < n; ++i) { x0[i] = x_now(engine, i); y0[i] = y_now(engine, i); }
+    for (int i = 0; i < n; ++i) {
+      x0[i] = x_now(engine, i);
+      y0[i] = y_now(engine, i);
+    }
     for (int b = 1; b <= blocks; ++b) {
       engine.run_until(b * block, none);
       for (int i = 0; i < n; ++i) {
@@ -154,12 +160,15 @@ TEST(UpdateInterval, StraightFlightDiffusionIsTheExactArOneSumAndExceedsOrnstein
       }
     }
     const double h = a * tau, phi = std::exp(-h / tau), windows = std::round(block / h);
-    const double straight = h * h * s2 * (windows * (1 + phi) / (1 - phi) - 2 * phi * (1 - std::pow(phi, windows)) / ((1 - phi) * (1 - phi)));
+    const double straight =
+        h * h * s2 *
+        (windows * (1 + phi) / (1 - phi) - 2 * phi * (1 - std::pow(phi, windows)) / ((1 - phi) * (1 - phi)));
     const double ou = 2 * s2 * tau * (block - tau * (1 - std::exp(-block / tau)));
     const double measured = sum_squares / samples, error = measured * std::sqrt(2.0 / samples);
     EXPECT_NEAR(measured, straight, 4 * error) << "OU " << ou;
     if (a >= 0.45) {
-      EXPECT_GT(measured - ou, 4 * error) << "straight flights should diffuse faster than OU: " << measured << " vs " << ou;
+      EXPECT_GT(measured - ou, 4 * error)
+          << "straight flights should diffuse faster than OU: " << measured << " vs " << ou;
     }
   }
 }
@@ -196,9 +205,7 @@ TEST(UpdateInterval, FirstOrderDriveResponseIsTheMapsPeriodicSolutionAndExactIsT
       EXPECT_LT(worst, 1e-9 * v_drive);
       // The check can tell the schemes apart: the first-order response misses the true one by
       // |U - U_c| = 0.0024 V at h / tau = 0.005 (amplitude +0.24 %, phase -0.009 rad), 0.29 V at 0.45.
-      if (update == VelocityUpdate::kFirstOrder) {
-        EXPECT_GT(worst_against_true, 1e-3 * v_drive);
-      }
+      if (update == VelocityUpdate::kFirstOrder) { EXPECT_GT(worst_against_true, 1e-3 * v_drive); }
     }
   }
 }
@@ -232,8 +239,8 @@ TEST(UpdateInterval, SceneFilesRefuseAnIntervalBeyondTauWithTheKeyAndRange) {
   for (const char* fraction : {"1.5", "1", "0", "-0.1"}) {
     {
       std::ofstream f(path);
-      f << "extends = \"" << GRANSEG_SOURCE_DIR << "/paper_params/table1.toml\"\n[timing]\nt_minupdate_tau_fraction = " << fraction
-        << "\n";
+      f << "extends = \"" << GRANSEG_SOURCE_DIR
+        << "/paper_params/table1.toml\"\n[timing]\nt_minupdate_tau_fraction = " << fraction << "\n";
     }
     try {
       (void)load_scene(path);
@@ -278,7 +285,8 @@ TEST(UpdateInterval, PerSpeciesIntervalsUpdateTheCsEvery73WindowsAndKeepTheirVar
   }
   Engine engine(s, st);
   const double h = engine.update_window();
-  const auto windows_between = static_cast<std::int64_t>(std::floor(s.species[kC].relaxation_time() / s.species[kP].relaxation_time()));
+  const auto windows_between =
+      static_cast<std::int64_t>(std::floor(s.species[kC].relaxation_time() / s.species[kP].relaxation_time()));
   ASSERT_EQ(windows_between, 73);
   NullObserver none;
   double sum2 = 0;

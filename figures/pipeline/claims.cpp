@@ -41,7 +41,8 @@ struct Data {
 
   static Data load(const std::string& path) {
     if (!std::filesystem::exists(path))
-      throw DataError("no data table " + path + " (run `make " + std::filesystem::path(path).stem().stem().string() + "` first)");
+      throw DataError("no data table " + path + " (run `make " + std::filesystem::path(path).stem().stem().string() +
+                      "` first)");
     return {path, analysis::read_tables(path)};
   }
   std::vector<const Table*> blocks(const std::string& kind) const {
@@ -140,7 +141,8 @@ class Judge {
     result.passed = !result.conditions.empty();
     for (const auto& c : result.conditions) {
       result.passed = result.passed && c.passed;
-      result.measured += (result.measured.empty() ? "" : "; ") + c.id + " " + (c.passed ? "ok" : "FAILS") + ": " + c.measured;
+      result.measured +=
+          (result.measured.empty() ? "" : "; ") + c.id + " " + (c.passed ? "ok" : "FAILS") + ": " + c.measured;
     }
     return result;
   }
@@ -184,7 +186,8 @@ Segregation segregation_of(const Table& domains, const std::string& source) {
   const double start = domains.number(layout::kStart, source), late = domains.number(layout::kLate, source);
   const double range = domains.number(layout::kOneCluster, source) - start;
   return {(late - start) / range,
-          std::hypot(domains.number(layout::kLateError, source), domains.number(layout::kStartError, source)) / std::abs(range)};
+          std::hypot(domains.number(layout::kLateError, source), domains.number(layout::kStartError, source)) /
+              std::abs(range)};
 }
 
 void segregated_condition(Judge& j, const std::string& id, const Segregation& s) {
@@ -212,8 +215,8 @@ void fig1(Judge& j, const std::string& dir) {
   const Table& w = d.block(layout::kWBlock);
   const Table& dom = d.block(layout::kDomainsBlock);
   auto est = [&](const Table& t) {
-    return Window{t.number(layout::kStart, d.path), t.number(layout::kStartError, d.path), t.number(layout::kLate, d.path),
-                  t.number(layout::kLateError, d.path)};
+    return Window{t.number(layout::kStart, d.path), t.number(layout::kStartError, d.path),
+                  t.number(layout::kLate, d.path), t.number(layout::kLateError, d.path)};
   };
   const Window wv = est(w), av = est(dom);
   j.record("W_grows", rises(wv.late, wv.late_error, wv.start, wv.start_error, j.param("W_grows", "z_rise")),
@@ -230,7 +233,8 @@ void fig2(Judge& j, const std::string& dir) {
   const Table& liquid = d.block_at(layout::kDomainsBlock, j.param("liquid_domains", "C"));
   segregated_condition(j, "liquid_domains", segregation_of(liquid, d.path));
   const Window la = window(liquid, "anisotropy", d.path);
-  const double z = j.param("liquid_slightly_anisotropic", "z_rise"), stripe = j.param("liquid_slightly_anisotropic", "stripe_anisotropy");
+  const double z = j.param("liquid_slightly_anisotropic", "z_rise"),
+               stripe = j.param("liquid_slightly_anisotropic", "stripe_anisotropy");
   j.record("liquid_slightly_anisotropic", la.late > 1 + z * la.late_error && la.late < stripe,
            "late anisotropy " + pm(la.late, la.late_error) + " (start " + fmt(la.start) + ")");
   const Table& stripes = d.block_at(layout::kDomainsBlock, j.param("stripes", "C"));
@@ -249,8 +253,9 @@ struct Curve {
 std::vector<Curve> curves(const Data& d) {
   std::vector<Curve> out;
   for (const Table* t : d.blocks(layout::kCurveBlock))
-    out.push_back({t->number(layout::kC, d.path), t->number(layout::kStart, d.path), t->number(layout::kStartError, d.path),
-                   t->number(layout::kLate, d.path), t->number(layout::kLateError, d.path)});
+    out.push_back({t->number(layout::kC, d.path), t->number(layout::kStart, d.path),
+                   t->number(layout::kStartError, d.path), t->number(layout::kLate, d.path),
+                   t->number(layout::kLateError, d.path)});
   if (out.empty()) throw DataError(d.path + ": no curves");
   std::sort(out.begin(), out.end(), [](const Curve& a, const Curve& b) { return a.c < b.c; });
   return out;
@@ -263,7 +268,8 @@ void flat_then_rise(Judge& j, const std::vector<Curve>& cs) {
   const Curve &low = cs.front(), &high = cs.back();
   j.record("lowest_flat", flat(low.late, low.late_error, low.start, low.start_error, j.param("lowest_flat", "z_rise")),
            curve_text(low));
-  j.record("highest_rises", rises(high.late, high.late_error, high.start, high.start_error, j.param("highest_rises", "z_rise")),
+  j.record("highest_rises",
+           rises(high.late, high.late_error, high.start, high.start_error, j.param("highest_rises", "z_rise")),
            curve_text(high));
 }
 
@@ -279,7 +285,8 @@ void fig4(Judge& j, const std::string& dir) {
     lates += (i ? ", " : "") + fmt(cs[i].late);
     if (i > 0 && cs[i].late < cs[i - 1].late - z * std::hypot(cs[i].late_error, cs[i - 1].late_error)) ++inversions;
   }
-  j.record("ordered", inversions == 0, "late values by C: " + lates + " (" + std::to_string(inversions) + " inversions)");
+  j.record("ordered", inversions == 0,
+           "late values by C: " + lates + " (" + std::to_string(inversions) + " inversions)");
   if (j.applies("rise_at_0.717")) {
     const double c = j.param("rise_at_0.717", "C");
     const auto it = std::find_if(cs.begin(), cs.end(), [c](const Curve& k) { return std::abs(k.c - c) < 1e-3; });
@@ -288,8 +295,8 @@ void fig4(Judge& j, const std::string& dir) {
     j.record("rise_at_0.717",
              agrees(rise, error, j.param("rise_at_0.717", "paper_rise"), j.param("rise_at_0.717", "paper_error"),
                     j.param("rise_at_0.717", "z_agree")),
-             "rise " + pm(rise, error) + " against the paper's " + pm(j.param("rise_at_0.717", "paper_rise"),
-                                                                      j.param("rise_at_0.717", "paper_error")));
+             "rise " + pm(rise, error) + " against the paper's " +
+                 pm(j.param("rise_at_0.717", "paper_rise"), j.param("rise_at_0.717", "paper_error")));
   }
 }
 
@@ -303,23 +310,26 @@ void fig5(Judge& j, const std::string& dir) {
   const auto ps = points(s, d.path);
   const SatPoint &low = ps.front(), &high = ps.back();
   j.record("rises", rises(high.late, high.late_error, low.late, low.late_error, j.param("rises", "z_rise")),
-           "W_sat " + pm(low.late, low.late_error) + " m (C = " + fmt(low.x) + ") -> " + pm(high.late, high.late_error) +
-               " m (C = " + fmt(high.x) + ")");
+           "W_sat " + pm(low.late, low.late_error) + " m (C = " + fmt(low.x) + ") -> " +
+               pm(high.late, high.late_error) + " m (C = " + fmt(high.x) + ")");
   const bool sqrt_ok = key_or_nan(s, "sqrt_ok", d.path) == 1, sig_ok = key_or_nan(s, "sigmoid_ok", d.path) == 1;
   {
-    const double ct = sqrt_ok ? s.number("sqrt_C_t", d.path) : NAN, e = sqrt_ok ? s.number("sqrt_C_t_err", d.path) : NAN;
+    const double ct = sqrt_ok ? s.number("sqrt_C_t", d.path) : NAN,
+                 e = sqrt_ok ? s.number("sqrt_C_t_err", d.path) : NAN;
     j.record("sqrt_onset",
              sqrt_ok && agrees(ct, e, j.param("sqrt_onset", "paper"), j.param("sqrt_onset", "paper_error"),
                                j.param("sqrt_onset", "z_agree")),
              sqrt_ok ? "square-root C_t = " + pm(ct, e) : std::string("square-root fit failed"));
   }
   {
-    const double on = sig_ok ? s.number("sigmoid_onset", d.path) : NAN, e = sig_ok ? s.number("sigmoid_onset_err", d.path) : NAN;
+    const double on = sig_ok ? s.number("sigmoid_onset", d.path) : NAN,
+                 e = sig_ok ? s.number("sigmoid_onset_err", d.path) : NAN;
     j.record("half_slope_onset",
              sig_ok && agrees(on, e, j.param("half_slope_onset", "paper"), j.param("half_slope_onset", "paper_error"),
                               j.param("half_slope_onset", "z_agree")),
-             sig_ok ? "half-slope onset " + pm(on, e) + " (sigmoid C_t = " + pm(s.number("sigmoid_C_t", d.path), s.number("sigmoid_C_t_err", d.path)) +
-                          ", width " + fmt(s.number("sigmoid_width", d.path)) + ")"
+             sig_ok ? "half-slope onset " + pm(on, e) + " (sigmoid C_t = " +
+                          pm(s.number("sigmoid_C_t", d.path), s.number("sigmoid_C_t_err", d.path)) + ", width " +
+                          fmt(s.number("sigmoid_width", d.path)) + ")"
                     : std::string("sigmoid fit failed"));
   }
   {
@@ -334,7 +344,8 @@ void fig5(Judge& j, const std::string& dir) {
       std::size_t k = i + 1;
       while (k + 1 < ps.size() && ps[k].x - ps[i].x < baseline - 1e-9) ++k;
       const double dx = ps[k].x - ps[i].x;
-      slopes.push_back({(ps[k].late - ps[i].late) / dx, std::hypot(ps[k].late_error, ps[i].late_error) / dx, ps[i].x, ps[k].x});
+      slopes.push_back(
+          {(ps[k].late - ps[i].late) / dx, std::hypot(ps[k].late_error, ps[i].late_error) / dx, ps[i].x, ps[k].x});
       i = k;
     }
     // A last pair closer than the baseline: the last slope runs from the last point down to the
@@ -343,18 +354,21 @@ void fig5(Judge& j, const std::string& dir) {
       std::size_t i = ps.size() - 2;
       while (i > 0 && ps.back().x - ps[i].x < baseline - 1e-9) --i;
       const double dx = ps.back().x - ps[i].x;
-      slopes.back() = {(ps.back().late - ps[i].late) / dx, std::hypot(ps.back().late_error, ps[i].late_error) / dx, ps[i].x,
-                       ps.back().x};
+      slopes.back() = {(ps.back().late - ps[i].late) / dx, std::hypot(ps.back().late_error, ps[i].late_error) / dx,
+                       ps[i].x, ps.back().x};
     }
-    const auto top = static_cast<std::size_t>(
-        std::max_element(slopes.begin(), slopes.end(), [](const Slope& a, const Slope& b) { return a.value < b.value; }) -
-        slopes.begin());
+    const auto top =
+        static_cast<std::size_t>(std::max_element(slopes.begin(), slopes.end(),
+                                                  [](const Slope& a, const Slope& b) { return a.value < b.value; }) -
+                                 slopes.begin());
     const double z = j.param("slow_fast_slow", "z_rise");
     auto below = [&](std::size_t k) {
       return slopes[top].value - slopes[k].value > z * std::hypot(slopes[top].error, slopes[k].error);
     };
     const bool ok = slopes.size() >= 3 && top > 0 && top + 1 < slopes.size() && below(0) && below(slopes.size() - 1);
-    auto text = [&](const Slope& sl) { return pm(sl.value, sl.error) + " (C = " + fmt(sl.from) + "-" + fmt(sl.to) + ")"; };
+    auto text = [&](const Slope& sl) {
+      return pm(sl.value, sl.error) + " (C = " + fmt(sl.from) + "-" + fmt(sl.to) + ")";
+    };
     j.record("slow_fast_slow", ok,
              "slopes (m per unit C): first " + text(slopes.front()) + ", steepest " + text(slopes[top]) + ", last " +
                  text(slopes.back()));
@@ -363,11 +377,16 @@ void fig5(Judge& j, const std::string& dir) {
     const double margin = j.param("sigmoid_better", "aic_margin");
     const double aic_sqrt = sqrt_ok ? s.number("sqrt_chi2", d.path) + 2 * 3 : NAN;
     const double aic_sig = sig_ok ? s.number("sigmoid_chi2", d.path) + 2 * 4 : NAN;
-    j.record("sigmoid_better", sqrt_ok && sig_ok && aic_sqrt - aic_sig > margin,
-             "chi^2 sqrt " + (sqrt_ok ? fmt(s.number("sqrt_chi2", d.path)) + " / " + fmt(s.number("sqrt_dof", d.path)) : "(failed)") +
-                 ", sigmoid " + (sig_ok ? fmt(s.number("sigmoid_chi2", d.path)) + " / " + fmt(s.number("sigmoid_dof", d.path)) : "(failed)") +
-                 ": AIC difference " + fmt(aic_sqrt - aic_sig) + " (pooled relative scatter " +
-                 fmt(key_or_nan(s, layout::kPooledLateScatter, d.path)) + ", " + fmt(key_or_nan(s, layout::kPooledDof, d.path)) + " dof)");
+    j.record(
+        "sigmoid_better", sqrt_ok && sig_ok && aic_sqrt - aic_sig > margin,
+        "chi^2 sqrt " +
+            (sqrt_ok ? fmt(s.number("sqrt_chi2", d.path)) + " / " + fmt(s.number("sqrt_dof", d.path)) : "(failed)") +
+            ", sigmoid " +
+            (sig_ok ? fmt(s.number("sigmoid_chi2", d.path)) + " / " + fmt(s.number("sigmoid_dof", d.path))
+                    : "(failed)") +
+            ": AIC difference " + fmt(aic_sqrt - aic_sig) + " (pooled relative scatter " +
+            fmt(key_or_nan(s, layout::kPooledLateScatter, d.path)) + ", " +
+            fmt(key_or_nan(s, layout::kPooledDof, d.path)) + " dof)");
   }
 }
 
@@ -376,8 +395,8 @@ void fig6(Judge& j, const std::string& dir) {
   const auto ps = points(d.series(layout::kMainSeries), d.path);
   const SatPoint &low = ps.front(), &high = ps.back();
   j.record("rises", rises(high.late, high.late_error, low.late, low.late_error, j.param("rises", "z_rise")),
-           "area_sat " + pm(low.late, low.late_error) + " (C = " + fmt(low.x) + ") -> " + pm(high.late, high.late_error) +
-               " (C = " + fmt(high.x) + ")");
+           "area_sat " + pm(low.late, low.late_error) + " (C = " + fmt(low.x) + ") -> " +
+               pm(high.late, high.late_error) + " (C = " + fmt(high.x) + ")");
   const SatPoint& driven = point_at(ps, j.param("segregated_driven", "C"), d.path);
   segregated_condition(j, "segregated_driven", segregation_of(driven));
   const auto undriven = points(d.series("no oscillation"), d.path);
@@ -433,7 +452,9 @@ bool any_above(const std::vector<PeakRow>& ps, double x) {
 // with the cells clipped to the box, so that a result resting on the cells that reach past the
 // walls shows as such.
 std::string with_clipped(bool paper, bool clipped, const std::string& text) {
-  return text + (paper == clipped ? " (the same with clipped cells)" : clipped ? " (passes with clipped cells)" : " (fails with clipped cells)");
+  return text + (paper == clipped ? " (the same with clipped cells)"
+                 : clipped        ? " (passes with clipped cells)"
+                                  : " (fails with clipped cells)");
 }
 
 // Each condition's verdict and text under one cell rule (0 the paper's, 1 clipped).
@@ -441,9 +462,11 @@ struct RuleVerdicts {
   bool pass[3] = {false, false, false};
   std::string text[3];
 };
-void record_both_rules(Judge& j, const std::array<const char*, 3>& ids, const std::function<RuleVerdicts(int)>& judge_rule) {
+void record_both_rules(Judge& j, const std::array<const char*, 3>& ids,
+                       const std::function<RuleVerdicts(int)>& judge_rule) {
   const RuleVerdicts paper = judge_rule(0), clipped = judge_rule(1);
-  for (int k = 0; k < 3; ++k) j.record(ids[k], paper.pass[k], with_clipped(paper.pass[k], clipped.pass[k], paper.text[k]));
+  for (int k = 0; k < 3; ++k)
+    j.record(ids[k], paper.pass[k], with_clipped(paper.pass[k], clipped.pass[k], paper.text[k]));
 }
 
 void fig7(Judge& j, const std::string& dir) {
@@ -469,7 +492,8 @@ void fig7(Judge& j, const std::string& dir) {
     v.pass[2] = main >= high;
     v.text[0] = "C = " + fmt(cs.front()) + ": peaks at " + peaks_text(lowest);
     v.text[1] = both.empty() ? "no intermediate C has both" : "both at C = " + both;
-    v.text[2] = "C = " + fmt(cs.back()) + ": main peak at rho = " + fmt(main) + " (" + fmt(100 * share) + " % of the c's)";
+    v.text[2] =
+        "C = " + fmt(cs.back()) + ": main peak at rho = " + fmt(main) + " (" + fmt(100 * share) + " % of the c's)";
     return v;
   });
 }
@@ -497,8 +521,9 @@ void fig8(Judge& j, const std::string& dir) {
     for (const auto& p : top) rightmost = std::isnan(rightmost) ? p.position : std::max(rightmost, p.position);
     v.pass[1] = rightmost >= high;
     v.pass[2] = any_below(top, low_density) && any_above(top, low_density);
-    v.text[0] = missing.empty() ? "low-density peak at rho = " + lows + " (C = " + fmt(cs.front()) + " ... " + fmt(cs.back()) + ")"
-                                : "none at C = " + missing;
+    v.text[0] = missing.empty()
+                    ? "low-density peak at rho = " + lows + " (C = " + fmt(cs.front()) + " ... " + fmt(cs.back()) + ")"
+                    : "none at C = " + missing;
     v.text[1] = "C = " + fmt(cs.back()) + ": rightmost peak at " + fmt(rightmost);
     v.text[2] = "C = " + fmt(cs.back()) + ": peaks at " + peaks_text(top);
     return v;
@@ -508,7 +533,8 @@ void fig8(Judge& j, const std::string& dir) {
 std::string points_text(const std::vector<SatPoint>& ps) {
   std::string s;
   for (const auto& p : ps)
-    s += (s.empty() ? "" : ", ") + fmt(p.x) + ": " + fmt(p.start) + " -> " + pm(p.late, p.late_error) + " (index " + fmt(p.index) + ")";
+    s += (s.empty() ? "" : ", ") + fmt(p.x) + ": " + fmt(p.start) + " -> " + pm(p.late, p.late_error) + " (index " +
+         fmt(p.index) + ")";
   return s;
 }
 
@@ -517,7 +543,8 @@ void fig9(Judge& j, const std::string& dir) {
   const auto low = points(d.series("sigma -> 0.1 sigma"), d.path), standard = points(d.series("standard"), d.path);
   bool all = true;
   for (const auto& p : low)
-    all = all && segregation_of(p).segregated(j.param("all_segregated", "segregation_index"), j.param("all_segregated", "z_rise"));
+    all = all && segregation_of(p).segregated(j.param("all_segregated", "segregation_index"),
+                                              j.param("all_segregated", "z_rise"));
   j.record("all_segregated", all, "low noise " + points_text(low));
   bool not_below = true;
   for (const auto& s : standard) {
@@ -541,8 +568,10 @@ void fig11(Judge& j, const std::string& dir) {
   const auto ps = points(d.series(layout::kMainSeries), d.path);
   segregated_condition(j, "segregated_low_noise", segregation_of(ps.front()));
   mixed_condition(j, "mixed_high_noise", segregation_of(ps.back()));
-  j.record("falls", rises(ps.front().late, ps.front().late_error, ps.back().late, ps.back().late_error, j.param("falls", "z_rise")),
-           points_text(ps));
+  j.record(
+      "falls",
+      rises(ps.front().late, ps.front().late_error, ps.back().late, ps.back().late_error, j.param("falls", "z_rise")),
+      points_text(ps));
 }
 
 void fig13(Judge& j, const std::string& dir) {
@@ -573,7 +602,8 @@ void fig15(Judge& j, const std::string& dir) {
   const Table& dom = d.block(layout::kDomainsBlock);
   segregated_condition(j, "segregated", segregation_of(dom, d.path));
   const Window g = window(dom, "groups", d.path), a = window(dom, "wall_attached_fraction", d.path);
-  j.record("groups", g.late >= 2, "late groups of " + fmt(dom.number(layout::kGroupSizeKey, d.path)) + "+ c's: " + pm(g.late, g.late_error));
+  j.record("groups", g.late >= 2,
+           "late groups of " + fmt(dom.number(layout::kGroupSizeKey, d.path)) + "+ c's: " + pm(g.late, g.late_error));
   const double z = j.param("some_at_walls", "z_rise");
   j.record("some_at_walls", a.late - z * a.late_error > 0 && a.late + z * a.late_error < 1,
            "late fraction of grouped c's in wall-attached groups " + pm(a.late, a.late_error));
@@ -583,12 +613,14 @@ using Check = std::function<void(Judge&, const std::string&)>;
 
 const std::map<std::string, Check>& checks() {
   static const std::map<std::string, Check> all = {
-      {"fig1", fig1}, {"fig2", fig2}, {"fig3", fig3}, {"fig4", fig4}, {"fig5", fig5},
-      {"fig6", fig6}, {"fig7", fig7}, {"fig8", fig8}, {"fig9", fig9},
-      {"fig10", [](Judge& j, const std::string& d) { mixed_then_segregated(j, d, "fig10"); }},
-      {"fig11", fig11},
-      {"fig12", [](Judge& j, const std::string& d) { mixed_then_segregated(j, d, "fig12"); }},
-      {"fig13", fig13}, {"fig14", fig14}, {"fig15", fig15},
+      {"fig1", fig1},   {"fig2", fig2},
+      {"fig3", fig3},   {"fig4", fig4},
+      {"fig5", fig5},   {"fig6", fig6},
+      {"fig7", fig7},   {"fig8", fig8},
+      {"fig9", fig9},   {"fig10", [](Judge& j, const std::string& d) { mixed_then_segregated(j, d, "fig10"); }},
+      {"fig11", fig11}, {"fig12", [](Judge& j, const std::string& d) { mixed_then_segregated(j, d, "fig12"); }},
+      {"fig13", fig13}, {"fig14", fig14},
+      {"fig15", fig15},
   };
   return all;
 }
@@ -611,9 +643,7 @@ ClaimResult check_claim(const std::string& id, const std::string& dir, const std
   Judge judge(file, id, profile, claims_file);
   try {
     it->second(judge, dir);
-  } catch (const ClaimsFileError&) {
-    throw;
-  } catch (const std::exception& e) {
+  } catch (const ClaimsFileError&) { throw; } catch (const std::exception& e) {
     ClaimResult r = judge.result;
     r.passed = false;
     r.measured = std::string("data table unreadable: ") + e.what();

@@ -9,7 +9,7 @@ namespace granseg::figures {
 
 struct ConditionResult {
   std::string id;
-  std::string reading;   // the condition, as claims.toml words it
+  std::string reading;  // the condition, as claims.toml words it
   bool passed = false;
   std::string measured;  // the numbers the verdict rests on
 };

@@ -117,8 +117,8 @@ std::pair<double, double> window_mean(const TimeSeries& ts, std::size_t from, st
 // segregation takes seconds more (Fig. 1: domains by 4.18 s). The start is the mean of the frames
 // in the two seconds after kRelaxation, and the fit of the late value leaves out the frames
 // before it (at t = 0 the unrelaxed state would pass for a fast rise).
-constexpr double kRelaxation = 1.0;     // s
-constexpr double kStartWindow = 2.0;    // s
+constexpr double kRelaxation = 1.0;   // s
+constexpr double kStartWindow = 2.0;  // s
 
 std::pair<std::size_t, std::size_t> start_window(const TimeSeries& ts) {
   const double t0 = ts.t.front() + kRelaxation;
@@ -151,7 +151,8 @@ RunEstimate estimate_run(const TimeSeries& ts) {
   const auto [a, b] = start_window(ts);
   std::tie(e.start, e.start_error) = window_mean(ts, a, b);
   const auto [late, late_error] = window_mean(ts, n - n / 4, n);
-  TimeSeries relaxed{{ts.t.begin() + static_cast<long>(a), ts.t.end()}, {ts.y.begin() + static_cast<long>(a), ts.y.end()}};
+  TimeSeries relaxed{{ts.t.begin() + static_cast<long>(a), ts.t.end()},
+                     {ts.y.begin() + static_cast<long>(a), ts.y.end()}};
   const FitResult fit = fit_saturation(relaxed.t, relaxed.y);
   if (!fit.converged) {
     e.late = late;
@@ -265,11 +266,13 @@ void run_rows(Table& runs, double x, const PointEstimate& p) {
 
 Table runs_table(const std::string& title) {
   Table runs;
-  runs.comments.push_back(title + ": each run's start (mean of 1-3 s) and exponential fit y_sat - (y_sat - y_0) exp(-t / tau) "
-                          "after 1 s; fit_ok 0: the fit did not converge and the last quarter's mean stands in; saturated 0: "
-                          "tau exceeds the run, late is the fitted curve at the run's end");
-  runs.columns = {"x", "run", "start", "start_error", "late", "late_error", "y_sat", "tau_s", "tau_error_s", "length_s",
-                  "rms_residual", "fit_ok", "saturated"};
+  runs.comments.push_back(
+      title +
+      ": each run's start (mean of 1-3 s) and exponential fit y_sat - (y_sat - y_0) exp(-t / tau) "
+      "after 1 s; fit_ok 0: the fit did not converge and the last quarter's mean stands in; saturated 0: "
+      "tau exceeds the run, late is the fitted curve at the run's end");
+  runs.columns = {"x",     "run",         "start",    "start_error",  "late",   "late_error", "y_sat",
+                  "tau_s", "tau_error_s", "length_s", "rms_residual", "fit_ok", "saturated"};
   return runs;
 }
 
@@ -287,11 +290,14 @@ std::size_t nearest_frame(const RunFile& f, double t) {
 constexpr int kGroupSize = 5;
 
 Table domain_series(std::vector<Table>& tables, const RunFile& f, const RunSpec& run) {
-  Table t = block(tables, layout::kDomainsBlock, "domain measures against time (" + run.label + ", C = " + fmt(run.compacity) + ")");
+  Table t = block(tables, layout::kDomainsBlock,
+                  "domain measures against time (" + run.label + ", C = " + fmt(run.compacity) + ")");
   key(t, layout::kC, run.compacity);
   key(t, layout::kGroupSizeKey, static_cast<double>(kGroupSize));
-  t.columns = {"time_s", "available_area", "mean_cluster_size", "largest_fraction", "groups", "wall_attached_fraction",
-               "wall_density_x", "wall_density_y", "anisotropy", "length_x_m", "length_y_m"};
+  t.columns = {"time_s",           "available_area", "mean_cluster_size",
+               "largest_fraction", "groups",         "wall_attached_fraction",
+               "wall_density_x",   "wall_density_y", "anisotropy",
+               "length_x_m",       "length_y_m"};
   const double rc = f.radius()[kC], rp = f.radius()[kP];
   // The wall strips are taken in the region the c centres can reach (the box shrunk by R_c), so
   // that a uniform arrangement gives 1: a c is in a strip when its rim is within 2 R_p of the wall.
@@ -304,8 +310,8 @@ Table domain_series(std::vector<Table>& tables, const RunFile& f, const RunSpec&
     for (double& y : centres.y) y -= rc;
     const WallDensity wd = wall_density(centres, reach, 2 * rp);
     const DomainAnisotropy an = domain_anisotropy(c, f.box(), StripeWidthParams{});
-    const double groups = static_cast<double>(
-        std::count_if(cl.sizes.begin(), cl.sizes.end(), [](int s) { return s >= kGroupSize; }));
+    const double groups =
+        static_cast<double>(std::count_if(cl.sizes.begin(), cl.sizes.end(), [](int s) { return s >= kGroupSize; }));
     t.rows.push_back({f.times()[k], available_area_fraction(c, f.box(), rp), cl.mean_size_per_c, cl.largest_fraction,
                       groups, cl.wall_attached_fraction, wd.x_walls, wd.y_walls, an.ratio(), an.length_x, an.length_y});
   }
@@ -321,7 +327,8 @@ void window_keys(Table& t, const std::string& column) {
   // seen, so that a mean exists, and stays infinite where no frame is finite; undefined frames
   // (NaN: no c, or domains spanning both ways) are left out. The table keeps every frame.
   double largest = -std::numeric_limits<double>::infinity();
-  for (double v : y) if (std::isfinite(v)) largest = std::max(largest, v);
+  for (double v : y)
+    if (std::isfinite(v)) largest = std::max(largest, v);
   for (std::size_t k = 0; k < y.size(); ++k) {
     if (std::isnan(y[k])) continue;
     ts.t.push_back(time[k]);
@@ -370,8 +377,9 @@ void snapshots(const FigurePlan& plan, const PlanPaths& paths, std::vector<Table
     std::vector<double> x, y, vx, vy;
     f.read_frame(k, &x, &y, &vx, &vy);
     const double t = f.times()[k];
-    Table panel = block(data, layout::kPanelBlock,
-                        "t = " + fmt(t) + " s, C = " + fmt(panels[i].first->compacity) + " (" + panels[i].first->label + ")");
+    Table panel =
+        block(data, layout::kPanelBlock,
+              "t = " + fmt(t) + " s, C = " + fmt(panels[i].first->compacity) + " (" + panels[i].first->label + ")");
     panel.columns = {"x_m", "y_m", "radius_m", "species"};  // species 0 = c, 1 = p
     for (std::size_t j = 0; j < x.size(); ++j)
       panel.rows.push_back({x[j], y[j], f.radius()[f.species()[j]], static_cast<double>(f.species()[j])});
@@ -410,7 +418,8 @@ void snapshots(const FigurePlan& plan, const PlanPaths& paths, std::vector<Table
 
 // One curve per point; with several runs per point the curve is their mean, and each run's
 // series follows in its own column. Each block's keys hold the point's start and late values.
-void time_series(const FigurePlan& plan, const PlanPaths& paths, std::vector<Table>& data, std::vector<Table>& runs_out) {
+void time_series(const FigurePlan& plan, const PlanPaths& paths, std::vector<Table>& data,
+                 std::vector<Table>& runs_out) {
   const std::string name = plan.measure == "W" ? "W_m" : "available_area";
   Table runs = runs_table("each run of the figure's curves");
   for (const Series& s : plan.series) {
@@ -477,7 +486,8 @@ void fit_keys(Table& t, const std::string& prefix, const FitResult& fit) {
   key(t, prefix + "_dof", static_cast<double>(fit.dof));
 }
 
-void saturation(const FigurePlan& plan, const PlanPaths& paths, std::vector<Table>& data, std::vector<Table>& runs_out) {
+void saturation(const FigurePlan& plan, const PlanPaths& paths, std::vector<Table>& data,
+                std::vector<Table>& runs_out) {
   const bool area = plan.measure == "area";
   Table runs = runs_table("each run of the figure's points");
   for (std::size_t si = 0; si < plan.series.size(); ++si) {
@@ -499,17 +509,24 @@ void saturation(const FigurePlan& plan, const PlanPaths& paths, std::vector<Tabl
     key(t, layout::kSeries, s.name.empty() ? std::string(layout::kMainSeries) : s.name);
     key(t, layout::kScan, s.scan == "noise_scale" ? "noise_scale" : "compacity");
     pool_keys(t, scan);
-    t.comments.push_back("late: the exponential fit's y_sat; start: the mean of 1-3 s (after the initial condition's "
-                         "relaxation); both the mean of the runs; errors: one run's own, or the pooled scatter between runs "
-                         "(pooled_*); one_cluster: the available area "
-                         "with every c in one close-packed cluster; segregation_index: (late - start) / (one_cluster - "
-                         "start)");
+    t.comments.push_back(
+        "late: the exponential fit's y_sat; start: the mean of 1-3 s (after the initial condition's "
+        "relaxation); both the mean of the runs; errors: one run's own, or the pooled scatter between runs "
+        "(pooled_*); one_cluster: the available area "
+        "with every c in one close-packed cluster; segregation_index: (late - start) / (one_cluster - "
+        "start)");
     t.columns = {"x", "late", "late_error", "start", "start_error", "one_cluster", "fits_failed", "unsaturated"};
     for (int k = 0; k < plan.runs_per_point; ++k) t.columns.push_back("late_" + std::to_string(k + 1));
     for (std::size_t i = 0; i < scan.points.size(); ++i) {
       const PointEstimate& e = scan.points[i];
-      std::vector<double> row{e.x, e.late, e.late_error, e.start, e.start_error, one_clusters[i],
-                              static_cast<double>(e.fits_failed), static_cast<double>(e.unsaturated)};
+      std::vector<double> row{e.x,
+                              e.late,
+                              e.late_error,
+                              e.start,
+                              e.start_error,
+                              one_clusters[i],
+                              static_cast<double>(e.fits_failed),
+                              static_cast<double>(e.unsaturated)};
       for (std::size_t k = 0; k < static_cast<std::size_t>(plan.runs_per_point); ++k)
         row.push_back(k < e.runs.size() ? e.runs[k].late : kNaN);
       t.rows.push_back(std::move(row));
@@ -540,7 +557,8 @@ RuleHistogram rule_histogram(const std::vector<double>& rho, double variance_inf
   RuleHistogram r;
   r.histogram = normalized_histogram(rho, 0.0, 1.0, kVoronoiBins);
   r.peaks = find_peaks(r.histogram);
-  for (const Peak& pk : r.peaks) r.significance.push_back(peak_prominence_significance(r.histogram, pk, variance_inflation));
+  for (const Peak& pk : r.peaks)
+    r.significance.push_back(peak_prominence_significance(r.histogram, pk, variance_inflation));
   return r;
 }
 
@@ -560,8 +578,10 @@ VoronoiResult voronoi_of(const FigurePlan& plan, const PlanPaths& paths, const P
     const std::size_t first = n > static_cast<std::size_t>(plan.frames) ? n - plan.frames : 0;
     for (std::size_t k = first; k < n; ++k) {
       const CDisks c = c_of_frame(f, k);
-      for (double v : voronoi_densities(c, f.box())) if (std::isfinite(v)) rho_paper.push_back(v);
-      for (double v : voronoi_densities_clipped(c, f.box())) if (std::isfinite(v)) rho_clipped.push_back(v);
+      for (double v : voronoi_densities(c, f.box()))
+        if (std::isfinite(v)) rho_paper.push_back(v);
+      for (double v : voronoi_densities_clipped(c, f.box()))
+        if (std::isfinite(v)) rho_clipped.push_back(v);
     }
     out.frames += static_cast<int>(n - first);
     if (n > 1) spacing = (f.times().back() - f.times().front()) / static_cast<double>(n - 1);
@@ -585,11 +605,13 @@ std::pair<double, double> main_peak(const RuleHistogram& v) {
   std::vector<std::size_t> bins;
   for (std::size_t k = 0; k < v.peaks.size(); ++k)
     if (v.significance[k] >= layout::kPeakSignificance)
-      bins.push_back(static_cast<std::size_t>(std::lround((v.peaks[k].position - v.histogram.low) / v.histogram.bin_width() - 0.5)));
+      bins.push_back(static_cast<std::size_t>(
+          std::lround((v.peaks[k].position - v.histogram.low) / v.histogram.bin_width() - 0.5)));
   if (bins.empty()) return {kNaN, kNaN};
   std::vector<std::size_t> edges{0};
   for (std::size_t k = 1; k < bins.size(); ++k)
-    edges.push_back(static_cast<std::size_t>(std::min_element(d.begin() + bins[k - 1], d.begin() + bins[k] + 1) - d.begin()));
+    edges.push_back(
+        static_cast<std::size_t>(std::min_element(d.begin() + bins[k - 1], d.begin() + bins[k] + 1) - d.begin()));
   edges.push_back(d.size());
   double total = 0;
   for (double x : d) total += x;
@@ -597,17 +619,21 @@ std::pair<double, double> main_peak(const RuleHistogram& v) {
   for (std::size_t k = 0; k < bins.size(); ++k) {
     double weight = 0;
     for (std::size_t i = edges[k]; i < edges[k + 1]; ++i) weight += d[i];
-    if (weight > best) { best = weight; position = v.histogram.centre(bins[k]); }
+    if (weight > best) {
+      best = weight;
+      position = v.histogram.centre(bins[k]);
+    }
   }
   return {position, best / total};
 }
 
 Table peaks_table(std::vector<Table>& tables, const std::vector<VoronoiResult>& results) {
   Table t = block(tables, layout::kPeaksBlock, "peaks of the Voronoi histograms");
-  t.comments.push_back("rule: 0 the paper's (unbounded cells discarded), 1 cells clipped to the box; width_3/4: nan "
-                       "where the peak has no 3/4-maximum width (width_status: 0 ok, 1 open below, 2 open above, 3 "
-                       "both); significance: prominence over its key col, in standard errors of the two bins "
-                       "(Poisson, inflated for correlated frames)");
+  t.comments.push_back(
+      "rule: 0 the paper's (unbounded cells discarded), 1 cells clipped to the box; width_3/4: nan "
+      "where the peak has no 3/4-maximum width (width_status: 0 ok, 1 open below, 2 open above, 3 "
+      "both); significance: prominence over its key col, in standard errors of the two bins "
+      "(Poisson, inflated for correlated frames)");
   t.columns = {"C", "rule", "peak_index", "position", "height", "width_3/4", "width_status", "significance"};
   for (int rule = 0; rule < 2; ++rule)
     for (const VoronoiResult& v : results) {
@@ -661,8 +687,9 @@ std::string gnuplot_variables(const std::vector<Table>& tables) {
 }  // namespace
 
 void add_segregation_index(Table& t) {
-  const auto late = t.column("late", "series"), le = t.column("late_error", "series"), start = t.column("start", "series"),
-             se = t.column("start_error", "series"), top = t.column("one_cluster", "series");
+  const auto late = t.column("late", "series"), le = t.column("late_error", "series"),
+             start = t.column("start", "series"), se = t.column("start_error", "series"),
+             top = t.column("one_cluster", "series");
   t.columns.push_back("segregation_index");
   t.columns.push_back("segregation_index_error");
   for (std::size_t i = 0; i < t.rows.size(); ++i) {
@@ -676,7 +703,11 @@ void add_transition_fits(Table& t, const std::vector<double>& experimental_trans
   const auto x = t.column("x", "series"), late = t.column("late", "series"), le = t.column("late_error", "series");
   std::vector<double> xs, ys, errs;
   for (std::size_t i = 0; i < x.size(); ++i)
-    if (std::isfinite(late[i]) && le[i] > 0) { xs.push_back(x[i]); ys.push_back(late[i]); errs.push_back(le[i]); }
+    if (std::isfinite(late[i]) && le[i] > 0) {
+      xs.push_back(x[i]);
+      ys.push_back(late[i]);
+      errs.push_back(le[i]);
+    }
   const FitResult sq = fit_sqrt_transition(xs, ys, errs);
   const FitResult sig = fit_sigmoid_transition(xs, ys, errs);
   fit_keys(t, "sqrt", sq);
@@ -692,15 +723,26 @@ void add_transition_fits(Table& t, const std::vector<double>& experimental_trans
   }
 }
 
-void write_figure_data(const FigurePlan& plan, const PlanPaths& paths, const Provenance& prov, const std::string& out_dir) {
+void write_figure_data(const FigurePlan& plan, const PlanPaths& paths, const Provenance& prov,
+                       const std::string& out_dir) {
   fs::create_directories(out_dir);
   std::vector<Table> data, extra;
   switch (plan.kind) {
-    case Kind::kSnapshots: snapshots(plan, paths, data, extra); break;
-    case Kind::kTimeSeries: time_series(plan, paths, data, extra); break;
-    case Kind::kSaturation: saturation(plan, paths, data, extra); break;
-    case Kind::kVoronoi: voronoi(plan, paths, data, false); break;
-    case Kind::kVoronoiPeaks: voronoi(plan, paths, data, true); break;
+    case Kind::kSnapshots:
+      snapshots(plan, paths, data, extra);
+      break;
+    case Kind::kTimeSeries:
+      time_series(plan, paths, data, extra);
+      break;
+    case Kind::kSaturation:
+      saturation(plan, paths, data, extra);
+      break;
+    case Kind::kVoronoi:
+      voronoi(plan, paths, data, false);
+      break;
+    case Kind::kVoronoiPeaks:
+      voronoi(plan, paths, data, true);
+      break;
   }
   const std::vector<std::string> head = provenance(plan, paths, prov);
   data.front().comments.insert(data.front().comments.begin(), head.begin(), head.end());

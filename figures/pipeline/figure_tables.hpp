@@ -8,14 +8,14 @@ namespace granseg::figures::layout {
 
 // The key naming what a block holds ("holds"), and its values.
 inline constexpr const char* kBlock = "holds";
-inline constexpr const char* kPanelBlock = "panel";        // snapshot: x_m y_m radius_m species
-inline constexpr const char* kPanelsBlock = "panels";      // summary: the panels' W and area
-inline constexpr const char* kDomainsBlock = "domains";    // summary: per-frame domain measures of one run
-inline constexpr const char* kWBlock = "W";                // summary: W against time of one run
-inline constexpr const char* kCurveBlock = "curve";        // time series of one point
-inline constexpr const char* kSeriesBlock = "series";      // late values against the scanned parameter
+inline constexpr const char* kPanelBlock = "panel";          // snapshot: x_m y_m radius_m species
+inline constexpr const char* kPanelsBlock = "panels";        // summary: the panels' W and area
+inline constexpr const char* kDomainsBlock = "domains";      // summary: per-frame domain measures of one run
+inline constexpr const char* kWBlock = "W";                  // summary: W against time of one run
+inline constexpr const char* kCurveBlock = "curve";          // time series of one point
+inline constexpr const char* kSeriesBlock = "series";        // late values against the scanned parameter
 inline constexpr const char* kHistogramBlock = "histogram";  // Voronoi histogram of one point
-inline constexpr const char* kPeaksBlock = "peaks";        // peaks of every histogram
+inline constexpr const char* kPeaksBlock = "peaks";          // peaks of every histogram
 
 // Keys.
 inline constexpr const char* kC = "C";

@@ -12,8 +12,8 @@
 #include <memory>
 
 #include "claims.hpp"
-#include "granseg_version.hpp"
 #include "figure_data.hpp"
+#include "granseg_version.hpp"
 #include "movie.hpp"
 #include "plan.hpp"
 #include "runner.hpp"
@@ -63,10 +63,10 @@ std::vector<std::string> expand(const Options& o, bool allow_studies = false) {
       throw PlanError(id + ": a study has no claim to check; its table is read in docs/discrepancies.md");
     }
     const bool list_studies = allow_studies && !studies.empty();
-    throw PlanError(paths_of(o).params_dir + "/figures.toml: no figure '" + id + "' (allowed: " + all.front() + " ... " +
-                    all.back() + ", or all" +
-                    (list_studies ? "; studies.toml's " + studies.front() + " ... " + studies.back() + ", or studies" : "") +
-                    ")");
+    throw PlanError(
+        paths_of(o).params_dir + "/figures.toml: no figure '" + id + "' (allowed: " + all.front() + " ... " +
+        all.back() + ", or all" +
+        (list_studies ? "; studies.toml's " + studies.front() + " ... " + studies.back() + ", or studies" : "") + ")");
   }
   return o.figures;
 }
@@ -130,12 +130,13 @@ int show_plan(const Options& o) {
   for (const auto& id : expand(o, true)) {
     const FigurePlan plan = plan_figure(id, o.profile, paths_of(o), o.first_seed);
     std::printf("%s: %s (%s)\n", id.c_str(), plan.title.c_str(), kind_name(plan.kind));
-    for (const RunSpec* r : plan.all_runs())
-    {
+    for (const RunSpec* r : plan.all_runs()) {
       const std::string stale = stale_reason(paths_of(o), *r);
       std::printf("  %s  %-8s  C = %.4f  %s%s\n", r->hash.c_str(),
-                  !stale.empty() ? "stale" : is_cached(paths_of(o), *r) ? "cached" : "missing", r->compacity,
-                  r->label.c_str(), stale.empty() ? "" : ("  (" + stale + ")").c_str());
+                  !stale.empty()               ? "stale"
+                  : is_cached(paths_of(o), *r) ? "cached"
+                                               : "missing",
+                  r->compacity, r->label.c_str(), stale.empty() ? "" : ("  (" + stale + ")").c_str());
     }
   }
   return 0;
@@ -212,7 +213,8 @@ int report(const Options& o) {
   }
   f.close();
   fs::rename(path + ".tmp", path);
-  std::fprintf(stderr, "granseg-figure: wrote %s (%d not as expected: failing, or passing despite a known discrepancy)\n",
+  std::fprintf(stderr,
+               "granseg-figure: wrote %s (%d not as expected: failing, or passing despite a known discrepancy)\n",
                path.c_str(), failed);
   return failed == 0 ? 0 : 1;
 }
@@ -221,12 +223,14 @@ int report(const Options& o) {
 
 int main(int argc, char** argv) {
   CLI::App app{"granseg-figure: regenerate the figures of Ehrhardt, Stephenson & Reis, PRE 71, 041301 (2005)"};
-  app.set_version_flag("--version", std::string(GRANSEG_VERSION) + " (model " + std::to_string(GRANSEG_MODEL_VERSION) + ")");
+  app.set_version_flag("--version",
+                       std::string(GRANSEG_VERSION) + " (model " + std::to_string(GRANSEG_MODEL_VERSION) + ")");
   app.require_subcommand(1);
   Options o;
   std::string granseg = (fs::path(argv[0]).parent_path() / "granseg").string();
   auto common = [&](CLI::App* c) {
-    c->add_option("figures", o.figures, "fig1 ... fig15, or all; for make and plan also study5 ... (studies.toml), or studies")
+    c->add_option("figures", o.figures,
+                  "fig1 ... fig15, or all; for make and plan also study5 ... (studies.toml), or studies")
         ->required();
     c->add_option("--profile", o.profile, "quick or paper (paper_params/profiles/)");
     c->add_option("--source", o.source, "source tree (paper_params/, figures/)");
@@ -249,16 +253,24 @@ int main(int argc, char** argv) {
   common(check_cmd);
   check_cmd->add_flag("--skip-missing", o.skip_missing, "exit 77 (skipped) when the profile has no data table");
   auto* movie_cmd = app.add_subcommand("movie", "a run's stored frames as a movie (.mp4 or .gif), drawn as Fig. 1");
-  movie_cmd->add_option("run", o.movie_source, "a run file (.h5), or a figure (fig1 ...) whose first run to show")->required();
+  movie_cmd->add_option("run", o.movie_source, "a run file (.h5), or a figure (fig1 ...) whose first run to show")
+      ->required();
   movie_cmd->add_option("-o,--output", o.movie.output, "the movie: .mp4 (H.264) or .gif")->required();
-  movie_cmd->add_option("--fps", o.movie.frames_per_second, "frames per second")->capture_default_str()->check(CLI::Range(0.01, 120.0));
-  movie_cmd->add_option("--width", o.movie.width, "width in pixels")->capture_default_str()->check(CLI::Range(64, 7680));
-  movie_cmd->add_option("--frames", o.movie.frames, "stored frames FIRST:LAST[:STRIDE], 0-based, inclusive (default: all)");
+  movie_cmd->add_option("--fps", o.movie.frames_per_second, "frames per second")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 120.0));
+  movie_cmd->add_option("--width", o.movie.width, "width in pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(64, 7680));
+  movie_cmd->add_option("--frames", o.movie.frames,
+                        "stored frames FIRST:LAST[:STRIDE], 0-based, inclusive (default: all)");
   movie_cmd->add_option("--profile", o.profile, "for a figure: quick or paper");
   movie_cmd->add_option("--source", o.source, "source tree");
   movie_cmd->add_option("--cache", o.cache, "run cache (default <source>/runs/cache)");
-  movie_cmd->add_option("--first-seed", o.first_seed, "for a figure: the realisation, as for make")->check(CLI::Range(0, 1000000000));
-  movie_cmd->add_option("--launcher", o.launcher, "for a figure's run: local or slurm")->check(CLI::IsMember({"local", "slurm"}));
+  movie_cmd->add_option("--first-seed", o.first_seed, "for a figure: the realisation, as for make")
+      ->check(CLI::Range(0, 1000000000));
+  movie_cmd->add_option("--launcher", o.launcher, "for a figure's run: local or slurm")
+      ->check(CLI::IsMember({"local", "slurm"}));
   movie_cmd->add_option("--granseg", granseg, "the granseg executable");
   auto* report_cmd = app.add_subcommand("report", "check every figure and write figures/out/REPORT.md");
   report_cmd->add_option("--profile", o.profile, "quick or paper");

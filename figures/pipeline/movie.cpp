@@ -36,9 +36,7 @@ int make_movie(const MovieOptions& o) {
   analysis::FrameRange range;
   try {
     range = analysis::parse_frame_range(o.frames, run.times().size());
-  } catch (const std::invalid_argument& e) {
-    throw PlanError(o.run_file + ": " + e.what());
-  }
+  } catch (const std::invalid_argument& e) { throw PlanError(o.run_file + ": " + e.what()); }
   const fs::path work = fs::temp_directory_path() / ("granseg-movie-" + std::to_string(::getpid()));
   fs::remove_all(work);
   fs::create_directories(work);

@@ -6,13 +6,13 @@
 namespace granseg::figures {
 
 struct MovieOptions {
-  std::string run_file;         // an H5MD run file
-  std::string output;           // .mp4 (H.264) or .gif
-  std::string source_dir;       // the source tree, for figures/movie.gp and style.gp
+  std::string run_file;    // an H5MD run file
+  std::string output;      // .mp4 (H.264) or .gif
+  std::string source_dir;  // the source tree, for figures/movie.gp and style.gp
   double frames_per_second = 10;
-  int width = 1280;             // pixels; the height follows the box's aspect ratio
-  std::string frames;           // FIRST:LAST[:STRIDE] of the stored frames, "" = all
-  std::string stamp;            // provenance line drawn in a corner
+  int width = 1280;    // pixels; the height follows the box's aspect ratio
+  std::string frames;  // FIRST:LAST[:STRIDE] of the stored frames, "" = all
+  std::string stamp;   // provenance line drawn in a corner
 };
 
 // Writes options.output whole or not at all; returns the number of frames. Throws PlanError

@@ -24,8 +24,8 @@ toml::table parse_file(const std::string& path) {
   try {
     return toml::parse_file(path);
   } catch (const toml::parse_error& e) {
-    throw PlanError(path + ":" + std::to_string(e.source().begin.line) + ": TOML syntax error: " +
-                    std::string(e.description()));
+    throw PlanError(path + ":" + std::to_string(e.source().begin.line) +
+                    ": TOML syntax error: " + std::string(e.description()));
   }
 }
 
@@ -64,7 +64,10 @@ std::vector<double> numbers(const toml::node* n, const std::string& file, const 
 // FNV-1a, 64 bit: stable across compilers and machines, unlike std::hash.
 std::string fnv1a(const std::string& text) {
   std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char ch : text) { h ^= ch; h *= 1099511628211ull; }
+  for (unsigned char ch : text) {
+    h ^= ch;
+    h *= 1099511628211ull;
+  }
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;
@@ -90,11 +93,16 @@ std::string format_value(double v) {
 
 const char* kind_name(Kind k) {
   switch (k) {
-    case Kind::kSnapshots: return "snapshots";
-    case Kind::kTimeSeries: return "time_series";
-    case Kind::kSaturation: return "saturation";
-    case Kind::kVoronoi: return "voronoi";
-    case Kind::kVoronoiPeaks: return "voronoi_peaks";
+    case Kind::kSnapshots:
+      return "snapshots";
+    case Kind::kTimeSeries:
+      return "time_series";
+    case Kind::kSaturation:
+      return "saturation";
+    case Kind::kVoronoi:
+      return "voronoi";
+    case Kind::kVoronoiPeaks:
+      return "voronoi_peaks";
   }
   return "?";
 }
@@ -132,7 +140,9 @@ std::string manifest_path(const std::string& id, const PlanPaths& paths) {
   return paths.params_dir + (is_study(id) ? "/studies.toml" : "/figures.toml");
 }
 
-std::vector<std::string> figure_ids(const PlanPaths& paths) { return numbered_ids(paths.params_dir + "/figures.toml", "fig"); }
+std::vector<std::string> figure_ids(const PlanPaths& paths) {
+  return numbered_ids(paths.params_dir + "/figures.toml", "fig");
+}
 
 // A source tree without studies.toml (a test's own paper_params/) has no studies.
 std::vector<std::string> study_ids(const PlanPaths& paths) {
@@ -173,11 +183,14 @@ ProfileNotes profile_notes(const std::string& id, const std::string& profile, co
     if (!node) return;
     const toml::table* t = node.as_table();
     if (!t)
-      throw PlanError(notes.file + ": key '" + id + "." + kind + "' must be a table of condition = \"why\" (conditions in "
+      throw PlanError(notes.file + ": key '" + id + "." + kind +
+                      "' must be a table of condition = \"why\" (conditions in "
                       "paper_params/claims.toml)");
     for (const auto& [condition, why] : *t) {
       const auto text = why.value<std::string>();
-      if (!text) throw PlanError(notes.file + ": key '" + id + "." + kind + "." + std::string(condition.str()) + "' must be a string");
+      if (!text)
+        throw PlanError(notes.file + ": key '" + id + "." + kind + "." + std::string(condition.str()) +
+                        "' must be a string");
       out[std::string(condition.str())] = *text;
     }
   };
@@ -194,24 +207,31 @@ FigurePlan plan_figure(const std::string& id, const std::string& profile, const 
   const toml::table prof = parse_file(profile_file);
   const auto* fig = manifest[id].as_table();
   if (!fig) throw PlanError(manifest_file + ": no figure '" + id + "'");
-  require_known(*fig, {"title", "kind", "measure", "runs_per_point", "times", "frames", "transition_fits",
-                       "experimental_transition", "series"}, manifest_file, id + ".");
+  require_known(*fig,
+                {"title", "kind", "measure", "runs_per_point", "times", "frames", "transition_fits",
+                 "experimental_transition", "series"},
+                manifest_file, id + ".");
 
   std::set<std::string> profile_keys = {"description", "runs_per_point", "scene"};
   for (const auto& f : figure_ids(paths)) profile_keys.insert(f);
   for (const auto& f : study_ids(paths)) profile_keys.insert(f);
   require_known(prof, profile_keys, profile_file, "");
   const toml::table* prof_fig = prof[id].as_table();
-  if (prof_fig) require_known(*prof_fig, {"times", "runs_per_point", "scene", "frames", "known_discrepancy", "realisation_dependent"}, profile_file, id + ".");
+  if (prof_fig)
+    require_known(*prof_fig,
+                  {"times", "runs_per_point", "scene", "frames", "known_discrepancy", "realisation_dependent"},
+                  profile_file, id + ".");
 
   FigurePlan plan;
   plan.id = id;
   plan.profile = profile;
   plan.title = (*fig)["title"].value_or(std::string(id));
   const std::string kind = (*fig)["kind"].value_or(std::string());
-  static const std::vector<std::pair<std::string, Kind>> kinds = {
-      {"snapshots", Kind::kSnapshots}, {"time_series", Kind::kTimeSeries}, {"saturation", Kind::kSaturation},
-      {"voronoi", Kind::kVoronoi}, {"voronoi_peaks", Kind::kVoronoiPeaks}};
+  static const std::vector<std::pair<std::string, Kind>> kinds = {{"snapshots", Kind::kSnapshots},
+                                                                  {"time_series", Kind::kTimeSeries},
+                                                                  {"saturation", Kind::kSaturation},
+                                                                  {"voronoi", Kind::kVoronoi},
+                                                                  {"voronoi_peaks", Kind::kVoronoiPeaks}};
   auto kind_it = std::find_if(kinds.begin(), kinds.end(), [&](const auto& k) { return k.first == kind; });
   if (kind_it == kinds.end())
     throw PlanError(manifest_file + ": key '" + id + ".kind' = \"" + kind +
@@ -221,12 +241,13 @@ FigurePlan plan_figure(const std::string& id, const std::string& profile, const 
   if ((plan.kind == Kind::kTimeSeries || plan.kind == Kind::kSaturation) && plan.measure != "W" &&
       plan.measure != "area")
     throw PlanError(manifest_file + ": key '" + id + ".measure' must be \"W\" or \"area\"");
-  plan.runs_per_point = static_cast<int>(
-      (*fig)["runs_per_point"].value_or(prof["runs_per_point"].value_or(std::int64_t{1})));
+  plan.runs_per_point =
+      static_cast<int>((*fig)["runs_per_point"].value_or(prof["runs_per_point"].value_or(std::int64_t{1})));
   plan.times = numbers((*fig)["times"].node(), manifest_file, id + ".times");
   plan.frames = static_cast<int>((*fig)["frames"].value_or(std::int64_t{45}));
   plan.transition_fits = (*fig)["transition_fits"].value_or(false);
-  plan.experimental_transition = numbers((*fig)["experimental_transition"].node(), manifest_file, id + ".experimental_transition");
+  plan.experimental_transition =
+      numbers((*fig)["experimental_transition"].node(), manifest_file, id + ".experimental_transition");
   if (prof_fig) {
     if (auto t = numbers((*prof_fig)["times"].node(), profile_file, id + ".times"); !t.empty()) plan.times = t;
     if (auto r = (*prof_fig)["runs_per_point"].value<std::int64_t>()) plan.runs_per_point = static_cast<int>(*r);
@@ -252,8 +273,8 @@ FigurePlan plan_figure(const std::string& id, const std::string& profile, const 
     out.scene_file = (*st)["scene"].value_or(std::string());
     const std::string family = fs::absolute(paths.params_dir + "/" + out.scene_file).lexically_normal().string();
     if (out.scene_file.empty() || !fs::exists(family))
-      throw PlanError(manifest_file + ": key '" + id + ".series.scene' = \"" + out.scene_file +
-                      "\" names no file in " + paths.params_dir);
+      throw PlanError(manifest_file + ": key '" + id + ".series.scene' = \"" + out.scene_file + "\" names no file in " +
+                      paths.params_dir);
     std::vector<double> values = {0.0};
     if (st->contains("compacity")) {
       out.scan = "compacity";
@@ -283,17 +304,23 @@ FigurePlan plan_figure(const std::string& id, const std::string& profile, const 
         run.value = v;
         run.replica = replica;
         run.seed = seed;
-        run.label = id + (out.name.empty() ? "" : " " + out.name) +
-                    (out.scan.empty() ? "" : " " + std::string(out.scan == "compacity" ? "C" : "sigma") + "=" + format_value(v)) +
-                    " #" + std::to_string(seed);
+        run.label =
+            id + (out.name.empty() ? "" : " " + out.name) +
+            (out.scan.empty() ? ""
+                              : " " + std::string(out.scan == "compacity" ? "C" : "sigma") + "=" + format_value(v)) +
+            " #" + std::to_string(seed);
         std::ostringstream text;
         text << "# " << run.label << " (profile " << profile << "), written by granseg-figure from "
-             << "paper_params/" << fs::path(manifest_file).filename().string() << " and profiles/" << profile << ".toml\n";
+             << "paper_params/" << fs::path(manifest_file).filename().string() << " and profiles/" << profile
+             << ".toml\n";
         text << "extends = \"" << family << "\"\n" << toml::toml_formatter(t) << "\n";
         run.scene_text = text.str();
         // Resolve through the engine's own loader, so the key sees exactly what a run sees.
         const std::string scratch = paths.cache_dir + "/.plan-" + std::to_string(::getpid()) + ".toml";
-        { std::ofstream f(scratch); f << run.scene_text; }
+        {
+          std::ofstream f(scratch);
+          f << run.scene_text;
+        }
         Scene resolved;
         try {
           resolved = load_scene(scratch);

@@ -19,37 +19,37 @@ enum class Kind { kSnapshots, kTimeSeries, kSaturation, kVoronoi, kVoronoiPeaks 
 const char* kind_name(Kind k);
 
 struct RunSpec {
-  std::string label;        // e.g. "fig5 C=0.401 #1", for progress lines
-  std::string scene_text;   // TOML that extends the family scene with the overrides
-  std::string hash;         // cache key: resolved scene + model version (16 hex digits)
+  std::string label;           // e.g. "fig5 C=0.401 #1", for progress lines
+  std::string scene_text;      // TOML that extends the family scene with the overrides
+  std::string hash;            // cache key: resolved scene + model version (16 hex digits)
   std::string resolved_scene;  // the resolved scene as a run file stores it (scene_to_toml)
-  double value = 0;         // the scanned value (compacity or noise scale; 0 if no scan)
-  int replica = 1;          // run number within the point, from 1
-  std::int64_t seed = 1;    // first_seed + replica - 1
-  double compacity = 0;     // of the resolved scene
+  double value = 0;            // the scanned value (compacity or noise scale; 0 if no scan)
+  int replica = 1;             // run number within the point, from 1
+  std::int64_t seed = 1;       // first_seed + replica - 1
+  double compacity = 0;        // of the resolved scene
 };
 
 struct Point {
-  double value = 0;              // scanned value
-  std::vector<RunSpec> runs;     // runs_per_point runs with seeds first_seed, first_seed + 1, ...
+  double value = 0;           // scanned value
+  std::vector<RunSpec> runs;  // runs_per_point runs with seeds first_seed, first_seed + 1, ...
 };
 
 struct Series {
-  std::string name;              // legend ("" for the figure's main series)
-  std::string scene_file;        // family scene, relative to paper_params/
-  std::string scan;              // "compacity", "noise_scale" or "" (a single point)
+  std::string name;        // legend ("" for the figure's main series)
+  std::string scene_file;  // family scene, relative to paper_params/
+  std::string scan;        // "compacity", "noise_scale" or "" (a single point)
   std::vector<Point> points;
 };
 
 struct FigurePlan {
-  std::string id;                // "fig5"
+  std::string id;  // "fig5"
   std::string title;
   Kind kind = Kind::kSnapshots;
-  std::string measure;           // "W" or "area" (time_series, saturation)
-  std::string profile;           // "quick" or "paper"
+  std::string measure;  // "W" or "area" (time_series, saturation)
+  std::string profile;  // "quick" or "paper"
   int runs_per_point = 1;
-  std::vector<double> times;     // snapshots: s
-  int frames = 45;               // voronoi: stored frames at the end of each run
+  std::vector<double> times;  // snapshots: s
+  int frames = 45;            // voronoi: stored frames at the end of each run
   bool transition_fits = false;
   std::vector<double> experimental_transition;  // {C_t, error}
   std::vector<Series> series;
@@ -57,8 +57,8 @@ struct FigurePlan {
 };
 
 struct PlanPaths {
-  std::string params_dir;        // paper_params/
-  std::string cache_dir;         // runs/cache/
+  std::string params_dir;  // paper_params/
+  std::string cache_dir;   // runs/cache/
 };
 
 std::vector<std::string> figure_ids(const PlanPaths& paths);  // fig1 ... fig15, in order

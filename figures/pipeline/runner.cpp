@@ -2,9 +2,9 @@
 
 #include "run_file.hpp"
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
-#include <fcntl.h>
 
 #include <algorithm>
 #include <chrono>
@@ -35,7 +35,8 @@ struct Running {
 std::string last_line(const std::string& path) {
   std::ifstream in(path);
   std::string line, last;
-  while (std::getline(in, line)) if (!line.empty()) last = line;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
   return last;
 }
 
@@ -43,7 +44,11 @@ pid_t spawn(const std::vector<std::string>& argv, const std::string& log) {
   const pid_t pid = fork();
   if (pid != 0) return pid;
   const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  if (fd >= 0) { dup2(fd, 1); dup2(fd, 2); close(fd); }
+  if (fd >= 0) {
+    dup2(fd, 1);
+    dup2(fd, 2);
+    close(fd);
+  }
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
@@ -67,7 +72,8 @@ bool resumable(const std::string& out) {
 
 // A run whose resume failed (`why`: its log's last line) is run once more from the start.
 void report_rerun_from_start(const RunSpec& r, const std::string& why) {
-  std::fprintf(stderr, "granseg-figure: resuming %s failed (%s); running it from the start\n", r.label.c_str(), why.c_str());
+  std::fprintf(stderr, "granseg-figure: resuming %s failed (%s); running it from the start\n", r.label.c_str(),
+               why.c_str());
 }
 
 // The run's command line. A .part left by a killed run is continued where its last checkpoint
@@ -77,7 +83,10 @@ std::vector<std::string> run_command(const RunSpec& r, const PlanPaths& paths, c
                                      bool afresh = false) {
   const std::string out = run_file_path(paths, r);
   std::vector<std::string> argv = {options.granseg, "run", run_scene_path(paths, r), "-o", out};
-  if (!options.insitu_measures.empty()) { argv.push_back("--measure"); argv.push_back(options.insitu_measures); }
+  if (!options.insitu_measures.empty()) {
+    argv.push_back("--measure");
+    argv.push_back(options.insitu_measures);
+  }
   if (!afresh && resumable(out)) argv.push_back("--resume");
   return argv;
 }
@@ -86,8 +95,15 @@ std::vector<std::string> run_command(const RunSpec& r, const PlanPaths& paths, c
 // passes a failure through. Progress goes to each run's log as for local runs. Returns sbatch's
 // status and the runs that failed, each with its log's last line; those in `afresh` ran from
 // the start.
-struct SlurmFailure { const RunSpec* run; bool resumed; std::string why; };
-struct SlurmOutcome { int sbatch_status; std::vector<SlurmFailure> failures; };
+struct SlurmFailure {
+  const RunSpec* run;
+  bool resumed;
+  std::string why;
+};
+struct SlurmOutcome {
+  int sbatch_status;
+  std::vector<SlurmFailure> failures;
+};
 SlurmOutcome run_on_slurm(const std::vector<const RunSpec*>& todo, const PlanPaths& paths, const RunnerOptions& options,
                           const std::set<const RunSpec*>& afresh) {
   const std::string list = paths.cache_dir + "/.slurm-" + std::to_string(::getpid()) + ".tasks";
@@ -113,10 +129,12 @@ SlurmOutcome run_on_slurm(const std::vector<const RunSpec*>& todo, const PlanPat
   const int status = std::system(cmd.c_str());
   fs::remove(list);
   fs::remove(script);
-  std::fprintf(stderr, "granseg-figure: Slurm array ended after %.1f s wall (sbatch status %d)\n", seconds_since(start), status);
+  std::fprintf(stderr, "granseg-figure: Slurm array ended after %.1f s wall (sbatch status %d)\n", seconds_since(start),
+               status);
   SlurmOutcome outcome{status, {}};
   for (const RunSpec* r : todo)
-    if (!is_cached(paths, *r)) outcome.failures.push_back({r, resumed.count(r) > 0, last_line(run_log_path(paths, *r))});
+    if (!is_cached(paths, *r))
+      outcome.failures.push_back({r, resumed.count(r) > 0, last_line(run_log_path(paths, *r))});
   return outcome;
 }
 
@@ -162,9 +180,7 @@ std::string stale_reason(const PlanPaths& paths, const RunSpec& run) {
              std::to_string(GRANSEG_MODEL_VERSION);
     if (scene_settings(f.scene_text()) != scene_settings(run.resolved_scene))
       return "its stored scene is not the one of " + run.label + " (another scene or seed)";
-  } catch (const std::exception& e) {
-    return std::string("it cannot be read as a run file (") + e.what() + ")";
-  }
+  } catch (const std::exception& e) { return std::string("it cannot be read as a run file (") + e.what() + ")"; }
   return "";
 }
 
@@ -176,8 +192,8 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
     if (!seen.insert(r->hash).second) continue;
     if (const std::string why = stale_reason(paths, *r); !why.empty()) {
       const std::string file = run_file_path(paths, *r);
-      std::fprintf(stderr, "granseg-figure: warning: %s: %s; moved to %s.stale, running %s again\n", file.c_str(), why.c_str(),
-                   file.c_str(), r->label.c_str());
+      std::fprintf(stderr, "granseg-figure: warning: %s: %s; moved to %s.stale, running %s again\n", file.c_str(),
+                   why.c_str(), file.c_str(), r->label.c_str());
       fs::rename(file, file + ".stale");
     }
     if (!is_cached(paths, *r)) todo.push_back(r);
@@ -187,7 +203,8 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
     std::fprintf(stderr, "granseg-figure: all %zu runs cached in %s\n", cached, paths.cache_dir.c_str());
     return 0;
   }
-  std::fprintf(stderr, "granseg-figure: %zu runs to simulate (%zu cached), %d at a time\n", total, cached, options.jobs);
+  std::fprintf(stderr, "granseg-figure: %zu runs to simulate (%zu cached), %d at a time\n", total, cached,
+               options.jobs);
   for (const RunSpec* r : todo) write_atomically(run_scene_path(paths, *r), r->scene_text);
   if (options.launcher == "slurm") {
     run_all_on_slurm(todo, paths, options);
@@ -227,8 +244,8 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
       const std::string log = run_log_path(paths, *r);
       const std::vector<std::string> argv = run_command(*r, paths, options, afresh.count(r) > 0);
       const bool resumed = argv.back() == "--resume";
-      std::fprintf(stderr, "granseg-figure: [%zu/%zu] started  %s (%s%s)\n", std::min(next, total), total, r->label.c_str(),
-                   r->hash.c_str(), resumed ? ", resuming" : "");
+      std::fprintf(stderr, "granseg-figure: [%zu/%zu] started  %s (%s%s)\n", std::min(next, total), total,
+                   r->label.c_str(), r->hash.c_str(), resumed ? ", resuming" : "");
       running[spawn(argv, log)] = {r, Clock::now(), resumed};
     }
     int status = 0;
@@ -269,7 +286,8 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
     }
     if (seconds_since(last_report) > 15) {
       for (const auto& [p, r] : running)
-        std::fprintf(stderr, "granseg-figure:   %s: %s\n", r.run->label.c_str(), last_line(run_log_path(paths, *r.run)).c_str());
+        std::fprintf(stderr, "granseg-figure:   %s: %s\n", r.run->label.c_str(),
+                     last_line(run_log_path(paths, *r.run)).c_str());
       last_report = Clock::now();
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(100));

@@ -10,7 +10,7 @@
 namespace granseg::figures {
 
 struct RunnerOptions {
-  std::string granseg;          // path of the granseg executable
+  std::string granseg;  // path of the granseg executable
   int jobs = 1;
   std::string insitu_measures;  // passed to `granseg run --measure`
   // "local": child processes here; "slurm": one job array through `sbatch --wait`, `jobs` tasks
