@@ -9,3 +9,7 @@ target_link_libraries(bench_window_cost PRIVATE granseg_sim granseg_warnings)
 add_executable(bench_speed_accuracy speed_accuracy.cpp)
 target_include_directories(bench_speed_accuracy PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(bench_speed_accuracy PRIVATE granseg_sim granseg_analysis granseg_warnings Threads::Threads)
+# The benchmarks' standard scenes read Table I from paper_params/table1.toml (tests/test_scenes.hpp).
+foreach(b bench_engine bench_window_cost bench_speed_accuracy)
+  target_compile_definitions(${b} PRIVATE GRANSEG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

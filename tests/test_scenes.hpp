@@ -1,22 +1,25 @@
 // Scenes built in code for the tests: each states the physics it isolates.
 #pragma once
 #include <cmath>
+#include <string>
 
 #include "scene.hpp"
 
+#ifndef GRANSEG_SOURCE_DIR
+#error "GRANSEG_SOURCE_DIR (the source tree, for paper_params/table1.toml) must be defined"
+#endif
+
 namespace granseg::testing {
 
-// Table I (the paper's standard parameters), without reading any file.
+// Table I (the paper's standard parameters), as paper_params/table1.toml states it, on a tray of
+// lx x ly with n_c and n_p particles, for `duration` seconds.
 inline Scene standard_scene(double lx, double ly, int n_c, int n_p, double duration) {
-  Scene s;
+  Scene s = load_scene(std::string(GRANSEG_SOURCE_DIR) + "/paper_params/table1.toml");
   s.source = "test:standard";
   s.box = {lx, ly};
-  s.species[kC] = {1.68e-5, 7.5e-4, 4.4e-6, 8.2e-8, 8.2e-8, true, n_c};
-  s.species[kP] = {5.2e-7, 5.4e-4, 1.0e-5, 1.0e-7, 1.0e-7, true, n_p};
-  s.restitution = {0.9, 0.2, 0.1, 0.9, 0.2};
+  s.species[kC].count = n_c;
+  s.species[kP].count = n_p;
   s.timing.duration = duration;
-  s.timing.t_minupdate = 0.01 * (5.2e-7 / 1.0e-5);
-  s.timing.t_takedata = 0.0209;
   // The engine tests want a cheap, protocol-free start; test_initial covers the paper's.
   s.initial.generator = InitialGenerator::kRandomRelaxed;
   return s;

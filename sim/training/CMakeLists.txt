@@ -12,6 +12,7 @@ target_compile_options(granseg_sim_instrumented PRIVATE -fprofile-generate -fpro
 
 add_executable(granseg_pgo_training pgo_training.cpp)
 target_include_directories(granseg_pgo_training PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(granseg_pgo_training PRIVATE GRANSEG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(granseg_pgo_training PRIVATE granseg_sim_instrumented granseg_warnings)
 target_link_options(granseg_pgo_training PRIVATE -fprofile-generate)
 # Not in bin/: it is a build step, not a tool.
