@@ -24,9 +24,20 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(CGAL REQUIRED)
 
-# Strict warnings on our own targets only.
+# Strict warnings on our own targets only, as errors unless GRANSEG_WERROR=OFF (another compiler
+# may warn where Debian 12's GCC 12 does not).
+option(GRANSEG_WERROR "Warnings as errors on granseg's own targets" ON)
 add_library(granseg_warnings INTERFACE)
-target_compile_options(granseg_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+target_compile_options(granseg_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow $<$<BOOL:${GRANSEG_WERROR}>:-Werror>)
+
+# -DGRANSEG_SANITIZE=address,undefined: every target built with those sanitizers (and without the
+# profile-guided build); the CTest test sanitized_unit_engine_init builds such a tree and runs the
+# unit, engine and init tests in it.
+set(GRANSEG_SANITIZE "" CACHE STRING "comma list of -fsanitize= checks, e.g. address,undefined")
+if(GRANSEG_SANITIZE)
+  add_compile_options(-fsanitize=${GRANSEG_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${GRANSEG_SANITIZE})
+endif()
 
 add_subdirectory(sim)
 add_subdirectory(analysis)

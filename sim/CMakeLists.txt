@@ -27,7 +27,7 @@ target_link_libraries(granseg_sim PUBLIC ${granseg_sim_dependencies} PRIVATE gra
 # scenes (training/), and compiled again with the counts, which lay out its hot loops and
 # inline by what they do: 1.08-1.10x on the update windows, the same bits (docs/performance.md).
 # GCC only; Release builds by default.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_BUILD_TYPE STREQUAL "Release")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT GRANSEG_SANITIZE)
   set(pgo_default ON)
 else()
   set(pgo_default OFF)

@@ -53,6 +53,12 @@ add_test(NAME interop_clients_read_our_files
                  ${GRANSEG_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(interop_clients_read_our_files PROPERTIES LABELS interop TIMEOUT 180)
 
+# The unit, engine and init tests again in a tree of their own built with AddressSanitizer and
+# UBSan: about 5 minutes of build and 2 of tests on two cores.
+add_test(NAME sanitized_unit_engine_init
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_sanitized.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/sanitize)
+set_tests_properties(sanitized_unit_engine_init PROPERTIES LABELS sanitize TIMEOUT 2400)
+
 add_test(NAME speed_accuracy_chart_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_speed_accuracy.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(speed_accuracy_chart_quick PROPERTIES LABELS bench TIMEOUT 300)
 
