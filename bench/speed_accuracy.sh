@@ -12,7 +12,7 @@ mkdir -p "$out"
 "$build/bin/bench_speed_accuracy" "$out/speed_accuracy.dat" "$@"
 commit=$(git -C "$src" rev-parse --short HEAD 2>/dev/null || echo unknown)
 for term in png pdf; do
-  gnuplot -e "dir='$src/figures/'; data='$out/speed_accuracy.dat'; out='$out/speed_accuracy.$term.tmp'; term='$term'; stamp='speed_accuracy | commit $commit'" \
+  gnuplot -e "dir='$src/figures/'; data='$out/speed_accuracy.dat'; out='$out/speed_accuracy.$term.tmp'; term='$term'; stamp='speed-accuracy chart | commit $commit'" \
     "$src/figures/speed_accuracy.gp"
   mv "$out/speed_accuracy.$term.tmp" "$out/speed_accuracy.$term"
 done
