@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <stdexcept>
 #include <vector>
 
@@ -38,6 +39,16 @@ double largest_radius(const RunFile& run) {
   return r;
 }
 
+// Values separated by single spaces, each as put writes it.
+void put_row(std::ostream& out, std::initializer_list<double> values) {
+  bool first = true;
+  for (double v : values) {
+    if (!first) out << ' ';
+    put(out, v);
+    first = false;
+  }
+}
+
 struct Frame {
   double time = 0;
   std::int64_t step = 0;
@@ -51,27 +62,15 @@ void write_extended_xyz(const RunFile& run, const Frame& f, std::ostream& out) {
   const double lz = 2 * largest_radius(run);
   out << n << "\n";
   out << "Lattice=\"";
-  put(out, box.length_x);
-  out << " 0 0 0 ";
-  put(out, box.length_y);
-  out << " 0 0 0 ";
-  put(out, lz);
+  put_row(out, {box.length_x, 0, 0, 0, box.length_y, 0, 0, 0, lz});
   out << "\" Origin=\"0 0 0\" pbc=\"F F F\" Time=";
   put(out, f.time);
   out << " step=" << f.step << " units=SI Properties=species:S:1:pos:R:3:radius:R:1:vel:R:3\n";
   for (std::size_t i = 0; i < n; ++i) {
     const int sp = run.species()[i];
     out << (sp == kC ? "c " : "p ");
-    put(out, f.x[i]);
-    out << ' ';
-    put(out, f.y[i]);
-    out << " 0 ";
-    put(out, run.radius()[sp]);
-    out << ' ';
-    put(out, f.vx[i]);
-    out << ' ';
-    put(out, f.vy[i]);
-    out << " 0\n";
+    put_row(out, {f.x[i], f.y[i], 0, run.radius()[sp], f.vx[i], f.vy[i], 0});
+    out << '\n';
   }
 }
 
@@ -82,29 +81,17 @@ void write_lammps_dump(const RunFile& run, const Frame& f, std::ostream& out) {
   // LAMMPS's "ff" bounds: fixed, non-periodic, as the tray's walls are. Types: 1 = c, 2 = p.
   // No "ITEM: TIME" (LAMMPS's optional time line): MDAnalysis reads the items at fixed lines.
   // The timestep is the stored frame's step, the frame index of every t_takedata.
-  out << "ITEM: TIMESTEP\n" << f.step << "\nITEM: NUMBER OF ATOMS\n" << n << "\nITEM: BOX BOUNDS ff ff ff\n0 ";
-  put(out, box.length_x);
-  out << "\n0 ";
-  put(out, box.length_y);
-  out << "\n";
-  put(out, -r);
-  out << ' ';
-  put(out, r);
+  out << "ITEM: TIMESTEP\n" << f.step << "\nITEM: NUMBER OF ATOMS\n" << n << "\nITEM: BOX BOUNDS ff ff ff\n";
+  put_row(out, {0, box.length_x});
+  out << '\n';
+  put_row(out, {0, box.length_y});
+  out << '\n';
+  put_row(out, {-r, r});
   out << "\nITEM: ATOMS id type x y z vx vy vz radius mass\n";
   for (std::size_t i = 0; i < n; ++i) {
     const int sp = run.species()[i];
     out << i + 1 << ' ' << (sp == kC ? 1 : 2) << ' ';
-    put(out, f.x[i]);
-    out << ' ';
-    put(out, f.y[i]);
-    out << " 0 ";
-    put(out, f.vx[i]);
-    out << ' ';
-    put(out, f.vy[i]);
-    out << " 0 ";
-    put(out, run.radius()[sp]);
-    out << ' ';
-    put(out, run.mass()[sp]);
+    put_row(out, {f.x[i], f.y[i], 0, f.vx[i], f.vy[i], 0, run.radius()[sp], run.mass()[sp]});
     out << '\n';
   }
 }
