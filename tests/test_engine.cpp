@@ -1,5 +1,6 @@
 // Engine behaviour: collapse and the TC model, no overlaps, determinism, the reference path and
 // resuming from a checkpoint.
+#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
 #include <hdf5.h>
@@ -12,6 +13,7 @@
 #include "engine.hpp"
 #include "h5md_writer.hpp"
 #include "initial.hpp"
+#include "invariants.hpp"
 #include "neighbours.hpp"
 #include "run_lock.hpp"
 #include "test_scenes.hpp"
@@ -101,7 +103,7 @@ TEST(Collapse, TheTcModelRunsTheSameSceneThrough) {
   NullObserver none;
   EXPECT_NO_THROW(engine.run_until(s.timing.duration, none));
   EXPECT_GE(engine.time(), s.timing.duration);
-  EXPECT_LE(engine.max_overlap(), 1e-12);
+  expect_engine_invariants(engine, s);
 }
 
 TEST(StandardScene, NoOverlapAtCompacity074AndReplayIsBitIdentical) {
@@ -120,18 +122,27 @@ TEST(StandardScene, NoOverlapAtCompacity074AndReplayIsBitIdentical) {
   b.run_until(0.5, none);
   EXPECT_TRUE(same_state(a.state(), b.state()));
   EXPECT_GT(a.observables().collisions[kCP], 1000u);
+  expect_engine_invariants(a, s);
 }
 
 TEST(ReferencePath, FastAndReferencePathsGiveBitIdenticalTrajectories) {
-  const auto [fast, slow] = run_both_paths(standard_scene(0.03, 0.015, 40, 250, 0.2));
+  const Scene s = standard_scene(0.03, 0.015, 40, 250, 0.2);
+  const auto [fast, slow] = run_both_paths(s);
   EXPECT_TRUE(same_state(fast.state(), slow.state()));
   EXPECT_EQ(fast.observables().collisions, slow.observables().collisions);
   EXPECT_GT(fast.observables().collisions[kPP], 100u);
+  expect_engine_invariants(fast, s);
+  expect_engine_invariants(slow, s);
 }
 
 TEST(ReferencePath, ElasticGasAgreesBitForBit) {
-  const auto [fast, slow] = run_both_paths(elastic_gas(300, 0.5, 5.0));
+  const Scene s = elastic_gas(300, 0.5, 5.0);
+  const auto [fast, slow] = run_both_paths(s);
   EXPECT_TRUE(same_state(fast.state(), slow.state()));
+  expect_engine_invariants(fast, s);
+  // Elastic disks and static elastic walls, no Langevin forces: the kinetic energy is conserved.
+  Engine start(s, make_initial_state(s));
+  EXPECT_NEAR(kinetic_energy(fast, s), kinetic_energy(start, s), 1e-9 * kinetic_energy(start, s));
 }
 
 // The AVX-512 scan of the neighbour rows must keep exactly the partners the scalar loop keeps:
@@ -158,6 +169,7 @@ TEST(Checkpoint, ResumingContinuesBitIdentically) {
     s.random_stream = stream;
     const auto [whole, resumed] = run_whole_and_resumed(s, 0.1, 0.2);
     EXPECT_TRUE(same_state(whole.state(), resumed.state())) << "stream " << static_cast<int>(stream);
+    expect_engine_invariants(resumed, s);
   }
 }
 
@@ -328,6 +340,7 @@ TEST(ForceFree, EachLoopFollowsTheSceneWindowsCollisionForCollision) {
     EXPECT_EQ(one.observables().collisions, windowed.observables().collisions) << static_cast<int>(loop);
     EXPECT_GT(one.observables().collisions[kPP], 1000u);
     EXPECT_LT(position_gap(one, windowed), 1e-9) << static_cast<int>(loop);
+    expect_engine_invariants(one, elastic_gas(300, 0.5, 1.0));
   }
 }
 
@@ -340,6 +353,7 @@ TEST(ForceFree, EachLoopFollowsTheSceneWindowsWithInelasticDisksAndTheTcModel) {
     const auto [one, windowed] = run_against_scene_windows(s, loop);
     EXPECT_EQ(one.observables().collisions, windowed.observables().collisions) << static_cast<int>(loop);
     EXPECT_LT(position_gap(one, windowed), 1e-12) << static_cast<int>(loop);
+    expect_engine_invariants(one, s);
   }
 }
 
@@ -351,6 +365,7 @@ TEST(ForceFree, ReferencePathAgreesBitForBitWithInelasticDisksAndTheTcModel) {
     EXPECT_TRUE(same_state(fast.state(), slow.state())) << static_cast<int>(loop);
     EXPECT_EQ(fast.observables().collisions, slow.observables().collisions) << static_cast<int>(loop);
     EXPECT_GT(fast.observables().collisions[kPP], 1000u);
+    expect_engine_invariants(fast, s);
   }
 }
 
@@ -361,6 +376,7 @@ TEST(ForceFree, ResumingContinuesBitIdentically) {
       const auto [whole, resumed] = run_whole_and_resumed(s, 0.1, 0.2, options_for(loop));
       EXPECT_TRUE(same_state(whole.state(), resumed.state())) << s.source << " loop " << static_cast<int>(loop);
       EXPECT_EQ(whole.observables().collisions, resumed.observables().collisions) << s.source;
+      expect_engine_invariants(resumed, s);
     }
 }
 
@@ -380,6 +396,8 @@ TEST(ForceFree, AdaptiveWindowsGrowWhereCollisionsAreRareWithinTheFlightLimit) {
     speed2 += a.state().vx[i] * a.state().vx[i] + a.state().vy[i] * a.state().vy[i];
   EXPECT_LE(std::sqrt(speed2 / a.state().size()) * a.window_length(), 0.5);
   EXPECT_EQ(b.window_length(), b.update_window());
+  expect_engine_invariants(a, dilute);
+  expect_engine_invariants(b, dense);
 }
 
 TEST(ForceFree, InelasticCollapseStopsWithAnErrorAndTheTcModelRunsThrough) {
@@ -605,4 +623,19 @@ TEST(RunFileResume, RefusesAnotherRunAndDamagedCheckpointsNamingTheItem) {
   std::filesystem::remove(part);
   EXPECT_NE(resume_error(path, s).find("there is no " + part + " (no run to this file was started)"), std::string::npos)
       << resume_error(path, s);
+}
+
+// The invariant checker fails where it should: a state with more particles than the scene says,
+// or with particles outside the box the scene gives.
+TEST(Invariants, TheCheckerReportsAWrongCountAndAParticleOutsideTheBox) {
+  const Scene s = standard_scene(0.03, 0.015, 40, 250, 0.01);
+  Engine e(s, make_initial_state(s));
+  NullObserver none;
+  e.run_until(0.01, none);
+  Scene fewer = s;
+  fewer.species[kP].count = 249;
+  EXPECT_NONFATAL_FAILURE(expect_engine_invariants(e, fewer), "species 1");
+  Scene smaller = s;
+  smaller.box.length_x = 0.5 * s.box.length_x;
+  EXPECT_NONFATAL_FAILURE(expect_engine_invariants(e, smaller), "outside the box");
 }
