@@ -88,21 +88,24 @@ class Reader {
     return it != origins_.end() ? it->second : where(n, source_);
   }
 
+  // A number in [lo, hi], or with lo_open / hi_open in (lo, ...] / [..., hi).
   double number(const std::string& key, double fallback, double lo, double hi, bool lo_open, const char* unit,
-                bool required = false) {
+                bool required = false, bool hi_open = false) {
     const toml::node* n = find(key);
     if (!n) {
-      if (required) throw SceneError(source_ + ": missing key '" + key + "' (" + range(lo, hi, lo_open, unit) + ")");
+      if (required)
+        throw SceneError(source_ + ": missing key '" + key + "' (" + range(lo, hi, lo_open, unit, hi_open) + ")");
       return fallback;
     }
     if (!n->is_number())
-      throw SceneError(at(key, *n) + ": key '" + key + "' must be a number (" + range(lo, hi, lo_open, unit) + ")");
+      throw SceneError(at(key, *n) + ": key '" + key + "' must be a number (" + range(lo, hi, lo_open, unit, hi_open) +
+                       ")");
     const double v = n->value<double>().value();
-    if (!(lo_open ? v > lo : v >= lo) || !(v <= hi) || !std::isfinite(v)) {
+    if (!(lo_open ? v > lo : v >= lo) || !(hi_open ? v < hi : v <= hi) || !std::isfinite(v)) {
       std::ostringstream s;
       s.precision(10);
       s << at(key, *n) << ": key '" << key << "' = " << v << " is out of range: allowed "
-        << range(lo, hi, lo_open, unit);
+        << range(lo, hi, lo_open, unit, hi_open);
       throw SceneError(s.str());
     }
     return v;
@@ -138,7 +141,7 @@ class Reader {
   void reject_unknown() const { walk(root_, ""); }
 
  private:
-  static std::string range(double lo, double hi, bool lo_open, const char* unit) {
+  static std::string range(double lo, double hi, bool lo_open, const char* unit, bool hi_open = false) {
     std::ostringstream s;
     // Numbers as numbers (1e-06, not 0.000001), to enough digits to tell a bound from a value.
     s.precision(6);
@@ -146,7 +149,7 @@ class Reader {
     if (std::isinf(hi))
       s << "inf)";
     else
-      s << hi << "]";
+      s << hi << (hi_open ? ")" : "]");
     if (unit && *unit) s << " " << unit;
     return s.str();
   }
@@ -246,18 +249,9 @@ Scene scene_from_table(const toml::table& root, const std::string& source, Origi
   for (const auto& q : s.species)
     if (q.count > 0) tau_min = std::min(tau_min, q.relaxation_time());
   // The update rules assume t_minupdate < tau (the first-order decay 1 - dt/tau stays positive
-  // over a whole interval), so the fraction's range is open at 1 as well as at 0.
-  if (const toml::node* n = r.find("timing.t_minupdate_tau_fraction"); n && n->is_number()) {
-    const double v = n->value<double>().value();
-    if (!(v > 0 && v < 1)) {
-      std::ostringstream m;
-      m.precision(10);
-      m << r.at("timing.t_minupdate_tau_fraction", *n) << ": key 'timing.t_minupdate_tau_fraction' = " << v
-        << " is out of range: allowed (0, 1) (t_minupdate below min tau)";
-      throw SceneError(m.str());
-    }
-  }
-  const double fraction = r.number("timing.t_minupdate_tau_fraction", 0.01, 0, 1, true, "");
+  // over a whole interval): the fraction's range is open at 1.
+  const double fraction =
+      r.number("timing.t_minupdate_tau_fraction", 0.01, 0, 1, true, "(t_minupdate below min tau)", false, true);
   if (const toml::node* n = r.find("timing.t_minupdate")) {
     (void)n;
     tm.t_minupdate = r.number("timing.t_minupdate", 0, 0, std::isfinite(tau_min) ? tau_min : inf, true,
