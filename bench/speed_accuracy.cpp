@@ -19,6 +19,8 @@
 #include <thread>
 #include <vector>
 
+#include <Eigen/Dense>
+
 #include "engine.hpp"
 #include "initial.hpp"
 #include "tables.hpp"
@@ -100,29 +102,18 @@ class Recorder final : public Observer {
   }
 
  private:
-  // Least squares of mean v_x on (1, sin, cos): the normal equations, 3 x 3, by Cramer's rule.
+  // Least squares of mean v_x on (1, sin, cos) (Eigen's QR): the amplitude and phase of the
+  // sin and cos coefficients.
   std::pair<double, double> drive_response(int sp) const {
-    double m[3][3] = {}, r[3] = {};
+    Eigen::MatrixXd basis(static_cast<Eigen::Index>(times_.size()), 3);
+    Eigen::VectorXd v(static_cast<Eigen::Index>(times_.size()));
     for (std::size_t k = 0; k < times_.size(); ++k) {
-      const double basis[3] = {1, std::sin(omega_ * times_[k]), std::cos(omega_ * times_[k])};
-      for (int i = 0; i < 3; ++i) {
-        r[i] += basis[i] * mean_vx_[k][sp];
-        for (int j = 0; j < 3; ++j) m[i][j] += basis[i] * basis[j];
-      }
+      const auto row = static_cast<Eigen::Index>(k);
+      basis.row(row) << 1.0, std::sin(omega_ * times_[k]), std::cos(omega_ * times_[k]);
+      v(row) = mean_vx_[k][sp];
     }
-    auto det = [](double a[3][3]) {
-      return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
-             a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
-    };
-    const double d = det(m);
-    double coef[3];
-    for (int c = 0; c < 3; ++c) {
-      double a[3][3];
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) a[i][j] = j == c ? r[i] : m[i][j];
-      coef[c] = det(a) / d;
-    }
-    return {std::hypot(coef[1], coef[2]), std::atan2(coef[2], coef[1])};
+    const Eigen::Vector3d coef = basis.colPivHouseholderQr().solve(v);
+    return {std::hypot(coef(1), coef(2)), std::atan2(coef(2), coef(1))};
   }
   double skip_, omega_;
   bool started_ = false;
@@ -154,7 +145,6 @@ RunOutcome run_one(const Setting& setting, std::uint64_t seed, double duration, 
   try {
     const ParticleState initial = make_initial_state(s);
     Engine engine(s, initial);
-    NullObserver none;
     engine.run_until(skip, recorder);
     const double start = thread_cpu_seconds();
     engine.run_until(duration, recorder);
