@@ -5,6 +5,7 @@
 // and test_initial.cpp.) Label `stability`.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <complex>
 #include <fstream>
@@ -100,18 +101,21 @@ Scene free_particles(int n, double h_over_tau, double s2, bool driven, VelocityU
   return s;
 }
 
-ParticleState grid_start(const Scene& s, double s2, std::uint64_t seed) {
-  const int n = s.species[kP].count;
+// The scene's c's, then its p's, on a square grid in the middle of the box, each with velocities
+// drawn from its species' stationary distribution (per-component variance s2[species]).
+ParticleState grid_start(const Scene& s, std::array<double, kSpeciesCount> s2, std::uint64_t seed) {
+  const int n_c = s.species[kC].count, n = n_c + s.species[kP].count;
   const int side = static_cast<int>(std::ceil(std::sqrt(n)));
   ParticleState st;
   st.resize(n);
   RandomStream rng(RandomStreamKind::kGslMt19937, seed);
   for (int i = 0; i < n; ++i) {
+    st.species[i] = i < n_c ? kC : kP;
     st.x[i] = 2.0 + 6.0 * (i % side + 0.5) / side;
     st.y[i] = 2.0 + 6.0 * (i / side + 0.5) / side;
-    st.vx[i] = std::sqrt(s2) * rng.gaussian();  // stationary from the start
-    st.vy[i] = std::sqrt(s2) * rng.gaussian();
-    st.species[i] = kP;
+    const double sd = std::sqrt(s2[st.species[i]]);  // stationary from the start
+    st.vx[i] = sd * rng.gaussian();
+    st.vy[i] = sd * rng.gaussian();
   }
   return st;
 }
@@ -140,7 +144,7 @@ TEST(UpdateInterval, StraightFlightDiffusionIsTheExactArOneSumAndExceedsOrnstein
   for (double a : {0.01, 0.2, 0.45}) {
     SCOPED_TRACE("h / tau = " + std::to_string(a));
     const Scene s = free_particles(n, a, s2, false, VelocityUpdate::kExact);
-    Engine engine(s, grid_start(s, s2, 5));
+    Engine engine(s, grid_start(s, {0.0, s2}, 5));
     NullObserver none;
     double sum_squares = 0;
     int samples = 0;
@@ -193,7 +197,7 @@ TEST(UpdateInterval, FirstOrderDriveResponseIsTheMapsPeriodicSolutionAndExactIsT
       const std::complex<double> u_true = v_drive / (1.0 + i * omega * tau_p);
       const std::complex<double> u_map = a * v_drive / (std::exp(i * omega * h) - 1.0 + a);
       const std::complex<double> expected = update == VelocityUpdate::kExact ? u_true : u_map;
-      Engine engine(s, grid_start(s, 0.0, 1));
+      Engine engine(s, grid_start(s, {0.0, 0.0}, 1));
       NullObserver none;
       double worst = 0, worst_against_true = 0;
       for (int k = 0; k < 40; ++k) {
@@ -272,18 +276,7 @@ TEST(UpdateInterval, PerSpeciesIntervalsUpdateTheCsEvery73WindowsAndKeepTheirVar
   s.timing.per_species_interval = true;
   const double s2_c = std::pow(s.species[kC].noise_x / s.species[kC].mass, 2) * s.species[kC].relaxation_time();
   const double s2_p = std::pow(s.species[kP].noise_x / s.species[kP].mass, 2) * s.species[kP].relaxation_time();
-  ParticleState st;
-  st.resize(400);
-  RandomStream rng(RandomStreamKind::kGslMt19937, 9);
-  for (int i = 0; i < 400; ++i) {
-    st.species[i] = i < 200 ? kC : kP;
-    st.x[i] = 2.0 + 6.0 * (i % 20 + 0.5) / 20;
-    st.y[i] = 2.0 + 6.0 * (i / 20 + 0.5) / 20;
-    const double sd = std::sqrt(i < 200 ? s2_c : s2_p);
-    st.vx[i] = sd * rng.gaussian();
-    st.vy[i] = sd * rng.gaussian();
-  }
-  Engine engine(s, st);
+  Engine engine(s, grid_start(s, {s2_c, s2_p}, 9));
   const double h = engine.update_window();
   const auto windows_between =
       static_cast<std::int64_t>(std::floor(s.species[kC].relaxation_time() / s.species[kP].relaxation_time()));
