@@ -37,14 +37,10 @@ Histogram normalized_histogram(const std::vector<double>& values, double low, do
 
 const char* to_string(PeakWidthStatus s) {
   switch (s) {
-    case PeakWidthStatus::kOk:
-      return "ok";
-    case PeakWidthStatus::kOpenLow:
-      return "no_width_open_at_low_end";
-    case PeakWidthStatus::kOpenHigh:
-      return "no_width_open_at_high_end";
-    case PeakWidthStatus::kOpenBoth:
-      return "no_width_open_at_both_ends";
+    case PeakWidthStatus::kOk: return "ok";
+    case PeakWidthStatus::kOpenLow: return "no_width_open_at_low_end";
+    case PeakWidthStatus::kOpenHigh: return "no_width_open_at_high_end";
+    case PeakWidthStatus::kOpenBoth: return "no_width_open_at_both_ends";
   }
   return "?";
 }

@@ -11,14 +11,10 @@ namespace granseg::analysis {
 
 const char* measure_name(Measure m) {
   switch (m) {
-    case Measure::kStripeWidth:
-      return "W";
-    case Measure::kAvailableArea:
-      return "area";
-    case Measure::kVoronoi:
-      return "voronoi";
-    case Measure::kTemperature:
-      return "temperature";
+    case Measure::kStripeWidth: return "W";
+    case Measure::kAvailableArea: return "area";
+    case Measure::kVoronoi: return "voronoi";
+    case Measure::kTemperature: return "temperature";
   }
   return "?";
 }
@@ -72,9 +68,7 @@ std::vector<std::pair<std::string, double>> scalar_measures(const FrameView& f, 
   const CDisks c = need_c ? select_c(f.x, f.y, f.species, ctx.radius[kC]) : CDisks{};
   for (Measure m : which) {
     switch (m) {
-      case Measure::kStripeWidth:
-        out.emplace_back("W", stripe_width(c, ctx.box, ctx.stripe));
-        break;
+      case Measure::kStripeWidth: out.emplace_back("W", stripe_width(c, ctx.box, ctx.stripe)); break;
       case Measure::kAvailableArea:
         out.emplace_back("available_area", available_area_fraction(c, ctx.box, ctx.radius[kP]));
         break;
@@ -88,8 +82,7 @@ std::vector<std::pair<std::string, double>> scalar_measures(const FrameView& f, 
         }
         break;
       }
-      case Measure::kVoronoi:
-        break;
+      case Measure::kVoronoi: break;
     }
   }
   return out;

@@ -43,15 +43,13 @@ bool claim_output(const std::string& out, RunLock& lock) {
   const std::filesystem::path directory = std::filesystem::path(out).parent_path();
   if (!directory.empty()) std::filesystem::create_directories(directory);
   switch (lock.try_acquire(out)) {
-    case RunLock::Outcome::kHeld:
-      return true;
+    case RunLock::Outcome::kHeld: return true;
     case RunLock::Outcome::kUnsupported:
       std::fprintf(stderr,
                    "granseg: warning: this file system keeps no locks (%s): a second run to %s would not be stopped\n",
                    RunLock::lock_path(out).c_str(), out.c_str());
       return true;
-    case RunLock::Outcome::kBusy:
-      break;
+    case RunLock::Outcome::kBusy: break;
   }
   std::fprintf(stderr,
                "granseg: error: another granseg is writing %s (it holds %s); wait for it to end, or write elsewhere\n",

@@ -272,9 +272,7 @@ ParticleState make_initial_state(const Scene& scene) {
   validate_scene(scene);
   ParticleState s;
   switch (scene.initial.generator) {
-    case InitialGenerator::kRandomRelaxed:
-      s = random_relaxed(scene);
-      break;
+    case InitialGenerator::kRandomRelaxed: s = random_relaxed(scene); break;
     case InitialGenerator::kPaperReplicas: {
       ParticleState reduced = replicas::compress_reduced(scene, scene.seed);
       replicas::equilibrate_reduced(scene, reduced, scene.seed);

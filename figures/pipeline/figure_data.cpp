@@ -728,21 +728,11 @@ void write_figure_data(const FigurePlan& plan, const PlanPaths& paths, const Pro
   fs::create_directories(out_dir);
   std::vector<Table> data, extra;
   switch (plan.kind) {
-    case Kind::kSnapshots:
-      snapshots(plan, paths, data, extra);
-      break;
-    case Kind::kTimeSeries:
-      time_series(plan, paths, data, extra);
-      break;
-    case Kind::kSaturation:
-      saturation(plan, paths, data, extra);
-      break;
-    case Kind::kVoronoi:
-      voronoi(plan, paths, data, false);
-      break;
-    case Kind::kVoronoiPeaks:
-      voronoi(plan, paths, data, true);
-      break;
+    case Kind::kSnapshots: snapshots(plan, paths, data, extra); break;
+    case Kind::kTimeSeries: time_series(plan, paths, data, extra); break;
+    case Kind::kSaturation: saturation(plan, paths, data, extra); break;
+    case Kind::kVoronoi: voronoi(plan, paths, data, false); break;
+    case Kind::kVoronoiPeaks: voronoi(plan, paths, data, true); break;
   }
   const std::vector<std::string> head = provenance(plan, paths, prov);
   data.front().comments.insert(data.front().comments.begin(), head.begin(), head.end());

@@ -93,16 +93,11 @@ std::string format_value(double v) {
 
 const char* kind_name(Kind k) {
   switch (k) {
-    case Kind::kSnapshots:
-      return "snapshots";
-    case Kind::kTimeSeries:
-      return "time_series";
-    case Kind::kSaturation:
-      return "saturation";
-    case Kind::kVoronoi:
-      return "voronoi";
-    case Kind::kVoronoiPeaks:
-      return "voronoi_peaks";
+    case Kind::kSnapshots: return "snapshots";
+    case Kind::kTimeSeries: return "time_series";
+    case Kind::kSaturation: return "saturation";
+    case Kind::kVoronoi: return "voronoi";
+    case Kind::kVoronoiPeaks: return "voronoi_peaks";
   }
   return "?";
 }

@@ -49,20 +49,11 @@ std::string Verdict::summary(bool markdown) const {
   auto add = [](std::string& list, const std::string& id) { list += (list.empty() ? "" : ", ") + id; };
   for (const auto& c : claim.conditions) {
     switch (of(c)) {
-      case Outcome::kKnownFail:
-        add(known, c.id);
-        break;
-      case Outcome::kNotJudged:
-        add(open, c.id);
-        break;
-      case Outcome::kPassDespiteKnown:
-        add(surprises, c.id);
-        break;
-      case Outcome::kFail:
-        add(failed, c.id);
-        break;
-      case Outcome::kPass:
-        break;
+      case Outcome::kKnownFail: add(known, c.id); break;
+      case Outcome::kNotJudged: add(open, c.id); break;
+      case Outcome::kPassDespiteKnown: add(surprises, c.id); break;
+      case Outcome::kFail: add(failed, c.id); break;
+      case Outcome::kPass: break;
     }
   }
   std::string s;
@@ -87,12 +78,9 @@ std::string Verdict::summary(bool markdown) const {
 
 std::string Verdict::condition_line(const ConditionResult& c) const {
   switch (of(c)) {
-    case Outcome::kPass:
-      return "ok";
-    case Outcome::kFail:
-      return "FAIL";
-    case Outcome::kKnownFail:
-      return "fails, known: " + notes.known_discrepancy.at(c.id);
+    case Outcome::kPass: return "ok";
+    case Outcome::kFail: return "FAIL";
+    case Outcome::kKnownFail: return "fails, known: " + notes.known_discrepancy.at(c.id);
     case Outcome::kPassDespiteKnown:
       return "PASSES despite the known discrepancy noted (remove it): " + notes.known_discrepancy.at(c.id);
     case Outcome::kNotJudged:
