@@ -40,12 +40,13 @@ fig1-movie: build
 	@bash scripts/install-deps.sh --movie
 	$(BUILD)/bin/granseg-figure movie fig1 --profile $(PROFILE) --first-seed $(FIRST_SEED) --launcher $(LAUNCHER) -o figures/out/fig1.mp4
 
-# All figures at the quick profile, their claim tests, and figures/out/REPORT.md; exits non-zero
-# when a claim test fails (the report is written first, so it shows which).
+# make nightly: every figure at the nightly profile (paper scale, paper_params/profiles/nightly.toml),
+# every claim judged and every figure's measures compared with figures/reference/, in
+# figures/out/REPORT.md; exits non-zero when a claim fails or a figure drifts (the report is
+# written first, so it shows which).
 nightly: build
-	PROFILE=quick JOBS=$(jobs) cmake --build $(BUILD) --target figures
-	status=0; ctest --test-dir $(BUILD) -L figures --output-on-failure -j $(jobs) || status=$$?; \
-	$(BUILD)/bin/granseg-figure report --profile quick || status=1; exit $$status
+	$(BUILD)/bin/granseg-figure make all --profile nightly --jobs $(jobs) --launcher $(LAUNCHER)
+	$(BUILD)/bin/granseg-figure report --profile nightly --reference figures/reference
 
 # make speed-accuracy [JOBS=2]: figures/out/speed_accuracy.{dat,png,pdf} (bench/speed_accuracy.sh).
 speed-accuracy: build

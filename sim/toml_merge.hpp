@@ -1,6 +1,6 @@
 // The one rule by which TOML tables are laid over each other: a scene over the file it
-// `extends` (sim/scene_io.cpp), and a profile's overrides over a figure's scene
-// (figures/pipeline/plan.cpp).
+// `extends` (sim/scene_io.cpp), a profile over the profile it extends, and a profile's
+// overrides over a figure's scene (figures/pipeline/plan.cpp).
 #pragma once
 #include <toml++/toml.h>
 

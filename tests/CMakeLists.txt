@@ -104,6 +104,11 @@ foreach(fig IN LISTS GRANSEG_FIGURE_IDS)
   add_test(NAME figure_claim_${fig}_paper COMMAND granseg-figure check ${fig} --profile paper --skip-missing)
   set_tests_properties(figure_claim_${fig}_paper PROPERTIES LABELS figures SKIP_RETURN_CODE 77)
 endforeach()
+# make nightly's report with --reference, on the quick tables: no drift against themselves, drift
+# against a moved reference value (tests/test_nightly_report.sh).
+add_test(NAME nightly_report_drift_quick
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_nightly_report.sh $<TARGET_FILE:granseg-figure> ${test_figures})
+set_tests_properties(nightly_report_drift_quick PROPERTIES FIXTURES_REQUIRED quick_figures LABELS nightly)
 
 # Every claim's negative controls (tables without the paper's mechanism, on which it must fail)
 # and a positive control each (it can pass).
@@ -113,6 +118,13 @@ target_compile_definitions(test_claims PRIVATE GRANSEG_SOURCE_DIR="${PROJECT_SOU
 # The claims on their control tables: under a second, so also of the tier unit (one CTest test).
 add_test(NAME test_claims COMMAND test_claims)
 set_tests_properties(test_claims PROPERTIES LABELS "figures;unit")
+
+# The nightly's drift check against committed reference measures, with its negative controls.
+add_executable(test_drift test_drift.cpp)
+target_link_libraries(test_drift PRIVATE granseg_figures GTest::gtest_main granseg_warnings)
+target_compile_definitions(test_drift PRIVATE GRANSEG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME test_drift COMMAND test_drift)
+set_tests_properties(test_drift PROPERTIES LABELS "nightly;unit")
 
 # The same figure target through a Slurm job array (skipped without a Slurm controller).
 add_test(NAME figure_pipeline_on_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_slurm.sh $<TARGET_FILE:granseg-figure>)

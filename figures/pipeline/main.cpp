@@ -1,7 +1,8 @@
 // granseg-figure: the figure pipeline. `make` plans a figure's runs (paper_params/figures.toml and
 // a profile), simulates the ones the cache lacks, writes the data table and plots it with the
 // figure's gnuplot script; `check` tests the paper's claim on a data table; `report` writes
-// figures/out/REPORT.md.
+// figures/out/REPORT.md, and with --reference the drift of every figure's measures from an
+// accepted run's, which `reference` writes (figures/reference/).
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <memory>
 
 #include "claims.hpp"
+#include "drift.hpp"
 #include "figure_data.hpp"
 #include "granseg_version.hpp"
 #include "movie.hpp"
@@ -37,6 +39,7 @@ struct Options {
   int first_seed = 1;  // the realisation: run k of a point has seed first_seed + k - 1
   MovieOptions movie;
   std::string movie_source;  // a run file (.h5) or a figure whose first run is shown
+  std::string reference;     // folder of accepted measures files (report --reference, reference --to)
 };
 
 PlanPaths paths_of(const Options& o) {
@@ -194,6 +197,76 @@ int movie(Options o, const std::string& granseg) {
   return 0;
 }
 
+// Every night's false-drift probability, shared among the figures compared (Bonferroni).
+constexpr double kNightlyFalseDrift = 0.01;
+
+std::string measures_path(const std::string& dir, const std::string& id) { return dir + "/" + id + ".measures.dat"; }
+
+// Where a figure's measures come from: its data table's header, the run files named without the
+// folder they sat in on the machine that made them.
+std::vector<std::string> provenance(const std::string& id, const Options& o) {
+  std::vector<std::string> lines = {id + " measures, written by granseg-figure " + std::string(GRANSEG_VERSION) +
+                                    " (model " + std::to_string(GRANSEG_MODEL_VERSION) + ") from " + o.profile +
+                                    "-profile tables, commit " + git_commit(o.source)};
+  std::ifstream f(data_dir(o) + "/" + id + ".dat");
+  std::string line;
+  while (std::getline(f, line) && line.rfind("#", 0) == 0) {
+    if (line.rfind("# source ", 0) == 0) {
+      const std::size_t end = line.find("  (");
+      const std::string file = line.substr(9, end == std::string::npos ? std::string::npos : end - 9);
+      lines.push_back("source " + fs::path(file).filename().string() +
+                      (end == std::string::npos ? "" : line.substr(end)));
+    } else if (line.rfind("# profile ", 0) == 0) {
+      lines.push_back(line.substr(2));
+    }
+  }
+  return lines;
+}
+
+int write_reference(const Options& o) {
+  fs::create_directories(o.reference);
+  for (const auto& id : expand(o)) {
+    const std::vector<Measure> m = figure_measures(id, data_dir(o));
+    write_measures(measures_path(o.reference, id), m, provenance(id, o));
+    std::fprintf(stderr, "granseg-figure: wrote %s (%zu measures)\n", measures_path(o.reference, id).c_str(), m.size());
+  }
+  return 0;
+}
+
+// The drift section of REPORT.md; the number of figures that drifted.
+int report_drift(const Options& o, std::ofstream& f) {
+  std::vector<std::string> compared;
+  for (const auto& id : figure_ids(paths_of(o)))
+    if (fs::exists(measures_path(o.reference, id))) compared.push_back(id);
+  const double per_figure = kNightlyFalseDrift / std::max<std::size_t>(compared.size(), 1);
+  f << "\n## Drift from the reference (" << o.reference << ")\n\n"
+    << "Each figure's measures (every table value with its own standard error; Voronoi main-peak "
+    << "positions to their bin) against the accepted run's. A figure drifts when a measure differs "
+    << "by more than the Bonferroni threshold for its number of comparisons times the combined "
+    << "error, so that a night without drift is reported as drifted with probability " << kNightlyFalseDrift
+    << " at most; a peak drifts when it moves by more than a bin.\n\n"
+    << "| figure | drift | measured |\n|---|---|---|\n";
+  int drifted = 0;
+  for (const auto& id : figure_ids(paths_of(o))) {
+    if (!fs::exists(data_dir(o) + "/" + id + ".dat")) {
+      f << "| " << id << " | **no data table** | " << data_dir(o) << "/" << id << ".dat is missing |\n";
+      ++drifted;
+      continue;
+    }
+    const std::vector<Measure> now = figure_measures(id, data_dir(o));
+    write_measures(measures_path(data_dir(o), id), now, provenance(id, o));
+    if (std::find(compared.begin(), compared.end(), id) == compared.end()) {
+      f << "| " << id << " | no reference | " << now.size() << " measures written to " << measures_path(data_dir(o), id)
+        << " |\n";
+      continue;
+    }
+    const DriftResult d = compare_measures(now, read_measures(measures_path(o.reference, id)), per_figure);
+    f << "| " << id << " | " << (d.drift() ? "**DRIFT**" : "none") << " | " << d.text() << " |\n";
+    drifted += d.drift() ? 1 : 0;
+  }
+  return drifted;
+}
+
 int report(const Options& o) {
   const std::string path = plot_dir(o) + "/REPORT.md";
   std::ofstream f(path + ".tmp");
@@ -211,12 +284,14 @@ int report(const Options& o) {
       << (measured.empty() ? j.claim.measured : measured) << " |\n";
     failed += j.as_expected() ? 0 : 1;
   }
+  const int drifted = o.reference.empty() ? 0 : report_drift(o, f);
   f.close();
   fs::rename(path + ".tmp", path);
   std::fprintf(stderr,
-               "granseg-figure: wrote %s (%d not as expected: failing, or passing despite a known discrepancy)\n",
-               path.c_str(), failed);
-  return failed == 0 ? 0 : 1;
+               "granseg-figure: wrote %s (%d not as expected: failing, or passing despite a known discrepancy; "
+               "%d drifted)\n",
+               path.c_str(), failed, drifted);
+  return failed == 0 && drifted == 0 ? 0 : 1;
 }
 
 }  // namespace
@@ -232,7 +307,7 @@ int main(int argc, char** argv) {
     c->add_option("figures", o.figures,
                   "fig1 ... fig15, or all; for make and plan also study5 ... (studies.toml), or studies")
         ->required();
-    c->add_option("--profile", o.profile, "quick or paper (paper_params/profiles/)");
+    c->add_option("--profile", o.profile, "quick, nightly or paper (paper_params/profiles/)");
     c->add_option("--source", o.source, "source tree (paper_params/, figures/)");
     c->add_option("--cache", o.cache, "run cache (default <source>/runs/cache)");
     c->add_option("--out", o.out, "output folder (default <source>/figures/out)");
@@ -273,10 +348,16 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"local", "slurm"}));
   movie_cmd->add_option("--granseg", granseg, "the granseg executable");
   auto* report_cmd = app.add_subcommand("report", "check every figure and write figures/out/REPORT.md");
-  report_cmd->add_option("--profile", o.profile, "quick or paper");
+  report_cmd->add_option("--profile", o.profile, "quick, nightly or paper");
   report_cmd->add_option("--source", o.source, "source tree");
   report_cmd->add_option("--out", o.out, "output folder");
   report_cmd->add_option("--first-seed", o.first_seed, "as for make")->check(CLI::Range(0, 1000000000));
+  report_cmd->add_option("--reference", o.reference, "compare each figure's measures with DIR/figN.measures.dat")
+      ->check(CLI::ExistingDirectory);
+  auto* reference_cmd =
+      app.add_subcommand("reference", "write each figure's measures from its data table, as an accepted reference");
+  common(reference_cmd);
+  reference_cmd->add_option("--to", o.reference, "folder for figN.measures.dat")->required();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -288,6 +369,7 @@ int main(int argc, char** argv) {
     if (*plan_cmd) return show_plan(o);
     if (*check_cmd) return check(o);
     if (*report_cmd) return report(o);
+    if (*reference_cmd) return write_reference(o);
     if (*movie_cmd) return movie(o, granseg);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "granseg-figure: error: %s\n", e.what());

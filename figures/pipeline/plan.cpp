@@ -161,10 +161,45 @@ void write_atomically(const std::string& path, const std::string& text) {
 
 namespace {
 
+// Particle-seconds times the events per particle per second: collisions (about 600 per s in the
+// standard scene at C = 0.60, the speed-accuracy chart's rates) plus one Langevin update per
+// t_minupdate. Arbitrary units; it only orders the runs.
+double estimated_cost(const Scene& scene) {
+  constexpr double kCollisionsPerParticlePerSecond = 600.0;  // 1/s
+  const double updates_per_second = scene.timing.t_minupdate > 0 ? 1.0 / scene.timing.t_minupdate : 0.0;
+  return scene.particle_count() * scene.timing.duration * (kCollisionsPerParticlePerSecond + updates_per_second);
+}
+
 std::string profile_path(const std::string& profile, const PlanPaths& paths) {
-  const std::string file = paths.params_dir + "/profiles/" + profile + ".toml";
-  if (!fs::exists(file)) throw PlanError(file + ": no such profile (allowed PROFILE: quick, paper)");
-  return file;
+  const std::string dir = paths.params_dir + "/profiles";
+  const std::string file = dir + "/" + profile + ".toml";
+  if (fs::exists(file)) return file;
+  std::set<std::string> names;
+  if (fs::is_directory(dir))
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().extension() == ".toml") names.insert(e.path().stem().string());
+  std::string allowed;
+  for (const auto& n : names) allowed += (allowed.empty() ? "" : ", ") + n;
+  throw PlanError(file + ": no such profile (allowed PROFILE: " + allowed + ")");
+}
+
+// A profile's table; `extends = "NAME"` takes profile NAME's tables and merges this one's over
+// them, so that a profile that differs from another in one setting says only that setting.
+toml::table load_profile(const std::string& profile, const PlanPaths& paths) {
+  const std::string file = profile_path(profile, paths);
+  toml::table own = parse_file(file);
+  const toml::node* extends = own.get("extends");
+  if (!extends) return own;
+  const auto base_name = extends->value<std::string>();
+  if (!base_name || *base_name == profile)
+    throw PlanError(file + ": key 'extends' must name another profile of " + paths.params_dir + "/profiles");
+  toml::table base = parse_file(profile_path(*base_name, paths));
+  if (base.contains("extends"))
+    throw PlanError(file + ": key 'extends' = \"" + *base_name +
+                    "\" names a profile that extends another (one level only)");
+  own.erase("extends");
+  merge_into(base, own);
+  return base;
 }
 
 }  // namespace
@@ -172,7 +207,7 @@ std::string profile_path(const std::string& profile, const PlanPaths& paths) {
 ProfileNotes profile_notes(const std::string& id, const std::string& profile, const PlanPaths& paths) {
   ProfileNotes notes;
   notes.file = profile_path(profile, paths);
-  const toml::table prof = parse_file(notes.file);
+  const toml::table prof = load_profile(profile, paths);
   auto read = [&](const char* kind, std::map<std::string, std::string>& out) {
     const toml::node_view<const toml::node> node = prof[id][kind];
     if (!node) return;
@@ -199,7 +234,7 @@ FigurePlan plan_figure(const std::string& id, const std::string& profile, const 
   const std::string manifest_file = manifest_path(id, paths);
   const std::string profile_file = profile_path(profile, paths);
   const toml::table manifest = parse_file(manifest_file);
-  const toml::table prof = parse_file(profile_file);
+  const toml::table prof = load_profile(profile, paths);
   const auto* fig = manifest[id].as_table();
   if (!fig) throw PlanError(manifest_file + ": no figure '" + id + "'");
   require_known(*fig,
@@ -207,7 +242,7 @@ FigurePlan plan_figure(const std::string& id, const std::string& profile, const 
                  "experimental_transition", "series"},
                 manifest_file, id + ".");
 
-  std::set<std::string> profile_keys = {"description", "runs_per_point", "scene"};
+  std::set<std::string> profile_keys = {"description", "runs_per_point", "scene"};  // "extends" is merged away
   for (const auto& f : figure_ids(paths)) profile_keys.insert(f);
   for (const auto& f : study_ids(paths)) profile_keys.insert(f);
   require_known(prof, profile_keys, profile_file, "");
@@ -327,6 +362,7 @@ FigurePlan plan_figure(const std::string& id, const std::string& profile, const 
         run.hash = cache_key(resolved);
         run.resolved_scene = scene_to_toml(resolved);
         run.compacity = resolved.compacity();
+        run.cost = estimated_cost(resolved);
         point.runs.push_back(run);
       }
       out.points.push_back(std::move(point));

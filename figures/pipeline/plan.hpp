@@ -27,6 +27,7 @@ struct RunSpec {
   int replica = 1;             // run number within the point, from 1
   std::int64_t seed = 1;       // first_seed + replica - 1
   double compacity = 0;        // of the resolved scene
+  double cost = 0;             // relative CPU cost, for ordering only: the dearest runs start first
 };
 
 struct Point {

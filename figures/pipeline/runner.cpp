@@ -205,6 +205,8 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
   }
   std::fprintf(stderr, "granseg-figure: %zu runs to simulate (%zu cached), %d at a time\n", total, cached,
                options.jobs);
+  // Dearest first, so that the last run to finish is a short one and no job slot idles long.
+  std::stable_sort(todo.begin(), todo.end(), [](const RunSpec* a, const RunSpec* b) { return a->cost > b->cost; });
   for (const RunSpec* r : todo) write_atomically(run_scene_path(paths, *r), r->scene_text);
   if (options.launcher == "slurm") {
     run_all_on_slurm(todo, paths, options);
