@@ -204,7 +204,7 @@ int main(int argc, char** argv) {
     const double elastic_duration = 20.0;
     const Scene big = testing::elastic_gas(10000, 0.6, elastic_duration, 0.05);
     const ParticleState ib = make_initial_state(big);
-    // The engine's three loops for a scene without forces, and the scalar partner scan,
+    // The engine's two loops for a scene without forces, and the scalar partner scan,
     // interleaved run by run so that the machine's load falls on all alike; the first is the
     // default, the figure bench/targets.sh reads.
     struct Variant {
@@ -214,7 +214,6 @@ int main(int argc, char** argv) {
     };
     std::vector<Variant> variants = {
         {"adaptive windows", fast_path(), {}},
-        {"free flight", with_loop(EngineOptions::ForceFreeLoop::kFreeFlight), {}},
         {"windows of t_minupdate/2 = 0.05 s", with_loop(EngineOptions::ForceFreeLoop::kSceneWindows), {}}};
     if (vector_scan_available()) variants.push_back({"adaptive windows, scalar partner scan", scalar_scan(), {}});
     for (int r = 0; r < std::max(3, repeats); ++r)

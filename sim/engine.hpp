@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "collapse.hpp"  // CollapseError: simulated time stopped advancing (inelastic collapse)
 #include "observables.hpp"
 #include "scene.hpp"
 #include "state.hpp"
@@ -17,16 +18,15 @@ struct EngineOptions {
   // same scene, state and seed it produces bit-identical trajectories to the fast path.
   bool reference_path = false;
   // Neighbour skin (twice the radius of each particle's shell), m; 0 picks 0.55 of the smallest
-  // radius present with update windows of t_minupdate/2, 0.9 in adaptive windows and 1.4 in free flight
-  // (tuned in docs/performance.md). Results do not depend on it.
+  // radius present with update windows of t_minupdate/2 and 0.9 in adaptive windows (tuned in
+  // docs/performance.md). Results do not depend on it.
   double skin = 0;
   // How a scene without Langevin forces (no damping or noise, still walls: velocities change
   // only at collisions) is run. kAdaptiveWindows: update windows whose length follows the
   // collision rate (a power of two times t_minupdate/2, chosen after every window; see
-  // docs/model.md); kFreeFlight: one pending event per particle, no windows (EDMD's design);
-  // kSceneWindows: windows of t_minupdate/2, as a scene with forces. Scenes with forces always
-  // run in windows of t_minupdate/2.
-  enum class ForceFreeLoop { kAdaptiveWindows, kFreeFlight, kSceneWindows };
+  // docs/model.md); kSceneWindows: windows of t_minupdate/2, as a scene with forces. Scenes with
+  // forces always run in windows of t_minupdate/2.
+  enum class ForceFreeLoop { kAdaptiveWindows, kSceneWindows };
   ForceFreeLoop force_free_loop = ForceFreeLoop::kAdaptiveWindows;
   // Scans the neighbour rows eight partners at a time where the CPU has AVX-512 (see
   // vector_scan_available); false keeps the scalar loop. The same bits either way.
@@ -41,11 +41,6 @@ bool is_force_free(const Scene& scene);
 // Whether this build has the AVX-512 partner scan and the CPU runs it.
 bool vector_scan_available();
 
-// Simulated time stopped advancing (inelastic collapse): names the time and the particles.
-struct CollapseError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
 // Everything needed to continue a run bit-identically, taken at an update-window boundary.
 struct Checkpoint {
   ParticleState state;
@@ -56,12 +51,17 @@ struct Checkpoint {
   std::vector<unsigned char> rng_state;
 };
 
+// The checkpoint of a fresh start from `initial` (positions, velocities, species): window 0,
+// the clocks at 0, no collision yet, and no random-stream state (the scene's seed gives it).
+Checkpoint fresh_start(ParticleState initial);
+
 class EngineImpl;
 
 class Engine {
  public:
-  // Starts at t = 0 from `initial` (positions, velocities, species; clocks set to 0).
+  // Starts at t = 0 from `initial`: Engine(scene, fresh_start(initial), options).
   Engine(const Scene& scene, ParticleState initial, EngineOptions options = {});
+  // Continues from a checkpoint, bit-identically to the run that took it.
   Engine(const Scene& scene, const Checkpoint& checkpoint, EngineOptions options = {});
   ~Engine();
   Engine(Engine&&) noexcept;
@@ -80,6 +80,9 @@ class Engine {
   double max_overlap() const;
 
  private:
+  // The loop for the scene and the options' backend (window_loop.hpp).
+  static std::unique_ptr<EngineImpl> make_loop(const Scene& scene, const Checkpoint& from,
+                                               const EngineOptions& options);
   std::unique_ptr<EngineImpl> impl_;
 };
 

@@ -1,7 +1,7 @@
-// Pending events. With update windows only events before the window's end are ever queued (all
-// velocities change at the next sweep), and the queue is cleared at every sweep; in free flight
-// each particle keeps one pending event. Stale events are recognised by the particles' counters
-// when popped (and by the calendar queue when their day begins).
+// Pending events. Only events before the update window's end are ever queued (all velocities
+// change at the next sweep), and the queue is cleared at every sweep. Stale events are
+// recognised by the particles' counters when popped (and by the calendar queue when their day
+// begins).
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -13,19 +13,14 @@
 namespace granseg {
 
 inline constexpr std::uint32_t kWallPartner = 0xFFFFFFF0u;  // partner codes kWallPartner + wall
-// In free flight: the particle leaves its neighbour shell (the largest code, so that a contact
-// at the same time runs first).
-inline constexpr std::uint32_t kShellExitPartner = kWallPartner + 4;
 
 struct Event {
   double time;
-  // With update windows i < j for pairs; in free flight i is the particle the event was
-  // predicted for. j = kWallPartner + wall for wall contacts, kShellExitPartner for shell exits.
+  // i < j for pairs; j = kWallPartner + wall for wall contacts.
   std::uint32_t i, j;
   std::uint32_t ci, cj;  // the particles' counters when predicted
   bool is_pair() const { return j < kWallPartner; }
-  bool is_wall() const { return j >= kWallPartner && j < kShellExitPartner; }
-  bool is_shell_exit() const { return j == kShellExitPartner; }
+  bool is_wall() const { return j >= kWallPartner; }
   int wall() const { return static_cast<int>(j - kWallPartner); }
 };
 
@@ -170,7 +165,7 @@ class CalendarQueue {
     if (slot(d) == 0) rebin_later();
   }
 
-  // Every kPushesPerCheck pushes, until the queue is first cleared (free flight never is): if the
+  // Every kPushesPerCheck pushes, until the queue is first cleared: if the
   // events came at a rate that would give a day far more or far fewer than kEventsPerDay, the
   // day changes length and every event is binned anew.
   void adapt_day() {

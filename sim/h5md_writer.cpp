@@ -8,6 +8,7 @@
 
 #include "granseg_version.hpp"
 #include "hdf5_io.hpp"
+#include "pressure.hpp"
 #include "storage.hpp"
 
 namespace granseg {
@@ -106,7 +107,11 @@ void append_row(hid_t d, const void* row, hid_t type) {
 
 H5mdWriter::H5mdWriter(const std::string& path, const Scene& scene, const ParticleState& initial,
                        const std::string& insitu_measures)
-    : path_(path), scene_text_(scene_to_toml(scene)), n_(initial.size()), position_every_(scene.timing.position_every) {
+    : path_(path),
+      scene_text_(scene_to_toml(scene)),
+      scene_(scene),
+      n_(initial.size()),
+      position_every_(scene.timing.position_every) {
   const std::string part = part_path(path);
   remove_unfinished(path);
   file_ = H5Fcreate(part.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
@@ -169,6 +174,7 @@ H5mdWriter::H5mdWriter(const std::string& path, const Scene& scene, const Partic
 H5mdWriter::H5mdWriter(H5mdWriter&& o) noexcept
     : path_(std::move(o.path_)),
       scene_text_(std::move(o.scene_text_)),
+      scene_(std::move(o.scene_)),
       file_(o.file_),
       n_(o.n_),
       position_every_(o.position_every_),
@@ -249,9 +255,10 @@ void H5mdWriter::on_frame(const Frame& f) {
     scalar(std::string("kinetic_energy_") + species_name(sp) + "_x", f.kinetic_energy[sp][0]);
     scalar(std::string("kinetic_energy_") + species_name(sp) + "_y", f.kinetic_energy[sp][1]);
   }
-  scalar("virial_pressure", f.virial_pressure);
+  const Pressures pressures = frame_pressures(f, scene_);
+  scalar("virial_pressure", pressures.virial);
   static const char* walls[4] = {"left", "right", "bottom", "top"};
-  for (int w = 0; w < 4; ++w) scalar(std::string("wall_pressure_") + walls[w], f.wall_pressure[w]);
+  for (int w = 0; w < 4; ++w) scalar(std::string("wall_pressure_") + walls[w], pressures.wall[w]);
   for (int k = 0; k < kCollisionKinds; ++k)
     scalar(std::string("collisions_") + collision_kind_name(k), static_cast<double>(f.totals->collisions[k]));
   scalar("events", static_cast<double>(f.totals->events));
@@ -430,6 +437,7 @@ H5mdWriter H5mdWriter::resume(const std::string& path, const Scene& scene, Check
   w.path_ = path;
   w.scene_text_ = scene_text;
   w.position_every_ = scene.timing.position_every;
+  w.scene_ = scene;
   w.file_ = H5Fopen(part.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   if (w.file_ < 0) throw std::runtime_error("cannot resume: " + part + " cannot be opened for writing");
   w.n_ = s.size();

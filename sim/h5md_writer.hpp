@@ -50,6 +50,7 @@ class H5mdWriter final : public Observer {
   hid_t series(const std::string& group, const std::string& name, hid_t type, int columns);
   std::string path_;
   std::string scene_text_;  // the .part's /parameters/scene, repeated in each checkpoint file
+  Scene scene_;             // for the frames' pressures (pressure.hpp)
   hid_t file_ = -1;
   std::size_t n_ = 0;
   std::uintmax_t unflushed_ = 0;  // bytes of frames since the last flush (HDF5 may hold them in memory)

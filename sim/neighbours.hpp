@@ -1,5 +1,4 @@
-// Who can collide with whom: within the current update window, or in free flight until one of
-// the two leaves its shell.
+// Who can collide with whom within the current update window.
 //  - VerletList: pairs whose gap was below `skin` when the list was built, found with a cell
 //    grid; valid while no particle has moved more than skin/2 from where it was at the build.
 //  - ShellLists: per-particle lists (the engine's fast path). Each particle owns a shell, a
@@ -27,7 +26,6 @@ struct DiskGeometry {
 
 class VerletList {
  public:
-  static constexpr bool kAlwaysValid = false;
   // Builds the list from positions (x, y) and species; skin in m.
   void build(const std::vector<double>& x, const std::vector<double>& y, const std::vector<std::uint8_t>& species,
              const DiskGeometry& geometry, double skin);
@@ -50,7 +48,6 @@ class VerletList {
 
 class ShellLists {
  public:
-  static constexpr bool kAlwaysValid = false;
   // Centres every shell at (cx, cy), shell radius `shell` in m.
   void build(const std::vector<double>& cx, const std::vector<double>& cy, const std::vector<std::uint8_t>& species,
              const DiskGeometry& geometry, double shell);
@@ -63,16 +60,6 @@ class ShellLists {
   GRANSEG_ALWAYS_INLINE bool outside_shell(std::uint32_t i, double px, double py) const {
     const double dx = px - cx_[i], dy = py - cy_[i];
     return dx * dx + dy * dy > inner2_;
-  }
-  // Time until a particle at (px, py) flying with (vx, vy) leaves i's shell (the same inner
-  // circle as outside_shell); infinite for one at rest.
-  GRANSEG_ALWAYS_INLINE double time_to_leave(std::uint32_t i, double px, double py, double vx, double vy) const {
-    const double a = vx * vx + vy * vy;
-    if (a == 0.0) return std::numeric_limits<double>::infinity();
-    const double dx = px - cx_[i], dy = py - cy_[i];
-    const double b = dx * vx + dy * vy, c = dx * dx + dy * dy - inner2_;
-    // The larger root; inside the shell c < 0, so the discriminant is positive.
-    return std::max(0.0, (-b + std::sqrt(std::max(0.0, b * b - a * c))) / a);
   }
   // Moves i's shell to (cx, cy) and rebuilds i's list and its place in its partners' lists.
   void recentre(std::uint32_t i, double cx, double cy);
@@ -136,7 +123,6 @@ class ShellLists {
 
 class AllPairs {
  public:
-  static constexpr bool kAlwaysValid = true;
   void build(const std::vector<double>& x, const std::vector<double>&, const std::vector<std::uint8_t>&,
              const DiskGeometry&, double) {
     n_ = static_cast<std::uint32_t>(x.size());

@@ -21,7 +21,8 @@ struct Observables {
   std::uint64_t events = 0;    // popped valid events (collisions, wall hits and skipped contacts)
   std::uint64_t windows = 0;   // update sweeps
   std::uint64_t rebuilds = 0;  // neighbour-list rebuilds
-  // Accumulated since the previous frame; the frame turns them into rates.
+  // Accumulated since the previous frame (a frame's observer sees them; pressure.hpp turns them
+  // into pressures), then reset.
   double virial = 0;                     // sum over pair collisions of r_ij . J_i, kg m^2/s
   std::array<double, 4> wall_impulse{};  // normal momentum given to each wall, kg m/s
   double since = 0;                      // time the accumulators started, s
@@ -36,14 +37,11 @@ struct Frame {
   const std::vector<double>* vx = nullptr;
   const std::vector<double>* vy = nullptr;
   const std::vector<std::uint8_t>* species = nullptr;
-  // Derived at the frame (SI): kinetic energy per species and axis, J; collisional-virial
-  // pressure and each wall's momentum flux over the interval since the previous frame, N/m.
+  // Derived at the frame (SI): kinetic energy per species and axis, J.
   std::array<std::array<double, 2>, 2> kinetic_energy{};
   std::array<int, 2> count{};
-  double virial_pressure = 0;
-  std::array<double, 4> wall_pressure{};
-  double interval = 0;
-  const Observables* totals = nullptr;
+  double interval = 0;                  // s since the previous frame (0 for the first)
+  const Observables* totals = nullptr;  // the run's totals, and the sums over the interval
 };
 
 class Observer {

@@ -3,6 +3,9 @@
 // for each of them. ParticleState (state.hpp) stays the layout of the interface.
 #pragma once
 #include <cstdint>
+#include <vector>
+
+#include "always_inline.hpp"
 
 namespace granseg {
 
@@ -14,5 +17,14 @@ struct alignas(64) ParticleRecord {
   std::uint8_t species;         // kC or kP
 };
 static_assert(sizeof(ParticleRecord) == 64, "one cache line per particle");
+
+using Particles = std::vector<ParticleRecord>;
+
+// Straight flight from q's position clock to t (step 2 of Sec. II B for one particle).
+GRANSEG_ALWAYS_INLINE void drift(ParticleRecord& q, double t) {
+  q.x += q.vx * (t - q.t_pos);
+  q.y += q.vy * (t - q.t_pos);
+  q.t_pos = t;
+}
 
 }  // namespace granseg

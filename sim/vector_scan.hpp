@@ -1,10 +1,9 @@
 // The scan of a neighbour row that precedes every prediction: which listed partners pass the
-// two cheap rejections of a contact before a horizon (engine.cpp's may_touch_within, the same
-// arithmetic). Both loops do it after every collision; in free flight it was about a third of
-// the time. Here eight partners at a time with AVX-512 (vector_scan.cpp, compiled for it and
-// with floating-point contraction off, so each lane rounds as the scalar loop does and the
-// partners kept are the same, in the same order). The engine calls it only where the CPU
-// runs AVX-512 F and VL (vector_scan_available, engine.cpp).
+// two cheap rejections of a contact before a horizon (pair_prediction.hpp's may_touch_within,
+// the same arithmetic). The loop does it after every collision. Here eight partners at a time with AVX-512
+// (vector_scan.cpp, compiled for it and with floating-point contraction off, so each lane rounds as the scalar loop
+// does and the partners kept are the same, in the same order). The engine calls it only where the CPU runs AVX-512 F
+// and VL (vector_scan_available, engine.cpp).
 #pragma once
 #include <array>
 #include <cstdint>

@@ -146,12 +146,12 @@ TEST(ReferencePath, ElasticGasAgreesBitForBit) {
 }
 
 // The AVX-512 scan of the neighbour rows must keep exactly the partners the scalar loop keeps:
-// both species, rows longer and shorter than eight, the collision partner skipped (windows) and
-// free flight.
+// both species, rows longer and shorter than eight, the collision partner skipped, in update
+// windows and in adaptive windows.
 TEST(VectorScan, GivesTheSameBitsAsTheScalarScan) {
   if (!vector_scan_available()) GTEST_SKIP() << "no AVX-512 F and VL on this CPU (or in this build)";
-  // Update windows (the standard scene), adaptive windows and free flight (the elastic gas).
-  for (Loop loop : {Loop::kAdaptiveWindows, Loop::kFreeFlight}) {
+  // Update windows (the standard scene, and the elastic gas in scene windows) and adaptive windows.
+  for (Loop loop : {Loop::kAdaptiveWindows, Loop::kSceneWindows}) {
     EngineOptions scalar = options_for(loop);
     scalar.vector_scan = false;
     for (const Scene& s : {standard_scene(0.03, 0.015, 40, 250, 0.2), elastic_gas(300, 0.6, 5.0)}) {
@@ -306,11 +306,11 @@ TEST(ShellLists, ShellsCrowdedIntoOneCellAndOutAgainAreAllListed) {
   EXPECT_GE(expect_lists_hold_pairs_in_reach(lists, cx, cy, sp, radius, shell), 30u * 29 / 2);
 }
 
-// ---- scenes without Langevin forces: adaptive windows (the default) and free flight ----
+// ---- scenes without Langevin forces: adaptive windows (the default) and scene windows ----
 namespace {
 
 // The same p's as dense_inelastic_p, without damping, noise, driving or moving walls.
-Scene dense_inelastic_p_in_free_flight(bool tc_model) {
+Scene dense_inelastic_p_force_free(bool tc_model) {
   Scene s = dense_inelastic_p(tc_model);
   s.species[kP].damping = 0;
   s.species[kP].noise_x = s.species[kP].noise_y = 0;
@@ -331,11 +331,11 @@ double position_gap(const Engine& a, const Engine& b) {
 
 }  // namespace
 
-TEST(ForceFree, EachLoopFollowsTheSceneWindowsCollisionForCollision) {
+TEST(ForceFree, AdaptiveWindowsFollowTheSceneWindowsCollisionForCollision) {
   // Elastic disks of diameter 1 m: the loops run the same collisions, and differ only by the
   // round-off of the windows' drifts (1e-16 m), which the collisions amplify about threefold per
   // 0.1 s here (measured up to t = 3 s): by t = 1 s (5 collisions per disk) it is ~1e-11 m.
-  for (Loop loop : {Loop::kFreeFlight, Loop::kAdaptiveWindows}) {
+  for (Loop loop : {Loop::kAdaptiveWindows}) {
     const auto [one, windowed] = run_against_scene_windows(elastic_gas(300, 0.5, 1.0), loop);
     EXPECT_EQ(one.observables().collisions, windowed.observables().collisions) << static_cast<int>(loop);
     EXPECT_GT(one.observables().collisions[kPP], 1000u);
@@ -344,12 +344,12 @@ TEST(ForceFree, EachLoopFollowsTheSceneWindowsCollisionForCollision) {
   }
 }
 
-TEST(ForceFree, EachLoopFollowsTheSceneWindowsWithInelasticDisksAndTheTcModel) {
+TEST(ForceFree, AdaptiveWindowsFollowTheSceneWindowsWithInelasticDisksAndTheTcModel) {
   // Dense p's of radius 5.4e-4 m, r_pp = 0.1 with the TC model, over 0.03 s (19000 collisions):
   // the drifts' round-off grows to ~5e-15 m (measured), and the tolerance is 200 times that.
-  Scene s = dense_inelastic_p_in_free_flight(true);
+  Scene s = dense_inelastic_p_force_free(true);
   s.timing.duration = 0.03;
-  for (Loop loop : {Loop::kFreeFlight, Loop::kAdaptiveWindows}) {
+  for (Loop loop : {Loop::kAdaptiveWindows}) {
     const auto [one, windowed] = run_against_scene_windows(s, loop);
     EXPECT_EQ(one.observables().collisions, windowed.observables().collisions) << static_cast<int>(loop);
     EXPECT_LT(position_gap(one, windowed), 1e-12) << static_cast<int>(loop);
@@ -358,9 +358,9 @@ TEST(ForceFree, EachLoopFollowsTheSceneWindowsWithInelasticDisksAndTheTcModel) {
 }
 
 TEST(ForceFree, ReferencePathAgreesBitForBitWithInelasticDisksAndTheTcModel) {
-  Scene s = dense_inelastic_p_in_free_flight(true);
+  Scene s = dense_inelastic_p_force_free(true);
   s.timing.duration = 0.1;
-  for (Loop loop : {Loop::kFreeFlight, Loop::kAdaptiveWindows}) {
+  for (Loop loop : {Loop::kAdaptiveWindows, Loop::kSceneWindows}) {
     const auto [fast, slow] = run_both_paths(s, loop);
     EXPECT_TRUE(same_state(fast.state(), slow.state())) << static_cast<int>(loop);
     EXPECT_EQ(fast.observables().collisions, slow.observables().collisions) << static_cast<int>(loop);
@@ -370,9 +370,9 @@ TEST(ForceFree, ReferencePathAgreesBitForBitWithInelasticDisksAndTheTcModel) {
 }
 
 TEST(ForceFree, ResumingContinuesBitIdentically) {
-  for (Loop loop : {Loop::kFreeFlight, Loop::kAdaptiveWindows})
+  for (Loop loop : {Loop::kAdaptiveWindows, Loop::kSceneWindows})
     for (const Scene& s :
-         {elastic_gas(300, 0.5, 2.0), elastic_gas(300, 0.1, 2.0), dense_inelastic_p_in_free_flight(true)}) {
+         {elastic_gas(300, 0.5, 2.0), elastic_gas(300, 0.1, 2.0), dense_inelastic_p_force_free(true)}) {
       const auto [whole, resumed] = run_whole_and_resumed(s, 0.1, 0.2, options_for(loop));
       EXPECT_TRUE(same_state(whole.state(), resumed.state())) << s.source << " loop " << static_cast<int>(loop);
       EXPECT_EQ(whole.observables().collisions, resumed.observables().collisions) << s.source;
@@ -401,13 +401,13 @@ TEST(ForceFree, AdaptiveWindowsGrowWhereCollisionsAreRareWithinTheFlightLimit) {
 }
 
 TEST(ForceFree, InelasticCollapseStopsWithAnErrorAndTheTcModelRunsThrough) {
-  for (Loop loop : {Loop::kFreeFlight, Loop::kAdaptiveWindows}) {
-    const Scene s = dense_inelastic_p_in_free_flight(false);
+  for (Loop loop : {Loop::kAdaptiveWindows, Loop::kSceneWindows}) {
+    const Scene s = dense_inelastic_p_force_free(false);
     Engine engine(s, make_initial_state(s), options_for(loop));
     NullObserver none;
     EXPECT_THROW(engine.run_until(s.timing.duration, none), CollapseError) << static_cast<int>(loop);
   }
-  const Scene s = dense_inelastic_p_in_free_flight(true);
+  const Scene s = dense_inelastic_p_force_free(true);
   Engine engine(s, make_initial_state(s));
   NullObserver none;
   EXPECT_NO_THROW(engine.run_until(s.timing.duration, none));

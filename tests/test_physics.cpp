@@ -8,6 +8,7 @@
 #include "engine.hpp"
 #include "initial.hpp"
 #include "langevin.hpp"
+#include "pressure.hpp"
 #include "test_scenes.hpp"
 
 using namespace granseg;
@@ -17,6 +18,7 @@ namespace {
 
 // Keeps what the tests need from every frame.
 struct Recorder final : Observer {
+  const Scene* scene = nullptr;  // set for the wall pressures (pressure.hpp)
   std::vector<double> time;
   std::vector<std::vector<double>> x, y, vx, vy;
   std::vector<Frame> frames;
@@ -30,8 +32,10 @@ struct Recorder final : Observer {
     double k = 0;
     for (const auto& ke : f.kinetic_energy) k += ke[0] + ke[1];
     kinetic.push_back(k);
-    wall_pressure_x.push_back(0.5 * (f.wall_pressure[0] + f.wall_pressure[1]));
-    wall_pressure_y.push_back(0.5 * (f.wall_pressure[2] + f.wall_pressure[3]));
+    if (!scene) return;
+    const Pressures p = frame_pressures(f, *scene);
+    wall_pressure_x.push_back(0.5 * (p.wall[0] + p.wall[1]));
+    wall_pressure_y.push_back(0.5 * (p.wall[2] + p.wall[3]));
   }
 };
 
@@ -191,6 +195,7 @@ TEST_P(HardDiskPressure, WallPressureFollowsTheHendersonEquationOfState) {
   s.timing.t_takedata = 2.0;
   Engine engine(s, make_initial_state(s));
   Recorder rec;
+  rec.scene = &s;
   engine.run_until(s.timing.duration, rec);
   const double side = s.box.length_x, r = 0.5, kt = rec.kinetic.back() / 2500.0;  // 2D: KE = N kT
   // The bulk number density is measured away from the wall layers, which hold more or fewer
@@ -207,7 +212,7 @@ TEST_P(HardDiskPressure, WallPressureFollowsTheHendersonEquationOfState) {
   const double n_bulk = inside / used / ((side - 2 * margin) * (side - 2 * margin));
   const double eta = n_bulk * M_PI * r * r;
   const double z = pressure / used / (n_bulk * kt);
-  // 2%: the bound, above the 1% accuracy of Henderson's form and our statistical error.
+  // 2%: above the 1% accuracy of Henderson's form and the statistical error of these frames.
   EXPECT_NEAR(z / henderson(eta), 1.0, 0.02) << "eta_bulk = " << eta << ", Z = " << z;
 }
 INSTANTIATE_TEST_SUITE_P(AreaFractions, HardDiskPressure, ::testing::Values(0.3, 0.5));

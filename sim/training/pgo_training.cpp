@@ -2,7 +2,7 @@
 // GCC lays out, inlines and unrolls the engine after what this run executes, and treats a path
 // it never takes as cold, so the run takes every path a user's run or a benchmark can: update
 // windows with the exact and the first-order update and with both random streams, walls and
-// the TC model (the standard scene), free flight (elastic disks), and the reference path. Each
+// the TC model (the standard scene), adaptive windows (elastic disks), and the reference path. Each
 // part is short: the whole run takes seconds. Its only output is the profile.
 //   granseg_pgo_training <paper_params/quarter_c060.toml>
 #include <cstdio>
@@ -40,13 +40,10 @@ int main(int argc, char** argv) try {
   Scene gsl_stream = quarter;
   gsl_stream.random_stream = RandomStreamKind::kGslMt19937;
   run(gsl_stream, start, 0.02);
-  // Elastic disks (the benchmark's gas, smaller): adaptive windows, and the same in free flight.
+  // Elastic disks (the benchmark's gas, smaller): adaptive windows.
   const Scene gas = testing::elastic_gas(3000, 0.6, 1.0);
   const ParticleState gas_start = make_initial_state(gas);
   run(gas, gas_start, 1.0);
-  EngineOptions free_flight;
-  free_flight.force_free_loop = EngineOptions::ForceFreeLoop::kFreeFlight;
-  run(gas, gas_start, 0.3, free_flight);
   // The reference path, which the tests and the benchmark compare the fast path against.
   const Scene small = testing::standard_scene(0.015, 0.0075, 11, 53, 0.005);
   EngineOptions reference;
