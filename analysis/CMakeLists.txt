@@ -4,7 +4,6 @@
 add_library(granseg_analysis STATIC
   stripe_width.cpp polygon.cpp voronoi.cpp domains.cpp temperature.cpp histogram.cpp fits.cpp
   measures.cpp run_file.cpp tables.cpp insitu.cpp offline.cpp reference_states.cpp export.cpp)
-target_include_directories(granseg_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(granseg_analysis
   PUBLIC granseg_sim GSL::gsl hdf5::hdf5
   PRIVATE CGAL::CGAL Boost::headers granseg_warnings)

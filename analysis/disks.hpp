@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "scene.hpp"
+#include "sim/scene.hpp"
 
 namespace granseg::analysis {
 

@@ -1,4 +1,4 @@
-#include "domains.hpp"
+#include "analysis/domains.hpp"
 
 #include <boost/pending/disjoint_sets.hpp>
 
@@ -10,7 +10,7 @@
 #include <string>
 #include <utility>
 
-#include "stripe_width.hpp"
+#include "analysis/stripe_width.hpp"
 
 namespace granseg::analysis {
 namespace {

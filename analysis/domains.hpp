@@ -4,8 +4,8 @@
 #pragma once
 #include <vector>
 
-#include "disks.hpp"
-#include "stripe_width.hpp"
+#include "analysis/disks.hpp"
+#include "analysis/stripe_width.hpp"
 
 namespace granseg::analysis {
 

@@ -1,4 +1,4 @@
-#include "export.hpp"
+#include "analysis/export.hpp"
 
 #include <algorithm>
 #include <cmath>

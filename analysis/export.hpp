@@ -6,7 +6,7 @@
 #include <ostream>
 #include <string>
 
-#include "run_file.hpp"
+#include "analysis/run_file.hpp"
 
 namespace granseg::analysis {
 

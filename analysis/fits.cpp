@@ -1,4 +1,4 @@
-#include "fits.hpp"
+#include "analysis/fits.hpp"
 
 #include <gsl/gsl_blas.h>
 #include <gsl/gsl_errno.h>

@@ -1,4 +1,4 @@
-#include "histogram.hpp"
+#include "analysis/histogram.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "insitu.hpp"
+#include "analysis/insitu.hpp"
 
 namespace granseg::analysis {
 

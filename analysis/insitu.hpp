@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "h5md_writer.hpp"
-#include "measures.hpp"
-#include "observables.hpp"
+#include "analysis/measures.hpp"
+#include "sim/h5md_writer.hpp"
+#include "sim/observables.hpp"
 
 namespace granseg::analysis {
 

@@ -1,11 +1,11 @@
-#include "measures.hpp"
+#include "analysis/measures.hpp"
 
 #include <sstream>
 #include <stdexcept>
 
-#include "disks.hpp"
-#include "temperature.hpp"
-#include "voronoi.hpp"
+#include "analysis/disks.hpp"
+#include "analysis/temperature.hpp"
+#include "analysis/voronoi.hpp"
 
 namespace granseg::analysis {
 

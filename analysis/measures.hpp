@@ -7,8 +7,8 @@
 #include <utility>
 #include <vector>
 
-#include "scene.hpp"
-#include "stripe_width.hpp"
+#include "analysis/stripe_width.hpp"
+#include "sim/scene.hpp"
 
 namespace granseg::analysis {
 

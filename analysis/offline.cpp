@@ -1,4 +1,4 @@
-#include "offline.hpp"
+#include "analysis/offline.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,15 +9,15 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "disks.hpp"
-#include "export.hpp"
-#include "fits.hpp"
-#include "histogram.hpp"
-#include "insitu.hpp"
-#include "measures.hpp"
-#include "run_file.hpp"
-#include "tables.hpp"
-#include "voronoi.hpp"
+#include "analysis/disks.hpp"
+#include "analysis/export.hpp"
+#include "analysis/fits.hpp"
+#include "analysis/histogram.hpp"
+#include "analysis/insitu.hpp"
+#include "analysis/measures.hpp"
+#include "analysis/run_file.hpp"
+#include "analysis/tables.hpp"
+#include "analysis/voronoi.hpp"
 
 namespace granseg::analysis {
 namespace {

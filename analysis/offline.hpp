@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
-#include "run_file.hpp"
-#include "stripe_width.hpp"
-#include "tables.hpp"
+#include "analysis/run_file.hpp"
+#include "analysis/stripe_width.hpp"
+#include "analysis/tables.hpp"
 
 namespace granseg::analysis {
 

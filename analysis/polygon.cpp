@@ -1,4 +1,4 @@
-#include "polygon.hpp"
+#include "analysis/polygon.hpp"
 
 #include <algorithm>
 #include <cmath>

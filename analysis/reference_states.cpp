@@ -1,4 +1,4 @@
-#include "reference_states.hpp"
+#include "analysis/reference_states.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "voronoi.hpp"
+#include "analysis/voronoi.hpp"
 
 namespace granseg::analysis {
 

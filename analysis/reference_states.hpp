@@ -1,7 +1,7 @@
 // Reference configurations of a scene's c's, against which a measured state is placed on the
 // scale from mixed to fully segregated.
 #pragma once
-#include "disks.hpp"
+#include "analysis/disks.hpp"
 
 namespace granseg::analysis {
 

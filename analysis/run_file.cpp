@@ -1,10 +1,10 @@
-#include "run_file.hpp"
+#include "analysis/run_file.hpp"
 
 #include <cmath>
 #include <filesystem>
 #include <limits>
 
-#include "hdf5_io.hpp"
+#include "sim/hdf5_io.hpp"
 
 namespace granseg::analysis {
 namespace {

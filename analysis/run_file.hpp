@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "scene.hpp"
+#include "sim/scene.hpp"
 
 namespace granseg::analysis {
 

@@ -1,4 +1,4 @@
-#include "stripe_width.hpp"
+#include "analysis/stripe_width.hpp"
 
 #include <algorithm>
 #include <cmath>

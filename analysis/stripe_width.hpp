@@ -5,7 +5,7 @@
 #pragma once
 #include <vector>
 
-#include "disks.hpp"
+#include "analysis/disks.hpp"
 
 namespace granseg::analysis {
 

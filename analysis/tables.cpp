@@ -1,4 +1,4 @@
-#include "tables.hpp"
+#include "analysis/tables.hpp"
 
 #include <cstdio>
 #include <filesystem>

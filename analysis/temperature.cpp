@@ -1,4 +1,4 @@
-#include "temperature.hpp"
+#include "analysis/temperature.hpp"
 
 namespace granseg::analysis {
 

@@ -1,5 +1,5 @@
 // The only translation unit that includes CGAL (it is slow to compile).
-#include "voronoi.hpp"
+#include "analysis/voronoi.hpp"
 
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -9,7 +9,7 @@
 #include <limits>
 #include <utility>
 
-#include "polygon.hpp"
+#include "analysis/polygon.hpp"
 
 namespace granseg::analysis {
 namespace {

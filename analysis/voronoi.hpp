@@ -2,7 +2,7 @@
 #pragma once
 #include <vector>
 
-#include "disks.hpp"
+#include "analysis/disks.hpp"
 
 namespace granseg::analysis {
 

@@ -1,10 +1,10 @@
-#include "analysis_commands.hpp"
+#include "app/analysis_commands.hpp"
 
 #include <cstdio>
 
-#include "insitu.hpp"
-#include "run_file.hpp"
-#include "tables.hpp"
+#include "analysis/insitu.hpp"
+#include "analysis/run_file.hpp"
+#include "analysis/tables.hpp"
 
 namespace granseg::app {
 using namespace granseg::analysis;

@@ -3,7 +3,7 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
-#include "offline.hpp"
+#include "analysis/offline.hpp"
 
 namespace granseg::app {
 

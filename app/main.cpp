@@ -11,15 +11,15 @@
 #include <iostream>
 #include <optional>
 
-#include "analysis_commands.hpp"
-#include "engine.hpp"
-#include "granseg_version.hpp"
-#include "h5md_writer.hpp"
-#include "initial.hpp"
-#include "insitu.hpp"
-#include "run_lock.hpp"
-#include "scene.hpp"
-#include "storage.hpp"
+#include "analysis/insitu.hpp"
+#include "app/analysis_commands.hpp"
+#include "sim/engine.hpp"
+#include "sim/granseg_version.hpp"
+#include "sim/h5md_writer.hpp"
+#include "sim/initial.hpp"
+#include "sim/run_lock.hpp"
+#include "sim/scene.hpp"
+#include "sim/storage.hpp"
 
 namespace {
 

@@ -10,10 +10,10 @@
 #include <vector>
 
 #include "../tests/test_analysis_configs.hpp"
-#include "measures.hpp"
-#include "stripe_width.hpp"
-#include "temperature.hpp"
-#include "voronoi.hpp"
+#include "analysis/measures.hpp"
+#include "analysis/stripe_width.hpp"
+#include "analysis/temperature.hpp"
+#include "analysis/voronoi.hpp"
 
 using namespace granseg;
 using namespace granseg::analysis;

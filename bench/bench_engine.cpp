@@ -11,12 +11,12 @@
 #include <string>
 #include <vector>
 
-#include "collision.hpp"
+#include "sim/collision.hpp"
 
 #include "../tests/test_scenes.hpp"
-#include "engine.hpp"
-#include "initial.hpp"
-#include "rng.hpp"
+#include "sim/engine.hpp"
+#include "sim/initial.hpp"
+#include "sim/rng.hpp"
 
 using namespace granseg;
 using Clock = std::chrono::steady_clock;

@@ -21,10 +21,10 @@
 
 #include <Eigen/Dense>
 
-#include "engine.hpp"
-#include "initial.hpp"
-#include "tables.hpp"
-#include "test_scenes.hpp"
+#include "analysis/tables.hpp"
+#include "sim/engine.hpp"
+#include "sim/initial.hpp"
+#include "tests/test_scenes.hpp"
 
 using namespace granseg;
 

@@ -15,9 +15,9 @@
 #define CALLGRIND_STOP_INSTRUMENTATION
 #endif
 
-#include "engine.hpp"
-#include "initial.hpp"
-#include "test_scenes.hpp"
+#include "sim/engine.hpp"
+#include "sim/initial.hpp"
+#include "tests/test_scenes.hpp"
 
 using namespace granseg;
 

@@ -6,12 +6,10 @@
 add_library(granseg_figures STATIC
   pipeline/plan.cpp pipeline/runner.cpp pipeline/figure_data.cpp pipeline/claims.cpp pipeline/verdict.cpp
   pipeline/movie.cpp pipeline/drift.cpp)
-target_include_directories(granseg_figures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/pipeline PRIVATE ${PROJECT_BINARY_DIR}/sim)
 target_link_libraries(granseg_figures PUBLIC granseg_analysis granseg_sim tomlplusplus::tomlplusplus PRIVATE granseg_warnings)
 add_executable(granseg-figure pipeline/main.cpp)
 target_link_libraries(granseg-figure PRIVATE granseg_figures CLI11::CLI11 granseg_warnings)
 target_compile_definitions(granseg-figure PRIVATE GRANSEG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_include_directories(granseg-figure PRIVATE ${PROJECT_BINARY_DIR}/sim)
 
 # The figures are the [figN] tables of paper_params/figures.toml, the one list of them (the
 # Makefile and the claim tests read it too).

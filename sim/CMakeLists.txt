@@ -11,14 +11,17 @@ set(granseg_vector_scan_objects "")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND GRANSEG_COMPILER_HAS_AVX512)
   add_library(granseg_vector_scan OBJECT vector_scan.cpp)
   target_compile_options(granseg_vector_scan PRIVATE -mavx512f -mavx512vl -ffp-contract=off)
+  target_include_directories(granseg_vector_scan PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(granseg_vector_scan PRIVATE granseg_warnings)
   set(granseg_sim_definitions GRANSEG_VECTOR_SCAN)
   set(granseg_vector_scan_objects $<TARGET_OBJECTS:granseg_vector_scan>)
 endif()
 add_library(granseg_sim STATIC ${granseg_sim_sources} ${granseg_vector_scan_objects})
 target_compile_definitions(granseg_sim PRIVATE ${granseg_sim_definitions})
-# What the engine library's sources need, shared with its instrumented twin (training/).
-set(granseg_sim_includes ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+# What the engine library's sources need, shared with its instrumented twin (training/). Every
+# include names its layer from the top ("sim/engine.hpp", "analysis/measures.hpp"), so the one
+# include root is the project's (and the build's, for sim/granseg_version.hpp).
+set(granseg_sim_includes ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set(granseg_sim_dependencies Eigen3::Eigen GSL::gsl Boost::headers tomlplusplus::tomlplusplus hdf5::hdf5)
 target_include_directories(granseg_sim PUBLIC ${granseg_sim_includes})
 target_link_libraries(granseg_sim PUBLIC ${granseg_sim_dependencies} PRIVATE granseg_warnings)

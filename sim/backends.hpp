@@ -3,9 +3,9 @@
 // Reference: every pair and a plain sorted list, slow and plain, the yardstick that the tests
 // and the benchmark hold the fast one to.
 #pragma once
-#include "event_queue.hpp"
-#include "neighbours.hpp"
-#include "particle_record.hpp"
+#include "sim/event_queue.hpp"
+#include "sim/neighbours.hpp"
+#include "sim/particle_record.hpp"
 
 namespace granseg {
 

@@ -1,4 +1,4 @@
-#include "collapse.hpp"
+#include "sim/collapse.hpp"
 
 #include <algorithm>
 #include <numeric>

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "particle_record.hpp"
-#include "scene.hpp"
+#include "sim/particle_record.hpp"
+#include "sim/scene.hpp"
 
 namespace granseg {
 

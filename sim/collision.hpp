@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "always_inline.hpp"
+#include "sim/always_inline.hpp"
 
 namespace granseg {
 

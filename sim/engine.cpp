@@ -1,9 +1,9 @@
-#include "engine.hpp"
+#include "sim/engine.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "window_loop.hpp"
+#include "sim/window_loop.hpp"
 
 namespace granseg {
 

@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "collapse.hpp"  // CollapseError: simulated time stopped advancing (inelastic collapse)
-#include "observables.hpp"
-#include "scene.hpp"
-#include "state.hpp"
+#include "sim/collapse.hpp"  // CollapseError: simulated time stopped advancing (inelastic collapse)
+#include "sim/observables.hpp"
+#include "sim/scene.hpp"
+#include "sim/state.hpp"
 
 namespace granseg {
 

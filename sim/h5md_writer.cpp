@@ -1,4 +1,4 @@
-#include "h5md_writer.hpp"
+#include "sim/h5md_writer.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -6,10 +6,10 @@
 #include <stdexcept>
 #include <vector>
 
-#include "granseg_version.hpp"
-#include "hdf5_io.hpp"
-#include "pressure.hpp"
-#include "storage.hpp"
+#include "sim/granseg_version.hpp"
+#include "sim/hdf5_io.hpp"
+#include "sim/pressure.hpp"
+#include "sim/storage.hpp"
 
 namespace granseg {
 namespace {

@@ -10,9 +10,9 @@
 #include <map>
 #include <string>
 
-#include "engine.hpp"
-#include "observables.hpp"
-#include "scene.hpp"
+#include "sim/engine.hpp"
+#include "sim/observables.hpp"
+#include "sim/scene.hpp"
 
 namespace granseg {
 

@@ -1,14 +1,14 @@
-#include "initial.hpp"
+#include "sim/initial.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <sstream>
 
-#include "engine.hpp"
-#include "langevin.hpp"
-#include "neighbours.hpp"
-#include "rng.hpp"
+#include "sim/engine.hpp"
+#include "sim/langevin.hpp"
+#include "sim/neighbours.hpp"
+#include "sim/rng.hpp"
 
 namespace granseg {
 namespace {

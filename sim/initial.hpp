@@ -7,8 +7,8 @@
 //    protocol does not suit (tiny boxes, a single species, tests).
 // Velocities are then drawn from each species' free-particle steady state.
 #pragma once
-#include "scene.hpp"
-#include "state.hpp"
+#include "sim/scene.hpp"
+#include "sim/state.hpp"
 
 namespace granseg {
 

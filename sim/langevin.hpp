@@ -4,7 +4,7 @@
 #pragma once
 #include <cmath>
 
-#include "always_inline.hpp"
+#include "sim/always_inline.hpp"
 
 namespace granseg {
 

@@ -7,11 +7,11 @@
 #include <cmath>
 #include <cstdint>
 
-#include "always_inline.hpp"
-#include "langevin.hpp"
-#include "particle_record.hpp"
-#include "rng.hpp"
-#include "scene.hpp"
+#include "sim/always_inline.hpp"
+#include "sim/langevin.hpp"
+#include "sim/particle_record.hpp"
+#include "sim/rng.hpp"
+#include "sim/scene.hpp"
 
 namespace granseg {
 

@@ -1,4 +1,4 @@
-#include "neighbours.hpp"
+#include "sim/neighbours.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -15,7 +15,7 @@
 #include <limits>
 #include <vector>
 
-#include "always_inline.hpp"
+#include "sim/always_inline.hpp"
 
 namespace granseg {
 

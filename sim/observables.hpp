@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "state.hpp"
+#include "sim/state.hpp"
 
 namespace granseg {
 

@@ -4,10 +4,10 @@
 #include <array>
 #include <cmath>
 
-#include "always_inline.hpp"
-#include "collision.hpp"
-#include "particle_record.hpp"
-#include "scene.hpp"
+#include "sim/always_inline.hpp"
+#include "sim/collision.hpp"
+#include "sim/particle_record.hpp"
+#include "sim/scene.hpp"
 
 namespace granseg {
 

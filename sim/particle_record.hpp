@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "always_inline.hpp"
+#include "sim/always_inline.hpp"
 
 namespace granseg {
 

@@ -4,8 +4,8 @@
 #pragma once
 #include <array>
 
-#include "observables.hpp"
-#include "scene.hpp"
+#include "sim/observables.hpp"
+#include "sim/scene.hpp"
 
 namespace granseg {
 

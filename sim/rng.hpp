@@ -22,8 +22,8 @@
 #include <string>
 #include <vector>
 
-#include "always_inline.hpp"
-#include "scene.hpp"
+#include "sim/always_inline.hpp"
+#include "sim/scene.hpp"
 
 namespace granseg {
 

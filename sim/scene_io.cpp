@@ -9,8 +9,8 @@
 #include <set>
 #include <sstream>
 
-#include "scene.hpp"
-#include "toml_merge.hpp"
+#include "sim/scene.hpp"
+#include "sim/toml_merge.hpp"
 
 namespace granseg {
 namespace {

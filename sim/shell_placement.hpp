@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "particle_record.hpp"
+#include "sim/particle_record.hpp"
 
 namespace granseg {
 

@@ -1,4 +1,4 @@
-#include "storage.hpp"
+#include "sim/storage.hpp"
 
 #include <sys/resource.h>
 #include <sys/statvfs.h>

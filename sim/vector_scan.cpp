@@ -1,7 +1,7 @@
 // Compiled with -mavx512f -mavx512vl -ffp-contract=off (sim/CMakeLists.txt); run only where the
 // CPU has them. Each lane computes what engine.cpp's relative() and may_touch_within() compute,
 // operation for operation: max of the clocks, drifts to it, differences, dot products.
-#include "vector_scan.hpp"
+#include "sim/vector_scan.hpp"
 
 // GCC 12 warns inside its own header about the undefined source that _mm512_max_pd passes.
 #pragma GCC diagnostic push

@@ -8,7 +8,7 @@
 #include <array>
 #include <cstdint>
 
-#include "particle_record.hpp"
+#include "sim/particle_record.hpp"
 
 namespace granseg {
 

@@ -11,14 +11,14 @@
 #include <type_traits>
 #include <vector>
 
-#include "backends.hpp"
-#include "collapse.hpp"
-#include "collision.hpp"
-#include "engine.hpp"
-#include "langevin_drive.hpp"
-#include "pair_prediction.hpp"
-#include "rng.hpp"
-#include "shell_placement.hpp"
+#include "sim/backends.hpp"
+#include "sim/collapse.hpp"
+#include "sim/collision.hpp"
+#include "sim/engine.hpp"
+#include "sim/langevin_drive.hpp"
+#include "sim/pair_prediction.hpp"
+#include "sim/rng.hpp"
+#include "sim/shell_placement.hpp"
 
 namespace granseg {
 
@@ -373,4 +373,4 @@ class WindowLoop final : public EngineImpl {
 
 }  // namespace granseg
 
-#include "window_loop_prediction.hpp"
+#include "sim/window_loop_prediction.hpp"

@@ -1,8 +1,8 @@
 // WindowLoop's prediction (steps 1 and 6, limited to the current window) and the upkeep of its
 // neighbour shells. Included by window_loop.hpp only.
 #pragma once
-#include "vector_scan.hpp"
-#include "window_loop.hpp"
+#include "sim/vector_scan.hpp"
+#include "sim/window_loop.hpp"
 
 namespace granseg {
 

@@ -6,8 +6,8 @@
 #include <array>
 #include <cmath>
 
-#include "engine.hpp"
-#include "scene.hpp"
+#include "sim/engine.hpp"
+#include "sim/scene.hpp"
 
 namespace granseg::testing {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include "disks.hpp"
+#include "analysis/disks.hpp"
 
 namespace granseg::testing {
 

@@ -8,8 +8,8 @@
 #include <stdexcept>
 #include <utility>
 
-#include "domains.hpp"
-#include "test_analysis_configs.hpp"
+#include "analysis/domains.hpp"
+#include "tests/test_analysis_configs.hpp"
 
 using namespace granseg;
 using namespace granseg::analysis;

@@ -7,7 +7,7 @@
 #include <numeric>
 #include <random>
 
-#include "fits.hpp"
+#include "analysis/fits.hpp"
 
 using namespace granseg::analysis;
 

@@ -9,14 +9,14 @@
 #include <limits>
 #include <sstream>
 
-#include "engine.hpp"
-#include "h5md_writer.hpp"
-#include "insitu.hpp"
-#include "measures.hpp"
-#include "offline.hpp"
-#include "run_file.hpp"
-#include "tables.hpp"
-#include "test_scenes.hpp"
+#include "analysis/insitu.hpp"
+#include "analysis/measures.hpp"
+#include "analysis/offline.hpp"
+#include "analysis/run_file.hpp"
+#include "analysis/tables.hpp"
+#include "sim/engine.hpp"
+#include "sim/h5md_writer.hpp"
+#include "tests/test_scenes.hpp"
 
 using namespace granseg;
 using namespace granseg::analysis;

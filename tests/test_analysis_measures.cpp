@@ -7,13 +7,13 @@
 #include <numeric>
 #include <random>
 
-#include "histogram.hpp"
-#include "polygon.hpp"
-#include "reference_states.hpp"
-#include "stripe_width.hpp"
-#include "temperature.hpp"
-#include "test_analysis_configs.hpp"
-#include "voronoi.hpp"
+#include "analysis/histogram.hpp"
+#include "analysis/polygon.hpp"
+#include "analysis/reference_states.hpp"
+#include "analysis/stripe_width.hpp"
+#include "analysis/temperature.hpp"
+#include "analysis/voronoi.hpp"
+#include "tests/test_analysis_configs.hpp"
 
 using namespace granseg;
 using namespace granseg::analysis;

@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "claims.hpp"
-#include "figure_data.hpp"
-#include "figure_tables.hpp"
-#include "tables.hpp"
+#include "analysis/tables.hpp"
+#include "figures/pipeline/claims.hpp"
+#include "figures/pipeline/figure_data.hpp"
+#include "figures/pipeline/figure_tables.hpp"
 
 namespace {
 

@@ -9,10 +9,10 @@
 #include <fstream>
 #include <random>
 
-#include "drift.hpp"
-#include "figure_tables.hpp"
-#include "plan.hpp"
-#include "tables.hpp"
+#include "analysis/tables.hpp"
+#include "figures/pipeline/drift.hpp"
+#include "figures/pipeline/figure_tables.hpp"
+#include "figures/pipeline/plan.hpp"
 
 namespace {
 

@@ -10,13 +10,13 @@
 #include <fstream>
 #include <random>
 
-#include "engine.hpp"
-#include "h5md_writer.hpp"
-#include "initial.hpp"
-#include "invariants.hpp"
-#include "neighbours.hpp"
-#include "run_lock.hpp"
-#include "test_scenes.hpp"
+#include "sim/engine.hpp"
+#include "sim/h5md_writer.hpp"
+#include "sim/initial.hpp"
+#include "sim/neighbours.hpp"
+#include "sim/run_lock.hpp"
+#include "tests/invariants.hpp"
+#include "tests/test_scenes.hpp"
 
 using namespace granseg;
 using namespace granseg::testing;

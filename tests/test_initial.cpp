@@ -5,8 +5,8 @@
 #include <cmath>
 #include <numeric>
 
-#include "initial.hpp"
-#include "test_scenes.hpp"
+#include "sim/initial.hpp"
+#include "tests/test_scenes.hpp"
 
 using namespace granseg;
 using namespace granseg::testing;

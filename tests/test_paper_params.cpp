@@ -5,9 +5,9 @@
 #include <cmath>
 #include <filesystem>
 
-#include "engine.hpp"
-#include "initial.hpp"
-#include "scene.hpp"
+#include "sim/engine.hpp"
+#include "sim/initial.hpp"
+#include "sim/scene.hpp"
 
 using namespace granseg;
 namespace fs = std::filesystem;

@@ -5,11 +5,11 @@
 #include <cmath>
 #include <numeric>
 
-#include "engine.hpp"
-#include "initial.hpp"
-#include "langevin.hpp"
-#include "pressure.hpp"
-#include "test_scenes.hpp"
+#include "sim/engine.hpp"
+#include "sim/initial.hpp"
+#include "sim/langevin.hpp"
+#include "sim/pressure.hpp"
+#include "tests/test_scenes.hpp"
 
 using namespace granseg;
 using namespace granseg::testing;

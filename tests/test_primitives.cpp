@@ -5,10 +5,10 @@
 #include <limits>
 #include <random>
 
-#include "collision.hpp"
-#include "event_queue.hpp"
-#include "langevin.hpp"
-#include "neighbours.hpp"
+#include "sim/collision.hpp"
+#include "sim/event_queue.hpp"
+#include "sim/langevin.hpp"
+#include "sim/neighbours.hpp"
 
 using namespace granseg;
 

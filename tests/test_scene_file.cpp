@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "scene.hpp"
+#include "sim/scene.hpp"
 
 using namespace granseg;
 

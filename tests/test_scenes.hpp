@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "scene.hpp"
+#include "sim/scene.hpp"
 
 #ifndef GRANSEG_SOURCE_DIR
 #error "GRANSEG_SOURCE_DIR (the source tree, for paper_params/table1.toml) must be defined"

@@ -11,12 +11,12 @@
 #include <fstream>
 #include <string>
 
-#include "engine.hpp"
-#include "initial.hpp"
-#include "langevin.hpp"
-#include "rng.hpp"
-#include "scene.hpp"
-#include "test_scenes.hpp"
+#include "sim/engine.hpp"
+#include "sim/initial.hpp"
+#include "sim/langevin.hpp"
+#include "sim/rng.hpp"
+#include "sim/scene.hpp"
+#include "tests/test_scenes.hpp"
 
 using namespace granseg;
 

@@ -1,4 +1,4 @@
-#include "claims.hpp"
+#include "figures/pipeline/claims.hpp"
 
 #include <toml++/toml.h>
 
@@ -12,8 +12,8 @@
 #include <set>
 #include <stdexcept>
 
-#include "figure_tables.hpp"
-#include "tables.hpp"
+#include "analysis/tables.hpp"
+#include "figures/pipeline/figure_tables.hpp"
 
 namespace granseg::figures {
 namespace {

@@ -1,4 +1,4 @@
-#include "drift.hpp"
+#include "figures/pipeline/drift.hpp"
 
 #include <gsl/gsl_cdf.h>
 
@@ -11,8 +11,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "figure_tables.hpp"
-#include "tables.hpp"
+#include "analysis/tables.hpp"
+#include "figures/pipeline/figure_tables.hpp"
 
 namespace granseg::figures {
 namespace {

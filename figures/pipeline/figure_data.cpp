@@ -1,4 +1,4 @@
-#include "figure_data.hpp"
+#include "figures/pipeline/figure_data.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,15 +9,15 @@
 #include <set>
 #include <sstream>
 
-#include "disks.hpp"
-#include "domains.hpp"
-#include "figure_tables.hpp"
-#include "fits.hpp"
-#include "histogram.hpp"
-#include "reference_states.hpp"
-#include "run_file.hpp"
-#include "tables.hpp"
-#include "voronoi.hpp"
+#include "analysis/disks.hpp"
+#include "analysis/domains.hpp"
+#include "analysis/fits.hpp"
+#include "analysis/histogram.hpp"
+#include "analysis/reference_states.hpp"
+#include "analysis/run_file.hpp"
+#include "analysis/tables.hpp"
+#include "analysis/voronoi.hpp"
+#include "figures/pipeline/figure_tables.hpp"
 
 namespace granseg::figures {
 namespace fs = std::filesystem;

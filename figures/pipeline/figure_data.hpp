@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "plan.hpp"
-#include "tables.hpp"
+#include "analysis/tables.hpp"
+#include "figures/pipeline/plan.hpp"
 
 namespace granseg::figures {
 

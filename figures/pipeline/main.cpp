@@ -12,14 +12,14 @@
 #include <fstream>
 #include <memory>
 
-#include "claims.hpp"
-#include "drift.hpp"
-#include "figure_data.hpp"
-#include "granseg_version.hpp"
-#include "movie.hpp"
-#include "plan.hpp"
-#include "runner.hpp"
-#include "verdict.hpp"
+#include "figures/pipeline/claims.hpp"
+#include "figures/pipeline/drift.hpp"
+#include "figures/pipeline/figure_data.hpp"
+#include "figures/pipeline/movie.hpp"
+#include "figures/pipeline/plan.hpp"
+#include "figures/pipeline/runner.hpp"
+#include "figures/pipeline/verdict.hpp"
+#include "sim/granseg_version.hpp"
 
 namespace {
 

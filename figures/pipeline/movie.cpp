@@ -1,4 +1,4 @@
-#include "movie.hpp"
+#include "figures/pipeline/movie.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -9,9 +9,9 @@
 
 #include <unistd.h>
 
-#include "export.hpp"
-#include "plan.hpp"
-#include "run_file.hpp"
+#include "analysis/export.hpp"
+#include "analysis/run_file.hpp"
+#include "figures/pipeline/plan.hpp"
 
 namespace granseg::figures {
 namespace fs = std::filesystem;

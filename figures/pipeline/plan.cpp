@@ -1,4 +1,4 @@
-#include "plan.hpp"
+#include "figures/pipeline/plan.hpp"
 
 #include <toml++/toml.h>
 
@@ -11,10 +11,10 @@
 
 #include <unistd.h>
 
-#include "engine.hpp"
-#include "granseg_version.hpp"
-#include "scene.hpp"
-#include "toml_merge.hpp"
+#include "sim/engine.hpp"
+#include "sim/granseg_version.hpp"
+#include "sim/scene.hpp"
+#include "sim/toml_merge.hpp"
 
 namespace granseg::figures {
 namespace fs = std::filesystem;

@@ -1,6 +1,6 @@
-#include "runner.hpp"
+#include "figures/pipeline/runner.hpp"
 
-#include "run_file.hpp"
+#include "analysis/run_file.hpp"
 
 #include <fcntl.h>
 #include <sys/wait.h>
@@ -15,10 +15,10 @@
 #include <set>
 #include <thread>
 
-#include "granseg_version.hpp"
-#include "h5md_writer.hpp"
-#include "run_file.hpp"
-#include "run_lock.hpp"
+#include "analysis/run_file.hpp"
+#include "sim/granseg_version.hpp"
+#include "sim/h5md_writer.hpp"
+#include "sim/run_lock.hpp"
 
 namespace granseg::figures {
 namespace fs = std::filesystem;

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "plan.hpp"
+#include "figures/pipeline/plan.hpp"
 
 namespace granseg::figures {
 

@@ -1,4 +1,4 @@
-#include "verdict.hpp"
+#include "figures/pipeline/verdict.hpp"
 
 #include <utility>
 

@@ -4,8 +4,8 @@
 #pragma once
 #include <string>
 
-#include "claims.hpp"
-#include "plan.hpp"
+#include "figures/pipeline/claims.hpp"
+#include "figures/pipeline/plan.hpp"
 
 namespace granseg::figures {
 

@@ -11,7 +11,6 @@ target_link_libraries(granseg_sim_instrumented PUBLIC ${granseg_sim_dependencies
 target_compile_options(granseg_sim_instrumented PRIVATE -fprofile-generate -fprofile-update=single)
 
 add_executable(granseg_pgo_training pgo_training.cpp)
-target_include_directories(granseg_pgo_training PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(granseg_pgo_training PRIVATE GRANSEG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(granseg_pgo_training PRIVATE granseg_sim_instrumented granseg_warnings)
 target_link_options(granseg_pgo_training PRIVATE -fprofile-generate)

@@ -8,10 +8,10 @@
 #include <cstdio>
 #include <exception>
 
-#include "engine.hpp"
-#include "initial.hpp"
-#include "scene.hpp"
-#include "test_scenes.hpp"
+#include "sim/engine.hpp"
+#include "sim/initial.hpp"
+#include "sim/scene.hpp"
+#include "tests/test_scenes.hpp"
 
 namespace {
 
