@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "sim/hdf5_io.hpp"
+#include "sim/run_file_layout.hpp"
 
 namespace granseg::analysis {
 namespace {
@@ -39,15 +40,17 @@ RunFile::RunFile(const std::string& path) : path_(path) {
   file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (file_ < 0) throw RunFileError(path + ": cannot open");
   try {
-    for (const char* p : {"/particles/all/box/edges", "/particles/all/species", "/particles/all/radius",
-                          "/particles/all/mass", "/particles/all/position/value", "/particles/all/velocity/value"})
-      if (!link_exists(file_, p)) throw RunFileError(path + ": no " + std::string(p) + " (not a granseg run file?)");
-    const auto edges = read_all<double>(file_, path, "/particles/all/box/edges", H5T_NATIVE_DOUBLE);
+    for (const std::string& p :
+         {std::string(run_layout::kBoxEdges), std::string(run_layout::kSpecies), std::string(run_layout::kRadius),
+          std::string(run_layout::kMass), run_layout::value_of(run_layout::kPosition),
+          run_layout::value_of(run_layout::kVelocity)})
+      if (!link_exists(file_, p)) throw RunFileError(path + ": no " + p + " (not a granseg run file?)");
+    const auto edges = read_all<double>(file_, path, run_layout::kBoxEdges, H5T_NATIVE_DOUBLE);
     if (edges.size() != 2) throw RunFileError(path + ": /particles/all/box/edges must hold [Lx, Ly]");
     box_ = {edges[0], edges[1]};
-    const auto sp = read_all<int>(file_, path, "/particles/all/species", H5T_NATIVE_INT);
-    const auto r = read_all<double>(file_, path, "/particles/all/radius", H5T_NATIVE_DOUBLE);
-    const auto m = read_all<double>(file_, path, "/particles/all/mass", H5T_NATIVE_DOUBLE);
+    const auto sp = read_all<int>(file_, path, run_layout::kSpecies, H5T_NATIVE_INT);
+    const auto r = read_all<double>(file_, path, run_layout::kRadius, H5T_NATIVE_DOUBLE);
+    const auto m = read_all<double>(file_, path, run_layout::kMass, H5T_NATIVE_DOUBLE);
     if (r.size() != sp.size() || m.size() != sp.size())
       throw RunFileError(path + ": species, radius and mass have different lengths");
     radius_ = mass_ = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
@@ -64,14 +67,14 @@ RunFile::RunFile(const std::string& path) : path_(path) {
       if (r[i] != radius_[sp[i]] || m[i] != mass_[sp[i]])
         throw RunFileError(path + ": particles of species " + species_name(sp[i]) + " differ in radius or mass");
     }
-    const auto steps = read_all<long long>(file_, path, "/particles/all/position/step", H5T_NATIVE_LLONG);
+    const auto steps = read_all<long long>(file_, path, run_layout::step_of(run_layout::kPosition), H5T_NATIVE_LLONG);
     steps_.assign(steps.begin(), steps.end());
-    times_ = read_all<double>(file_, path, "/particles/all/position/time", H5T_NATIVE_DOUBLE);
+    times_ = read_all<double>(file_, path, run_layout::time_of(run_layout::kPosition), H5T_NATIVE_DOUBLE);
     if (times_.size() != steps_.size()) throw RunFileError(path + ": position step and time differ in length");
     compacity_ = std::numeric_limits<double>::quiet_NaN();
     complete_ = false;
-    if (link_exists(file_, "/parameters")) {
-      hid_t g = H5Gopen2(file_, "/parameters", H5P_DEFAULT);
+    if (link_exists(file_, run_layout::kParameters)) {
+      hid_t g = H5Gopen2(file_, run_layout::kParameters, H5P_DEFAULT);
       // Both are optional (files of other programs); one that is there must read as one number.
       int complete = 0;
       const h5::ReadStatus compacity_status = h5::read_scalar_attribute(g, "compacity", H5T_NATIVE_DOUBLE, &compacity_);
@@ -132,8 +135,8 @@ void RunFile::read_vectors(const std::string& name, std::size_t k, std::vector<d
 
 void RunFile::read_frame(std::size_t k, std::vector<double>* x, std::vector<double>* y, std::vector<double>* vx,
                          std::vector<double>* vy) const {
-  read_vectors("/particles/all/position/value", k, x, y);
-  read_vectors("/particles/all/velocity/value", k, vx, vy);
+  read_vectors(run_layout::value_of(run_layout::kPosition), k, x, y);
+  read_vectors(run_layout::value_of(run_layout::kVelocity), k, vx, vy);
 }
 
 RunFile::Series RunFile::read_series(const std::string& group) const {

@@ -18,6 +18,7 @@
 #include "analysis/tables.hpp"
 #include "analysis/voronoi.hpp"
 #include "figures/pipeline/figure_tables.hpp"
+#include "sim/run_file_layout.hpp"
 
 namespace granseg::figures {
 namespace fs = std::filesystem;
@@ -81,7 +82,7 @@ struct TimeSeries {
 TimeSeries measure_series(const RunFile& f, const std::string& measure) {
   TimeSeries s;
   if (measure == "W") {
-    const RunFile::Series w = f.read_series("/observables/W");
+    const RunFile::Series w = f.read_series(run_layout::observable("W"));
     s.t = w.time;
     s.y = w.value;
     return s;
@@ -385,7 +386,7 @@ void snapshots(const FigurePlan& plan, const PlanPaths& paths, std::vector<Table
       panel.rows.push_back({x[j], y[j], f.radius()[f.species()[j]], static_cast<double>(f.species()[j])});
     data.push_back(std::move(panel));
     const CDisks c = select_c(x, y, f.species(), f.radius()[kC]);
-    const RunFile::Series w = f.read_series("/observables/W");
+    const RunFile::Series w = f.read_series(run_layout::observable("W"));
     const auto wk = std::find(w.step.begin(), w.step.end(), f.steps()[k]);
     shown.rows.push_back({static_cast<double>(i), t, panels[i].first->compacity,
                           wk == w.step.end() ? kNaN : w.value[wk - w.step.begin()],
