@@ -37,7 +37,11 @@ else()
 endif()
 option(GRANSEG_PGO "Profile-guided build of the engine (GCC)" ${pgo_default})
 if(GRANSEG_PGO)
-  set(GRANSEG_PGO_STAMP ${CMAKE_CURRENT_BINARY_DIR}/pgo_profile.stamp)
+  # Its files in a folder of its own: the training's raw counts under pgo/training/, and under
+  # pgo/counts/ each count where -fprofile-use=pgo/counts looks for it (that folder followed by
+  # the absolute path of the object it belongs to).
+  set(GRANSEG_PGO_DIR ${CMAKE_CURRENT_BINARY_DIR}/pgo)
+  set(GRANSEG_PGO_STAMP ${GRANSEG_PGO_DIR}/profile.stamp)
   set(GRANSEG_PGO_OBJECT_DIR ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/granseg_sim.dir)
   add_subdirectory(training)
   add_dependencies(granseg_sim granseg_pgo_profile)
@@ -46,5 +50,5 @@ if(GRANSEG_PGO)
   # optimised as without a profile.
   set_source_files_properties(engine.cpp neighbours.cpp PROPERTIES
     OBJECT_DEPENDS ${GRANSEG_PGO_STAMP}
-    COMPILE_OPTIONS "-fprofile-use;-fprofile-partial-training;-Wno-missing-profile")
+    COMPILE_OPTIONS "-fprofile-use=${GRANSEG_PGO_DIR}/counts;-fprofile-partial-training;-Wno-missing-profile")
 endif()
