@@ -99,7 +99,6 @@ void write_checkpoint_file(const std::string& file_path, const std::string& scen
   check(H5Fclose(f), "closing a checkpoint file");
 }
 
-
 // Reads the checkpoint file of a .part, both opened read-only, after checking that they continue
 // the same run: nothing in either file changes unless all of it is sound. Returns the .part's
 // scene text.
@@ -181,7 +180,6 @@ std::string read_checkpoint(const std::string& part, const std::string& checkpoi
   cp->window_span = H5Aexists(g, "window_span") > 0 ? read.attribute_of(g, "window_span", 1) : 1;
   return stored_scene;
 }
-
 
 // Cuts every time series of the open .part back to the rows before the checkpoint's next frame
 // (the resumed run records the rest again). Every series is read and checked before any is cut,

@@ -8,7 +8,10 @@
 #include "sim/collision.hpp"
 #include "sim/event_queue.hpp"
 #include "sim/langevin.hpp"
+#include "sim/langevin_drive.hpp"
 #include "sim/neighbours.hpp"
+#include "sim/pair_prediction.hpp"
+#include "tests/test_scenes.hpp"
 
 using namespace granseg;
 
@@ -255,4 +258,56 @@ TEST(Neighbours, VerletListHoldsExactlyThePairsWithinTheSkin) {
   });
   EXPECT_EQ(found, expected);
   EXPECT_GT(expected, 100u);
+}
+
+// ---- the engine's parts, alone ----
+
+// The sweep and a collision update a particle by one rule (langevin_drive.hpp's apply_step): a
+// particle last updated at the previous window start gets, from the sweep and from
+// update_velocity with the same noise draws, the same velocity, to the round-off of the drive's
+// phase (the sweep remembers the response at the window start, update_velocity turns the phase
+// from the new one). Exact update, and first-order (no phase involved: the same bits).
+TEST(LangevinDrive, SweepAndCollisionUpdateApplyTheSameStep) {
+  for (VelocityUpdate rule : {VelocityUpdate::kExact, VelocityUpdate::kFirstOrder}) {
+    Scene scene = granseg::testing::standard_scene(0.03, 0.015, 4, 20, 1.0);
+    scene.timing.velocity_update = rule;
+    const double h = 0.5 * scene.timing.t_minupdate;
+    const std::int64_t k = 1234;  // a window start where the drive's phase is far from zero
+    const double t_prev = static_cast<double>(k - 1) * h, t = static_cast<double>(k) * h;
+    for (std::uint8_t species : {std::uint8_t{kC}, std::uint8_t{kP}}) {
+      const ParticleRecord start{0.01, 0.005, 0.03, -0.02, t_prev, t_prev, -1e300, 0, species};
+      Particles swept = {start};
+      LangevinDrive by_sweep(scene);
+      by_sweep.start_window(t_prev);
+      RandomStream rng_sweep(scene.random_stream, 7);
+      by_sweep.sweep(swept, k, 1, h, rng_sweep);
+      ParticleRecord collided = start;
+      LangevinDrive by_collision(scene);
+      by_collision.start_window(t);
+      RandomStream rng_collision(scene.random_stream, 7);
+      by_collision.update_velocity(collided, t, rng_collision);
+      const double tolerance = rule == VelocityUpdate::kExact ? 1e-15 : 0.0;  // m/s, against |v| ~ 0.04
+      EXPECT_NEAR(swept[0].vx, collided.vx, tolerance) << "species " << int(species);
+      EXPECT_NEAR(swept[0].vy, collided.vy, tolerance) << "species " << int(species);
+      EXPECT_NE(swept[0].vx, start.vx);  // updated at all
+      EXPECT_EQ(swept[0].t_vel, t);
+      EXPECT_EQ(collided.t_vel, t);
+      EXPECT_EQ(swept[0].x, start.x + start.vx * (t - t_prev));  // and drifted
+    }
+  }
+}
+
+// Pair prediction is a pure function of the two records, the same to the bit in either order.
+TEST(PairPrediction, ContactTimeIsSymmetricAndMatchesTheHeadOnCase) {
+  const Radii radius = {0.75e-3, 0.54e-3};
+  // c at x = 2 mm moving right at 1 m/s, p at x = 10 mm at rest, both clocks at 0.5 s.
+  const ParticleRecord c{0.002, 0.005, 1.0, 0.0, 0.5, 0.5, -1e300, 0, kC},
+      p{0.01, 0.005, 0.0, 0.0, 0.5, 0.5, -1e300, 0, kP};
+  const double expected = 0.5 + (0.008 - radius[kC] - radius[kP]) / 1.0;
+  EXPECT_NEAR(predict_contact(c, p, radius, 1.0), expected, 1e-15);
+  EXPECT_EQ(predict_contact(c, p, radius, 1.0), predict_contact(p, c, radius, 1.0));
+  EXPECT_EQ(predict_contact(c, p, radius, 0.505), kNever);  // after the horizon
+  int wall = -1;
+  EXPECT_NEAR(wall_contact_time(c, radius[kC], Box{0.02, 0.01}, &wall), 0.5 + (0.018 - radius[kC]) / 1.0, 1e-15);
+  EXPECT_EQ(wall, kRightWall);
 }
