@@ -177,7 +177,7 @@ class WindowLoop final : public EngineImpl {
   void run_window_events() {
     const BothCurrent current{&p_};
     const double t_end = window_end();
-    const std::uint64_t limit = window_event_limit(), watch_from = window_event_limit() / 2;
+    const std::uint64_t limit = window_event_limit(), watch_from = limit / 2;
     std::uint64_t window_events = 0;
     while (!queue_.empty()) {
       const Event e = queue_.top();

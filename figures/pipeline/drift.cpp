@@ -13,6 +13,7 @@
 
 #include "analysis/tables.hpp"
 #include "figures/pipeline/figure_tables.hpp"
+#include "figures/pipeline/plan.hpp"
 
 namespace granseg::figures {
 namespace {
@@ -137,13 +138,7 @@ void write_measures(const std::string& path, const std::vector<Measure>& measure
     }
     text << (m.resolution ? " resolution\n" : " statistical\n");
   }
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream f(temporary);
-    f << text.str();
-    if (!f) throw std::runtime_error("cannot write " + temporary);
-  }
-  fs::rename(temporary, path);
+  write_atomically(path, text.str());
 }
 
 std::vector<Measure> read_measures(const std::string& path) {
