@@ -79,6 +79,7 @@ std::vector<Peak> find_peaks(const Histogram& h, double min_relative_height) {
     const double d = h.density[k];
     if (d < min_relative_height * highest || d <= 0) continue;
     Peak p;
+    p.bin = k;
     p.position = h.centre(k);
     p.height = d;
     const Walk l = walk(h, k, -1, 0.75 * d, &p.left);
@@ -98,8 +99,7 @@ std::vector<Peak> find_peaks(const Histogram& h, double min_relative_height) {
 double peak_prominence_significance(const Histogram& h, const Peak& peak, double variance_inflation) {
   const auto& d = h.density;
   if (d.empty() || h.samples == 0) return 0;
-  const auto k = static_cast<std::size_t>(
-      std::clamp<long>(std::lround((peak.position - h.low) / h.bin_width() - 0.5), 0, static_cast<long>(d.size()) - 1));
+  const std::size_t k = std::min(peak.bin, d.size() - 1);
   auto lowest_towards = [&](int step) {
     double lowest = d[k];
     for (long i = static_cast<long>(k) + step;; i += step) {
@@ -109,10 +109,14 @@ double peak_prominence_significance(const Histogram& h, const Peak& peak, double
     }
   };
   const double col = std::max(lowest_towards(-1), lowest_towards(+1));
-  // density = count / (samples * bin width), so var(density) = density / (samples * bin width).
-  const double per_count = 1.0 / (static_cast<double>(h.samples) * h.bin_width());
-  const double error = std::sqrt(variance_inflation * per_count * (d[k] + col));
+  const double error = std::sqrt(variance_inflation * (d[k] + col) / (static_cast<double>(h.samples) * h.bin_width()));
   return error > 0 ? (d[k] - col) / error : 0.0;
+}
+
+double density_error(const Histogram& h, std::size_t bin, double variance_inflation) {
+  if (bin >= h.density.size() || h.samples == 0) return NAN;
+  // density = count / (samples * bin width), so var(density) = density / (samples * bin width).
+  return std::sqrt(variance_inflation * h.density[bin] / (static_cast<double>(h.samples) * h.bin_width()));
 }
 
 }  // namespace granseg::analysis

@@ -25,7 +25,8 @@ enum class PeakWidthStatus { kOk, kOpenLow, kOpenHigh, kOpenBoth };
 const char* to_string(PeakWidthStatus s);
 
 struct Peak {
-  double position = 0;  // centre of the peak bin
+  std::size_t bin = 0;  // the peak bin
+  double position = 0;  // its centre
   double height = 0;    // density at the peak
   PeakWidthStatus status = PeakWidthStatus::kOk;
   double left = 0, right = 0;  // 3/4-maximum crossings (linear between bin centres); valid if kOk
@@ -43,5 +44,9 @@ std::vector<Peak> find_peaks(const Histogram& h, double min_relative_height = 0.
 // the peak bin and that bin. `variance_inflation` (>= 1) scales the Poisson variance for samples
 // that are not independent (the same cells seen in correlated frames).
 double peak_prominence_significance(const Histogram& h, const Peak& peak, double variance_inflation);
+
+// The standard error of bin `bin`'s density: Poisson in its count, the variance scaled by
+// `variance_inflation` as above.
+double density_error(const Histogram& h, std::size_t bin, double variance_inflation);
 
 }  // namespace granseg::analysis

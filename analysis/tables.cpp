@@ -176,4 +176,10 @@ Table read_table(const std::string& path) {
   return parse_block(path, lines);
 }
 
+std::string significant(double v, int digits) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
+}
+
 }  // namespace granseg::analysis

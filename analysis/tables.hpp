@@ -37,4 +37,7 @@ void write_tables(const std::string& path, const std::vector<Table>& tables);  /
 // Reads every block; throws std::runtime_error naming the file and line on unreadable input.
 std::vector<Table> read_tables(const std::string& path);
 
+// v to `digits` significant figures (%g), as the tables' keys and the reports show numbers.
+std::string significant(double v, int digits);
+
 }  // namespace granseg::analysis

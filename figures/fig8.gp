@@ -5,7 +5,7 @@ set title 'Fig. 8: histogram peaks and 3/4-maximum widths'
 set xlabel 'compacity C'
 set ylabel 'density {/Symbol r} / width'
 set key top left
-# Columns: C rule peak_index position height width_3/4 width_status significance; the paper's
+# Columns: C rule peak_index position height width_3/4 width_status significance height_error; the paper's
 # rule (rule 0) and peaks standing 3 standard errors out of the histogram.
 sig(s) = s >= 3
 plot data index 0 using 1:($2 == 0 && $3 == 0 && sig($8) ? $4 : 1/0) with linespoints lt 1 pt 5 title 'leftmost peak', \

@@ -416,7 +416,7 @@ std::vector<double> values_with_counts(const std::vector<int>& counts) {
 }
 }  // namespace
 
-TEST(Histogram, ProminenceOfALonePeakIsItsCountsSquareRoot) {
+TEST(Histogram, ALonePeaksProminenceAndHeightErrorArePoisson) {
   // Every sample in one bin: the key col is the zero density beyond the range, so the peak
   // stands sqrt(count / inflation) standard errors out (Poisson, variance times the inflation).
   const Histogram h = normalized_histogram(std::vector<double>(400, 0.3), 0.0, 1.0, 25);
@@ -424,6 +424,12 @@ TEST(Histogram, ProminenceOfALonePeakIsItsCountsSquareRoot) {
   ASSERT_EQ(peaks.size(), 1u);
   EXPECT_NEAR(peak_prominence_significance(h, peaks[0], 1.0), 20.0, 1e-9);
   EXPECT_NEAR(peak_prominence_significance(h, peaks[0], 4.0), 10.0, 1e-9);
+  // Its density, 400 / (400 * 0.04) = 25, has the Poisson error sqrt(400) / (400 * 0.04) = 1.25,
+  // doubled when the variance is inflated four times.
+  EXPECT_EQ(peaks[0].bin, 7u);
+  EXPECT_NEAR(density_error(h, peaks[0].bin, 1.0), 1.25, 1e-12);
+  EXPECT_NEAR(density_error(h, peaks[0].bin, 4.0), 2.5, 1e-12);
+  EXPECT_TRUE(std::isnan(density_error(h, 25, 1.0)));  // no such bin
   // Two bins of 100 and 300 samples next to each other at the low end: the smaller is a shoulder
   // of the larger, not a peak; the larger's col is the zero beyond the range on its far side.
   std::vector<double> v(100, 0.01);

@@ -27,11 +27,7 @@ struct DataError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
+std::string fmt(double v) { return analysis::significant(v, 4); }
 std::string pm(double v, double e) { return fmt(v) + " +- " + fmt(e); }
 
 // A figure's data: the blocks of one file, found by their kind and keys.

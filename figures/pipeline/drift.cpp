@@ -32,11 +32,7 @@ std::string error_of(const std::string& name) {
   return "";
 }
 
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
+std::string fmt(double v) { return analysis::significant(v, 4); }
 
 double as_number(const std::string& text) {
   try {
@@ -78,7 +74,9 @@ void column_measures(const Table& t, const std::string& label, const std::string
   }
 }
 
-// The highest peak of each compacity and peak rule, its position judged to the histogram's bin.
+// Each significant peak of each compacity and peak rule, in order of position: its position,
+// judged to the histogram's bin, and its height with its standard error; and their number. Not
+// only the highest: where two peaks have near-equal heights, which is highest is chance.
 void peak_measures(const std::vector<Table>& tables, const std::string& source, std::vector<Measure>& out) {
   double bin = NAN;
   for (const auto& t : tables)
@@ -91,17 +89,29 @@ void peak_measures(const std::vector<Table>& tables, const std::string& source, 
     const std::string* h = t.key(layout::kBlock);
     if (!h || *h != layout::kPeaksBlock) continue;
     const auto c = t.column("C", source), rule = t.column("rule", source), position = t.column("position", source),
-               height = t.column("height", source);
-    std::map<std::pair<double, double>, std::size_t> main;
+               height = t.column("height", source), significance = t.column("significance", source);
+    const std::vector<double> height_error =
+        t.has_column("height_error") ? t.column("height_error", source) : std::vector<double>(c.size(), NAN);
+    std::map<std::pair<double, double>, std::vector<std::size_t>> peaks;  // rows by (C, rule), in position order
     for (std::size_t i = 0; i < c.size(); ++i) {
-      const auto k = std::make_pair(c[i], rule[i]);
-      if (!main.count(k) || height[i] > height[main[k]]) main[k] = i;
+      auto& rows = peaks[{c[i], rule[i]}];
+      if (significance[i] >= layout::kPeakSignificance) rows.push_back(i);
     }
-    for (const auto& [k, i] : main)
-      out.push_back({"peaks/C=" + fmt(k.first) + "/rule=" + fmt(k.second) + "/main_position", position[i], bin, true});
+    for (auto& [k, rows] : peaks) {
+      std::sort(rows.begin(), rows.end(), [&](std::size_t x, std::size_t y) { return position[x] < position[y]; });
+      const std::string label = "peaks/C=" + fmt(k.first) + "/rule=" + fmt(k.second);
+      out.push_back({label + "/count", static_cast<double>(rows.size()), 0, true});
+      for (std::size_t n = 0; n < rows.size(); ++n) {
+        const std::string peak = label + "/peak=" + std::to_string(n + 1);
+        out.push_back({peak + "/position", position[rows[n]], bin, true});
+        out.push_back({peak + "/height", height[rows[n]], height_error[rows[n]], false});
+      }
+    }
     return;
   }
 }
+
+bool usable(const Measure& m) { return std::isfinite(m.value) && std::isfinite(m.error) && m.error > 0; }
 
 }  // namespace
 
@@ -117,19 +127,91 @@ std::vector<Measure> figure_measures(const std::string& id, const std::string& d
       std::string label = block_label(t);
       if (const int n = seen[label]++; n > 0) label.append(1, '#').append(std::to_string(n + 1));
       key_measures(t, label, out);
-      column_measures(t, label, path, out);
+      const std::string* holds = t.key(layout::kBlock);
+      if (!holds || *holds != layout::kPeaksBlock) column_measures(t, label, path, out);  // peaks: peak_measures
     }
     peak_measures(tables, path, out);
   }
   return out;
 }
 
+std::string measure_group(const std::string& name) {
+  std::string group;
+  std::istringstream parts(name);
+  for (std::string part; std::getline(parts, part, '/');) {
+    if (part.rfind("C=", 0) == 0 || part.rfind("x=", 0) == 0 || part.rfind("peak=", 0) == 0) continue;
+    group += (group.empty() ? "" : "/") + part;
+  }
+  return group;
+}
+
+RealisationScales realisation_scales(const std::vector<Measure>& first, const std::vector<Measure>& second) {
+  std::map<std::string, const Measure*> by_name;
+  for (const auto& m : second) by_name[m.name] = &m;
+  struct Sum {
+    double chi2 = 0;
+    int n = 0;
+  };
+  std::map<std::string, Sum> groups;
+  for (const auto& a : first) {
+    const auto it = by_name.find(a.name);
+    if (a.resolution || it == by_name.end() || !usable(a) || !usable(*it->second)) continue;
+    const Measure& b = *it->second;
+    if (a.value == b.value && a.error == b.error) continue;
+    Sum& g = groups[measure_group(a.name)];
+    g.chi2 += (a.value - b.value) * (a.value - b.value) / (a.error * a.error + b.error * b.error);
+    ++g.n;
+  }
+  Sum pooled;
+  RealisationScales scales;
+  const auto scale = [](const Sum& s) { return RealisationScale{std::max(1.0, std::sqrt(s.chi2 / s.n)), s.n}; };
+  for (const auto& [group, sum] : groups) {
+    if (sum.n >= kMinGroup) {
+      scales[group] = scale(sum);
+    } else {
+      pooled.chi2 += sum.chi2;
+      pooled.n += sum.n;
+    }
+  }
+  if (pooled.n > 0) scales[kPooledGroup] = scale(pooled);
+  return scales;
+}
+
+RealisationScale scale_of(const RealisationScales& scales, const std::string& name) {
+  if (const auto it = scales.find(measure_group(name)); it != scales.end()) return it->second;
+  if (const auto it = scales.find(kPooledGroup); it != scales.end()) return it->second;
+  return {};
+}
+
+std::vector<std::string> realisation_dependent(const std::vector<Measure>& first, const std::vector<Measure>& second) {
+  std::map<std::string, const Measure*> by_name;
+  for (const auto& m : second) by_name[m.name] = &m;
+  std::vector<std::string> out;
+  for (const auto& a : first) {
+    if (!a.resolution) continue;
+    const auto it = by_name.find(a.name);
+    if (it == by_name.end() || !(std::abs(it->second->value - a.value) <= a.error * (1 + 1e-9))) out.push_back(a.name);
+  }
+  return out;
+}
+
+namespace {
+constexpr const char* kScaleRow = "realisation_scale";
+}
+
 void write_measures(const std::string& path, const std::vector<Measure>& measures,
-                    const std::vector<std::string>& provenance) {
+                    const std::vector<std::string>& provenance, const RealisationScales& scales) {
   std::ostringstream text;
   for (const auto& line : provenance) text << "# " << line << "\n";
-  text << "# name value error kind (error: standard error, or for kind resolution the bin width)\n";
   char b[64];
+  if (!scales.empty())
+    text << "# " << kScaleRow << " GROUP FACTOR DOF: the errors' multiplier for a quantity (\"" << kPooledGroup
+         << "\": those at fewer than " << kMinGroup << " points), from DOF measures of two realisations\n";
+  for (const auto& [group, scale] : scales) {
+    std::snprintf(b, sizeof b, " %.6g %d\n", scale.factor, scale.dof);
+    text << kScaleRow << " " << group << b;
+  }
+  text << "# name value error kind (error: standard error, or for kind resolution the bin width)\n";
   for (const auto& m : measures) {
     text << m.name;
     for (double v : {m.value, m.error}) {
@@ -141,42 +223,50 @@ void write_measures(const std::string& path, const std::vector<Measure>& measure
   write_atomically(path, text.str());
 }
 
-std::vector<Measure> read_measures(const std::string& path) {
+Reference read_measures(const std::string& path) {
   std::ifstream f(path);
   if (!f) throw std::runtime_error("cannot read " + path);
-  std::vector<Measure> out;
+  Reference out;
   std::string line;
   for (int number = 1; std::getline(f, line); ++number) {
     if (line.empty() || line[0] == '#') continue;
     std::istringstream row(line);
-    Measure m;
-    std::string value, error, kind, rest;
-    row >> m.name >> value >> error >> kind;
-    m.value = as_number(value);
-    m.error = as_number(error);
+    std::string name, value, error, kind, rest;
+    row >> name >> value >> error;
+    const auto where = [&] { return path + ":" + std::to_string(number) + ": "; };
+    row >> kind;
+    if (name == kScaleRow) {  // realisation_scale GROUP FACTOR DOF
+      const double factor = as_number(error), dof = as_number(kind);
+      if (value.empty() || !(factor >= 1) || !(dof >= 1 && dof == std::floor(dof) && dof < 1e9) || (row >> rest))
+        throw std::runtime_error(where() + "expected \"" + kScaleRow +
+                                 " GROUP FACTOR DOF\" (FACTOR >= 1, DOF an integer >= 1), got \"" + line + "\"");
+      out.scales[value] = {factor, static_cast<int>(dof)};
+      continue;
+    }
+    Measure m{name, as_number(value), as_number(error), kind == "resolution"};
     if (m.name.empty() || (kind != "statistical" && kind != "resolution") || (row >> rest))
-      throw std::runtime_error(path + ":" + std::to_string(number) +
-                               ": expected \"name value error statistical|resolution\", got \"" + line + "\"");
-    m.resolution = kind == "resolution";
-    out.push_back(m);
+      throw std::runtime_error(where() + "expected \"name value error statistical|resolution\", got \"" + line + "\"");
+    out.measures.push_back(m);
   }
   return out;
 }
 
-double bonferroni_z(int n, double false_alarm) { return gsl_cdf_ugaussian_Qinv(false_alarm / (2.0 * std::max(n, 1))); }
+double bonferroni_z(int n, double false_alarm, int dof) {
+  const double tail = false_alarm / (2.0 * std::max(n, 1));
+  return dof > 0 ? gsl_cdf_tdist_Qinv(tail, dof) : gsl_cdf_ugaussian_Qinv(tail);
+}
 
 std::string DriftResult::text() const {
   std::string s = std::to_string(compared) + " measures compared";
+  if (scaled > 0) s += ", " + std::to_string(scaled) + " with errors scaled by the scatter between realisations";
   if (statistical > 0)
-    s += "; the largest difference " + fmt(worst_z) + " combined errors (" + worst + "), the threshold " +
-         fmt(z_threshold);
-  if (missing > 0) s += "; " + std::to_string(missing) + " missing from the new tables";
+    s += "; nearest its threshold: " + fmt(worst_z) + " combined errors (" + worst + "), threshold " +
+         fmt(worst_threshold);
   for (const auto& d : drifted) s += "; DRIFT " + d;
   return s;
 }
 
-DriftResult compare_measures(const std::vector<Measure>& now, const std::vector<Measure>& reference,
-                             double false_alarm) {
+DriftResult compare_measures(const std::vector<Measure>& now, const Reference& reference, double false_alarm) {
   std::map<std::string, const Measure*> by_name;
   for (const auto& m : now) by_name[m.name] = &m;
   struct Pair {
@@ -184,7 +274,7 @@ DriftResult compare_measures(const std::vector<Measure>& now, const std::vector<
   };
   std::vector<Pair> statistical, resolution;
   DriftResult r;
-  for (const auto& ref : reference) {
+  for (const auto& ref : reference.measures) {
     const auto it = by_name.find(ref.name);
     if (it == by_name.end()) {
       ++r.missing;
@@ -203,15 +293,19 @@ DriftResult compare_measures(const std::vector<Measure>& now, const std::vector<
   }
   r.compared = static_cast<int>(statistical.size() + resolution.size());
   r.statistical = static_cast<int>(statistical.size());
-  r.z_threshold = bonferroni_z(static_cast<int>(statistical.size()), false_alarm);
   for (const auto& [ref, m] : statistical) {
-    const double e = std::hypot(ref->error, m->error), z = std::abs(m->value - ref->value) / e;
+    const RealisationScale scale = scale_of(reference.scales, ref->name);
+    r.scaled += scale.dof > 0 ? 1 : 0;
+    const double threshold = bonferroni_z(r.statistical, false_alarm, scale.dof);
+    const double e = scale.factor * std::hypot(ref->error, m->error), z = std::abs(m->value - ref->value) / e;
     const std::string numbers = ref->name + ": " + fmt(m->value) + " against " + fmt(ref->value) + " +- " + fmt(e);
-    if (r.worst.empty() || !(z <= r.worst_z)) {  // a NaN value is the worst there is
+    if (r.worst.empty() || !(z / threshold <= r.worst_z / r.worst_threshold)) {  // a NaN value is the worst there is
       r.worst_z = std::isfinite(z) ? z : INFINITY;
+      r.worst_threshold = threshold;
       r.worst = numbers;
     }
-    if (!(z <= r.z_threshold)) r.drifted.push_back(numbers + " (" + fmt(z) + " combined errors)");
+    if (!(z <= threshold))
+      r.drifted.push_back(numbers + " (" + fmt(z) + " combined errors, threshold " + fmt(threshold) + ")");
   }
   for (const auto& [ref, m] : resolution) {
     if (!(std::abs(m->value - ref->value) <= ref->error * (1 + 1e-9)))

@@ -30,11 +30,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Voronoi histograms: normalised density in [0, 1] (1 = hexagonal close packing), 25 bins.
 constexpr int kVoronoiBins = 25;
 
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
+std::string fmt(double v) { return analysis::significant(v, 6); }
 
 void key(Table& t, const std::string& name, double v) { t.keys.emplace_back(name, fmt(v)); }
 void key(Table& t, const std::string& name, const std::string& v) { t.keys.emplace_back(name, v); }
@@ -545,6 +541,7 @@ struct RuleHistogram {
   Histogram histogram;
   std::vector<Peak> peaks;
   std::vector<double> significance;  // each peak's prominence in standard errors
+  std::vector<double> height_error;  // each peak's density's standard error
 };
 
 struct VoronoiResult {
@@ -558,8 +555,10 @@ RuleHistogram rule_histogram(const std::vector<double>& rho, double variance_inf
   RuleHistogram r;
   r.histogram = normalized_histogram(rho, 0.0, 1.0, kVoronoiBins);
   r.peaks = find_peaks(r.histogram);
-  for (const Peak& pk : r.peaks)
+  for (const Peak& pk : r.peaks) {
     r.significance.push_back(peak_prominence_significance(r.histogram, pk, variance_inflation));
+    r.height_error.push_back(density_error(r.histogram, pk.bin, variance_inflation));
+  }
   return r;
 }
 
@@ -605,9 +604,7 @@ std::pair<double, double> main_peak(const RuleHistogram& v) {
   const auto& d = v.histogram.density;
   std::vector<std::size_t> bins;
   for (std::size_t k = 0; k < v.peaks.size(); ++k)
-    if (v.significance[k] >= layout::kPeakSignificance)
-      bins.push_back(static_cast<std::size_t>(
-          std::lround((v.peaks[k].position - v.histogram.low) / v.histogram.bin_width() - 0.5)));
+    if (v.significance[k] >= layout::kPeakSignificance) bins.push_back(v.peaks[k].bin);
   if (bins.empty()) return {kNaN, kNaN};
   std::vector<std::size_t> edges{0};
   for (std::size_t k = 1; k < bins.size(); ++k)
@@ -633,9 +630,10 @@ Table peaks_table(std::vector<Table>& tables, const std::vector<VoronoiResult>& 
   t.comments.push_back(
       "rule: 0 the paper's (unbounded cells discarded), 1 cells clipped to the box; width_3/4: nan "
       "where the peak has no 3/4-maximum width (width_status: 0 ok, 1 open below, 2 open above, 3 "
-      "both); significance: prominence over its key col, in standard errors of the two bins "
-      "(Poisson, inflated for correlated frames)");
-  t.columns = {"C", "rule", "peak_index", "position", "height", "width_3/4", "width_status", "significance"};
+      "both); significance: prominence over its key col, in standard errors of the two bins; "
+      "height_error: the peak bin's standard error (both Poisson, inflated for correlated frames)");
+  t.columns = {"C",         "rule",         "peak_index",   "position",    "height",
+               "width_3/4", "width_status", "significance", "height_error"};
   for (int rule = 0; rule < 2; ++rule)
     for (const VoronoiResult& v : results) {
       const RuleHistogram& h = rule == 0 ? v.paper : v.clipped;
@@ -643,7 +641,7 @@ Table peaks_table(std::vector<Table>& tables, const std::vector<VoronoiResult>& 
         const Peak& pk = h.peaks[i];
         t.rows.push_back({v.compacity, static_cast<double>(rule), static_cast<double>(i), pk.position, pk.height,
                           pk.status == PeakWidthStatus::kOk ? pk.width() : kNaN, static_cast<double>(pk.status),
-                          h.significance[i]});
+                          h.significance[i], h.height_error[i]});
       }
     }
   return t;

@@ -2,7 +2,7 @@
 // a profile), simulates the ones the cache lacks, writes the data table and plots it with the
 // figure's gnuplot script; `check` tests the paper's claim on a data table; `report` writes
 // figures/out/REPORT.md, and with --reference the drift of every figure's measures from an
-// accepted run's, which `reference` writes (figures/reference/).
+// accepted paper-profile run's, which `reference` writes (figures/reference/).
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -12,6 +12,7 @@
 #include <fstream>
 #include <memory>
 
+#include "analysis/tables.hpp"
 #include "figures/pipeline/claims.hpp"
 #include "figures/pipeline/drift.hpp"
 #include "figures/pipeline/figure_data.hpp"
@@ -36,7 +37,8 @@ struct Options {
   bool no_plot = false;
   bool skip_missing = false;
   std::string launcher = "local";
-  int first_seed = 1;  // the realisation: run k of a point has seed first_seed + k - 1
+  int first_seed = 1;   // the realisation: run k of a point has seed first_seed + k - 1
+  int second_seed = 2;  // reference: the first seed of the realisation that measures the scatter
   MovieOptions movie;
   std::string movie_source;  // a run file (.h5) or a figure whose first run is shown
   std::string reference;     // folder of accepted measures files (report --reference, reference --to)
@@ -121,8 +123,9 @@ int make(const Options& o, const std::string& granseg) {
   for (const auto& plan : plans) {
     write_figure_data(plan, paths_of(o), {commit}, data_dir(o));
     if (!o.no_plot) plot(plan, o, commit);
-    std::fprintf(stderr, "granseg-figure: %s written: %s/%s.{png,pdf}, data %s/%s.dat\n", plan.id.c_str(),
-                 plot_dir(o).c_str(), plan.id.c_str(), data_dir(o).c_str(), plan.id.c_str());
+    const std::string plots = o.no_plot ? "" : plot_dir(o) + "/" + plan.id + ".{png,pdf}, ";
+    std::fprintf(stderr, "granseg-figure: %s written: %sdata %s/%s.dat\n", plan.id.c_str(), plots.c_str(),
+                 data_dir(o).c_str(), plan.id.c_str());
   }
   std::fprintf(stderr, "granseg-figure: %zu figure(s) in %.1f s wall\n", plans.size(),
                std::chrono::duration<double>(Clock::now() - start).count());
@@ -223,12 +226,43 @@ std::vector<std::string> provenance(const std::string& id, const Options& o) {
   return lines;
 }
 
+// A figure's reference: its measures, and how far their errors fall short of the scatter between
+// realisations. A figure of one run per point needs a second realisation (first seed
+// o.second_seed) to measure it; one of several runs per point has it in its errors already.
 int write_reference(const Options& o) {
   fs::create_directories(o.reference);
+  Options second = o;
+  second.first_seed = o.second_seed;
   for (const auto& id : expand(o)) {
-    const std::vector<Measure> m = figure_measures(id, data_dir(o));
-    write_measures(measures_path(o.reference, id), m, provenance(id, o));
-    std::fprintf(stderr, "granseg-figure: wrote %s (%zu measures)\n", measures_path(o.reference, id).c_str(), m.size());
+    std::vector<Measure> m = figure_measures(id, data_dir(o));
+    std::vector<std::string> lines = provenance(id, o);
+    RealisationScales scales;
+    const FigurePlan plan = plan_figure(id, o.profile, paths_of(o), o.first_seed);
+    if (plan.runs_per_point > 1) {
+      lines.push_back("errors: the scatter between each point's " + std::to_string(plan.runs_per_point) +
+                      " runs, pooled over the points");
+    } else {
+      const std::string other = data_dir(second) + "/" + id + ".dat";
+      if (!fs::exists(other))
+        throw PlanError(id + " has one run per point, so its reference needs a second realisation: " + other +
+                        " is missing (make " + id + " PROFILE=" + o.profile +
+                        " FIRST_SEED=" + std::to_string(o.second_seed) + ")");
+      const std::vector<Measure> m2 = figure_measures(id, data_dir(second));
+      scales = realisation_scales(m, m2);
+      const std::vector<std::string> dependent = realisation_dependent(m, m2);
+      std::erase_if(m, [&](const Measure& x) {
+        return std::find(dependent.begin(), dependent.end(), x.name) != dependent.end();
+      });
+      const std::vector<std::string> lines2 = provenance(id, second);
+      lines.push_back("second realisation (first seed " + std::to_string(o.second_seed) + "), for the scale:");
+      lines.insert(lines.end(), lines2.begin() + 1, lines2.end());
+      for (const auto& name : dependent) lines.push_back("left out, as the two realisations differ in it: " + name);
+    }
+    write_measures(measures_path(o.reference, id), m, lines, scales);
+    std::string scaled;
+    for (const auto& [group, s] : scales) scaled += " " + group + " " + granseg::analysis::significant(s.factor, 3);
+    std::fprintf(stderr, "granseg-figure: wrote %s (%zu measures; realisation scales:%s)\n",
+                 measures_path(o.reference, id).c_str(), m.size(), scaled.empty() ? " none" : scaled.c_str());
   }
   return 0;
 }
@@ -240,11 +274,15 @@ int report_drift(const Options& o, std::ofstream& f) {
     if (fs::exists(measures_path(o.reference, id))) compared.push_back(id);
   const double per_figure = kNightlyFalseDrift / std::max<std::size_t>(compared.size(), 1);
   f << "\n## Drift from the reference (" << o.reference << ")\n\n"
-    << "Each figure's measures (every table value with its own standard error; Voronoi main-peak "
-    << "positions to their bin) against the accepted run's. A figure drifts when a measure differs "
-    << "by more than the Bonferroni threshold for its number of comparisons times the combined "
-    << "error, so that a night without drift is reported as drifted with probability " << kNightlyFalseDrift
-    << " at most; a peak drifts when it moves by more than a bin.\n\n"
+    << "Each figure's measures (every table value with its own standard error; each significant Voronoi "
+    << "peak's position, to its bin, and height; the number of peaks) against the accepted run's. The "
+    << "errors of a figure of one run per point are scaled by the reference's realisation scale of "
+    << "each quantity, the scatter between two realisations over their own errors (figures/reference/"
+    << "README.md). A figure drifts when a measure differs "
+    << "by more than the Bonferroni threshold for its number of comparisons (Student's t where the "
+    << "scale was estimated) times the combined error, so that a night without drift is reported as "
+    << "drifted with probability " << kNightlyFalseDrift << " at most; a peak drifts when it moves "
+    << "by more than a bin, or when a peak appears or goes.\n\n"
     << "| figure | drift | measured |\n|---|---|---|\n";
   int drifted = 0;
   for (const auto& id : figure_ids(paths_of(o))) {
@@ -358,6 +396,12 @@ int main(int argc, char** argv) {
       app.add_subcommand("reference", "write each figure's measures from its data table, as an accepted reference");
   common(reference_cmd);
   reference_cmd->add_option("--to", o.reference, "folder for figN.measures.dat")->required();
+  reference_cmd
+      ->add_option("--second-seed", o.second_seed,
+                   "first seed of the second realisation (<out>/<profile>-seed<N>), for figures of one run "
+                   "per point")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000000));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
