@@ -10,7 +10,7 @@ FIRST_SEED ?= 1
 # The figures: the [figN] tables of paper_params/figures.toml (CMake and the tests read the same list).
 FIGURES := $(shell sed -n 's/^\[\(fig[0-9]*\)\]$$/\1/p' paper_params/figures.toml)
 
-.PHONY: all deps build test bench clean format format-check figures discrepancies fig1-movie speed-accuracy nightly $(FIGURES)
+.PHONY: all deps build test bench clean format format-check figures discrepancies fig1-movie speed-accuracy nightly reference $(FIGURES)
 
 all: build
 
@@ -47,6 +47,12 @@ fig1-movie: build
 nightly: build
 	$(BUILD)/bin/granseg-figure make all --profile nightly --jobs $(jobs) --launcher $(LAUNCHER)
 	$(BUILD)/bin/granseg-figure report --profile nightly --reference figures/reference
+
+# make reference: accept the paper profile's tables as figures/reference/ (after a model change):
+# every figure at first seed 1 and, for the realisations' scatter, the figures of one run per
+# point at first seed 2 (figures/reference/README.md).
+reference: build
+	$(BUILD)/bin/granseg-figure reference all --profile paper --make --jobs $(jobs) --launcher $(LAUNCHER) --to figures/reference
 
 # make speed-accuracy [JOBS=2]: figures/out/speed_accuracy.{dat,png,pdf} (bench/speed_accuracy.sh).
 speed-accuracy: build

@@ -6,7 +6,8 @@
 # differs.
 # Against that reference the same tables do not drift; a reference in which one of Fig. 5's
 # values is moved by 10 of its errors drifts and names it (exit 1); a figure without a
-# reference is reported as such; a reference without its second realisation is refused (exit 2).
+# reference is reported as such; a reference without its second realisation is refused (exit 2);
+# `reference --make` simulates and tabulates the second realisation itself.
 set -euo pipefail
 figure=$1; fixture=$2; work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
@@ -41,4 +42,9 @@ if "$figure" report --profile quick --out "$out" --reference "$work/ref" 2> "$wo
   fail "a moved reference value did not fail the report"
 fi
 grep -q '^| fig5 | \*\*DRIFT\*\* | .*'"$(cat "$work/moved.name")" "$out/REPORT.md" || fail "the drifted measure is not named: $(grep '^| fig5' "$out/REPORT.md")"
+# `make reference`'s path on one figure: simulate the second realisation (Fig. 10's four quick
+# runs at first seed 2, some 20 CPU seconds), write both realisations' tables, then the scales.
+"$figure" reference fig10 --profile quick --make --jobs 2 --out "$work/made" --to "$work/made-ref" 2> "$work/made.log" || fail "reference --make: $(tail -n 3 "$work/made.log")"
+[ -f "$work/made/quick/fig10.dat" ] && [ -f "$work/made/quick-seed2/fig10.dat" ] || fail "reference --make wrote no tables of both realisations"
+grep -q '^realisation_scale series:main/late [0-9.]* 4$' "$work/made-ref/fig10.measures.dat" || fail "no scale from the made realisation: $(grep realisation_scale "$work/made-ref/fig10.measures.dat")"
 echo "1 passed, 0 failed"

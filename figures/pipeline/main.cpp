@@ -37,8 +37,9 @@ struct Options {
   bool no_plot = false;
   bool skip_missing = false;
   std::string launcher = "local";
-  int first_seed = 1;   // the realisation: run k of a point has seed first_seed + k - 1
-  int second_seed = 2;  // reference: the first seed of the realisation that measures the scatter
+  int first_seed = 1;     // the realisation: run k of a point has seed first_seed + k - 1
+  int second_seed = 2;    // reference: the first seed of the realisation that measures the scatter
+  bool simulate = false;  // reference: simulate and tabulate both realisations first
   MovieOptions movie;
   std::string movie_source;  // a run file (.h5) or a figure whose first run is shown
   std::string reference;     // folder of accepted measures files (report --reference, reference --to)
@@ -229,10 +230,21 @@ std::vector<std::string> provenance(const std::string& id, const Options& o) {
 // A figure's reference: its measures, and how far their errors fall short of the scatter between
 // realisations. A figure of one run per point needs a second realisation (first seed
 // o.second_seed) to measure it; one of several runs per point has it in its errors already.
-int write_reference(const Options& o) {
-  fs::create_directories(o.reference);
+int write_reference(const Options& o, const std::string& granseg) {
   Options second = o;
   second.first_seed = o.second_seed;
+  if (o.simulate) {  // both realisations' tables first: every figure's, and the single-run ones' second
+    Options first = o;
+    first.figures = expand(o);
+    first.no_plot = true;
+    second.figures.clear();
+    for (const auto& id : first.figures)
+      if (plan_figure(id, o.profile, paths_of(o), o.first_seed).runs_per_point == 1) second.figures.push_back(id);
+    second.no_plot = true;
+    make(first, granseg);
+    if (!second.figures.empty()) make(second, granseg);
+  }
+  fs::create_directories(o.reference);
   for (const auto& id : expand(o)) {
     std::vector<Measure> m = figure_measures(id, data_dir(o));
     std::vector<std::string> lines = provenance(id, o);
@@ -402,6 +414,13 @@ int main(int argc, char** argv) {
                    "per point")
       ->capture_default_str()
       ->check(CLI::Range(0, 1000000000));
+  reference_cmd->add_flag("--make", o.simulate,
+                          "first simulate what the cache lacks and write the tables of both realisations (the "
+                          "second only for figures of one run per point)");
+  reference_cmd->add_option("-j,--jobs", o.jobs, "with --make: engine runs at a time")->check(CLI::Range(1, 256));
+  reference_cmd->add_option("--launcher", o.launcher, "with --make: local or slurm")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  reference_cmd->add_option("--granseg", granseg, "with --make: the granseg executable");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -413,7 +432,7 @@ int main(int argc, char** argv) {
     if (*plan_cmd) return show_plan(o);
     if (*check_cmd) return check(o);
     if (*report_cmd) return report(o);
-    if (*reference_cmd) return write_reference(o);
+    if (*reference_cmd) return write_reference(o, granseg);
     if (*movie_cmd) return movie(o, granseg);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "granseg-figure: error: %s\n", e.what());
