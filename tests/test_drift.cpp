@@ -209,6 +209,25 @@ TEST(Measures, EverySignificantPeakWithItsHeight) {
   EXPECT_FALSE(h.resolution);
 }
 
+// The top of a plateau (Fig. 7's dense peak at C = 0.74: 1.51, 1.65, 1.65, 1.66, 1.56 at rho =
+// 0.70 ... 0.86, each +- 0.026) could have been any bin within two combined errors (0.074) of it:
+// 0.74-0.82, so the position's resolution is 0.08, two bins; a sharp peak's is one bin.
+TEST(Measures, APlateausTopIsKnownToTheBinsWithinItsErrors) {
+  std::vector<Table> tables = peak_tables({{0.82, 1.66, 40}});
+  Table& h = tables[1];
+  h.rows.clear();
+  for (double rho = 0.02; rho < 1; rho += 0.04) h.rows.push_back({rho, 0.1, 0.1});
+  const std::vector<double> plateau = {1.51, 1.65, 1.65, 1.66, 1.56};
+  for (std::size_t k = 0; k < plateau.size(); ++k) h.rows[17 + k][1] = plateau[k];  // rho = 0.70 + 0.04 k
+  tables[0].rows[0][8] = 0.026;
+  const fs::path dir = scratch("plateau");
+  granseg::analysis::write_tables((dir / "fig7.dat").string(), tables);
+  EXPECT_NEAR(find(figure_measures("fig7", dir.string()), "peaks/C=0.717/rule=0/peak=1/position").error, 0.08, 1e-9);
+  for (std::size_t k = 0; k < plateau.size(); ++k) h.rows[17 + k][1] = k == 3 ? 1.66 : 0.5;
+  granseg::analysis::write_tables((dir / "fig7.dat").string(), tables);
+  EXPECT_NEAR(find(figure_measures("fig7", dir.string()), "peaks/C=0.717/rule=0/peak=1/position").error, 0.04, 1e-9);
+}
+
 // Two peaks of near-equal height that swap which is higher have not drifted; a peak two bins
 // away, or a peak gone, has.
 TEST(Drift, PeaksAreJudgedByPositionAndHeightNotByWhichIsHighest) {

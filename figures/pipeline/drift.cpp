@@ -74,17 +74,44 @@ void column_measures(const Table& t, const std::string& label, const std::string
   }
 }
 
+// Where a peak's top could have been: the run of bins around its top bin whose density is within
+// two combined errors (sqrt 2 times the top's error, the bins' errors being alike) of the top's.
+// The farthest of them, at least one bin away, is the position's resolution: which bin of a
+// plateau is highest is chance.
+double position_resolution(const std::vector<double>& rho, const std::vector<double>& density, double position,
+                           double height_error, double bin) {
+  std::size_t top = 0;
+  for (std::size_t i = 0; i < rho.size(); ++i)
+    if (std::abs(rho[i] - position) < std::abs(rho[top] - position)) top = i;
+  if (rho.empty() || !(height_error > 0) || !(std::abs(rho[top] - position) < 0.5 * bin)) return bin;
+  const double floor = density[top] - 2 * std::sqrt(2.0) * height_error;
+  double farthest = bin;
+  for (int step : {-1, 1})
+    for (long i = static_cast<long>(top) + step; i >= 0 && i < static_cast<long>(rho.size()) && density[i] >= floor;
+         i += step)
+      farthest = std::max(farthest, std::abs(rho[i] - position));
+  return farthest;
+}
+
 // Each significant peak of each compacity and peak rule, in order of position: its position,
-// judged to the histogram's bin, and its height with its standard error; and their number. Not
-// only the highest: where two peaks have near-equal heights, which is highest is chance.
+// judged to its resolution, and its height with its standard error; and their number. Not only
+// the highest: where two peaks have near-equal heights, which is highest is chance.
 void peak_measures(const std::vector<Table>& tables, const std::string& source, std::vector<Measure>& out) {
   double bin = NAN;
+  std::vector<const Table*> histograms;
   for (const auto& t : tables)
     if (const std::string* h = t.key(layout::kBlock); h && *h == layout::kHistogramBlock && t.rows.size() > 1) {
       const auto rho = t.column("rho", source);
       bin = rho[1] - rho[0];
-      break;
+      histograms.push_back(&t);
     }
+  // The histogram of compacity c (its key holds c to 6 digits) and rule: rho and density.
+  const auto histogram_of = [&](double c, double rule) -> std::pair<std::vector<double>, std::vector<double>> {
+    for (const Table* t : histograms)
+      if (const std::string* k = t->key(layout::kC); k && std::abs(as_number(*k) - c) < 1e-5 * std::abs(c))
+        return {t->column("rho", source), t->column(rule == 0 ? "density" : "density_clipped", source)};
+    return {};
+  };
   for (const auto& t : tables) {
     const std::string* h = t.key(layout::kBlock);
     if (!h || *h != layout::kPeaksBlock) continue;
@@ -99,12 +126,15 @@ void peak_measures(const std::vector<Table>& tables, const std::string& source, 
     }
     for (auto& [k, rows] : peaks) {
       std::sort(rows.begin(), rows.end(), [&](std::size_t x, std::size_t y) { return position[x] < position[y]; });
+      const auto [rho, density] = histogram_of(k.first, k.second);
       const std::string label = "peaks/C=" + fmt(k.first) + "/rule=" + fmt(k.second);
       out.push_back({label + "/count", static_cast<double>(rows.size()), 0, true});
       for (std::size_t n = 0; n < rows.size(); ++n) {
+        const std::size_t i = rows[n];
         const std::string peak = label + "/peak=" + std::to_string(n + 1);
-        out.push_back({peak + "/position", position[rows[n]], bin, true});
-        out.push_back({peak + "/height", height[rows[n]], height_error[rows[n]], false});
+        out.push_back({peak + "/position", position[i],
+                       position_resolution(rho, density, position[i], height_error[i], bin), true});
+        out.push_back({peak + "/height", height[i], height_error[i], false});
       }
     }
     return;
