@@ -1,9 +1,9 @@
 // A figure's measures, and their drift from an accepted reference. A measure is a value of the
 // figure's data tables that carries its own statistical error (a key K beside K_error or K_err,
-// or a column K beside K_error), or a Voronoi peak's position, whose tolerance is the histogram's
-// bin. `make nightly` compares the nightly profile's measures with figures/reference/ (written
-// by `granseg-figure reference` from two realisations of the paper profile) and reports drift in
-// REPORT.md.
+// or a column K beside K_error), or of a Voronoi peak its height (with its error), its position
+// (to a resolution: the bins that could have been its top) and the number of peaks. `make nightly` compares the nightly
+// profile's measures with figures/reference/ (written by `granseg-figure reference` from two realisations of the paper
+// profile) and reports drift in REPORT.md.
 #pragma once
 #include <map>
 #include <string>
@@ -14,7 +14,7 @@ namespace granseg::figures {
 struct Measure {
   std::string name;  // block and quantity, no spaces: "series:main/C=0.4010/late"
   double value = 0;
-  double error = 0;         // the statistical standard error, or (resolution) the bin width
+  double error = 0;         // the statistical standard error, or the resolution
   bool resolution = false;  // error is a resolution, not a standard error
 };
 
