@@ -143,6 +143,17 @@ void peak_measures(const std::vector<Table>& tables, const std::string& source, 
 
 bool usable(const Measure& m) { return std::isfinite(m.value) && std::isfinite(m.error) && m.error > 0; }
 
+std::map<std::string, const Measure*> by_name(const std::vector<Measure>& measures) {
+  std::map<std::string, const Measure*> out;
+  for (const auto& m : measures) out[m.name] = &m;
+  return out;
+}
+
+// A resolution measure agrees with the reference's when within its resolution (rounding spared).
+bool within_resolution(const Measure& now, const Measure& reference) {
+  return std::abs(now.value - reference.value) <= reference.error * (1 + 1e-9);
+}
+
 }  // namespace
 
 std::vector<Measure> figure_measures(const std::string& id, const std::string& data_dir) {
@@ -176,16 +187,15 @@ std::string measure_group(const std::string& name) {
 }
 
 RealisationScales realisation_scales(const std::vector<Measure>& first, const std::vector<Measure>& second) {
-  std::map<std::string, const Measure*> by_name;
-  for (const auto& m : second) by_name[m.name] = &m;
+  const auto named = by_name(second);
   struct Sum {
     double chi2 = 0;
     int n = 0;
   };
   std::map<std::string, Sum> groups;
   for (const auto& a : first) {
-    const auto it = by_name.find(a.name);
-    if (a.resolution || it == by_name.end() || !usable(a) || !usable(*it->second)) continue;
+    const auto it = named.find(a.name);
+    if (a.resolution || it == named.end() || !usable(a) || !usable(*it->second)) continue;
     const Measure& b = *it->second;
     if (a.value == b.value && a.error == b.error) continue;
     Sum& g = groups[measure_group(a.name)];
@@ -214,13 +224,12 @@ RealisationScale scale_of(const RealisationScales& scales, const std::string& na
 }
 
 std::vector<std::string> realisation_dependent(const std::vector<Measure>& first, const std::vector<Measure>& second) {
-  std::map<std::string, const Measure*> by_name;
-  for (const auto& m : second) by_name[m.name] = &m;
+  const auto named = by_name(second);
   std::vector<std::string> out;
   for (const auto& a : first) {
     if (!a.resolution) continue;
-    const auto it = by_name.find(a.name);
-    if (it == by_name.end() || !(std::abs(it->second->value - a.value) <= a.error * (1 + 1e-9))) out.push_back(a.name);
+    const auto it = named.find(a.name);
+    if (it == named.end() || !within_resolution(*it->second, a)) out.push_back(a.name);
   }
   return out;
 }
@@ -297,16 +306,15 @@ std::string DriftResult::text() const {
 }
 
 DriftResult compare_measures(const std::vector<Measure>& now, const Reference& reference, double false_alarm) {
-  std::map<std::string, const Measure*> by_name;
-  for (const auto& m : now) by_name[m.name] = &m;
+  const auto named = by_name(now);
   struct Pair {
     const Measure *ref, *now;
   };
   std::vector<Pair> statistical, resolution;
   DriftResult r;
   for (const auto& ref : reference.measures) {
-    const auto it = by_name.find(ref.name);
-    if (it == by_name.end()) {
+    const auto it = named.find(ref.name);
+    if (it == named.end()) {
       ++r.missing;
       r.drifted.push_back(ref.name + " is missing");
       continue;
@@ -338,7 +346,7 @@ DriftResult compare_measures(const std::vector<Measure>& now, const Reference& r
       r.drifted.push_back(numbers + " (" + fmt(z) + " combined errors, threshold " + fmt(threshold) + ")");
   }
   for (const auto& [ref, m] : resolution) {
-    if (!(std::abs(m->value - ref->value) <= ref->error * (1 + 1e-9)))
+    if (!within_resolution(*m, *ref))
       r.drifted.push_back(ref->name + ": " + fmt(m->value) + " against " + fmt(ref->value) + " (bin " +
                           fmt(ref->error) + ")");
   }

@@ -287,14 +287,15 @@ int report_drift(const Options& o, std::ofstream& f) {
   const double per_figure = kNightlyFalseDrift / std::max<std::size_t>(compared.size(), 1);
   f << "\n## Drift from the reference (" << o.reference << ")\n\n"
     << "Each figure's measures (every table value with its own standard error; each significant Voronoi "
-    << "peak's position, to its bin, and height; the number of peaks) against the accepted run's. The "
+    << "peak's position, to the bins that could have been its top, and height; the number of peaks) against the "
+       "accepted run's. The "
     << "errors of a figure of one run per point are scaled by the reference's realisation scale of "
     << "each quantity, the scatter between two realisations over their own errors (figures/reference/"
     << "README.md). A figure drifts when a measure differs "
     << "by more than the Bonferroni threshold for its number of comparisons (Student's t where the "
     << "scale was estimated) times the combined error, so that a night without drift is reported as "
     << "drifted with probability " << kNightlyFalseDrift << " at most; a peak drifts when it moves "
-    << "by more than a bin, or when a peak appears or goes.\n\n"
+    << "beyond that resolution, or when a peak appears or goes.\n\n"
     << "| figure | drift | measured |\n|---|---|---|\n";
   int drifted = 0;
   for (const auto& id : figure_ids(paths_of(o))) {
