@@ -2,6 +2,7 @@
 
 #include <gsl/gsl_blas.h>
 #include <gsl/gsl_errno.h>
+#include <gsl/gsl_fit.h>
 #include <gsl/gsl_matrix.h>
 #include <gsl/gsl_multifit_nlinear.h>
 #include <gsl/gsl_vector.h>
@@ -353,6 +354,36 @@ FitResult fit_sigmoid_transition(const std::vector<double>& c, const std::vector
   const double width = std::max(1e-12, (c[order.back()] - c[order.front()]) / 10);
   const double b0 = sign > 0 ? *wlo : *whi;
   return least_squares(m, c, w, err, {b0, sign * (*whi - *wlo), ct, std::log(width)});
+}
+
+FitResult fit_line(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& error) {
+  FitResult r;
+  r.weighted = true;
+  if (x.size() != y.size() || x.size() != error.size()) throw std::invalid_argument("fit_line: sizes differ");
+  if (x.size() < 3) {
+    r.reason = "fewer than 3 points";
+    return r;
+  }
+  std::vector<double> w;
+  for (double e : error) {
+    if (!(e > 0) || !std::isfinite(e)) {
+      r.reason = "an error that is not positive and finite";
+      return r;
+    }
+    w.push_back(1.0 / (e * e));
+  }
+  double a = 0, b = 0, caa = 0, cab = 0, cbb = 0, chi2 = 0;
+  gsl_fit_wlinear(x.data(), 1, w.data(), 1, y.data(), 1, x.size(), &a, &b, &caa, &cab, &cbb, &chi2);
+  r.converged = std::isfinite(a) && std::isfinite(b);
+  if (!r.converged) {
+    r.reason = "degenerate abscissae";
+    return r;
+  }
+  r.parameters = {{"a", a, std::sqrt(caa)}, {"b", b, std::sqrt(cbb)}};
+  r.covariance = {{caa, cab}, {cab, cbb}};
+  r.chi2 = chi2;
+  r.dof = static_cast<int>(x.size()) - 2;
+  return r;
 }
 
 }  // namespace granseg::analysis

@@ -49,6 +49,11 @@ FitResult fit_sigmoid_transition(const std::vector<double>& c, const std::vector
 // standard error from the fit's covariance.
 FitParameter sigmoid_half_slope_onset(const FitResult& sigmoid);
 
+// y = a + b x weighted by 1/error^2 (GSL's gsl_fit_wlinear), trusting the errors (no chi^2
+// scaling, as the other weighted fits). Parameters "a" and "b"; fails on fewer than 3 points or
+// a non-positive or non-finite error.
+FitResult fit_line(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& error);
+
 // Several runs per point (Figs. 5 and 6): their mean, and its standard error from their scatter,
 // s / sqrt(n) with s the sample standard deviation; for two runs that is the paper's bar, half
 // their difference. One run has no scatter: error NaN.

@@ -79,13 +79,14 @@ endforeach()
 target_compile_definitions(test_analysis_io PRIVATE GRANSEG_EXE="$<TARGET_FILE:granseg>")
 add_dependencies(test_analysis_io granseg)
 
-# Figure claims (label `figures`): one setup test regenerates every figure's data at the quick
+# Figure claims (label `figures`): one setup test regenerates every figure's data and its
+# controls' (the figure rerun with the paper's mechanism removed, figures.toml) at the quick
 # profile (cached runs are reused, so only the first run of a fresh clone simulates), then one
-# test per figure checks the paper's claim on its table. The same checks run on paper-profile
-# data where it exists, and are skipped where it does not. A claim a profile lists as a known
-# discrepancy (`known_discrepancy` in paper_params/profiles/) must fail there, and the check
-# turns red the day it passes; one it lists as `realisation_dependent` (it holds for some
-# realisations at that size and not others) is reported and shows as skipped.
+# test per figure computes its outcome (reproduced, not reproduced, not resolved) from the data
+# and the controls and fails when it differs from paper_params/outcomes.toml, either way; one
+# more per figure fails unless each simulated control fails a condition carrying its mechanism
+# (skipped where the figure is not expected to be reproduced). The same checks run on
+# paper-profile data where it exists, and are skipped where it does not.
 # The tests write their figures and tables under the build folder, so they never replace what
 # `make figN` left in figures/out/; the run cache (runs/cache/) is shared with `make figN`.
 set(test_figures ${CMAKE_BINARY_DIR}/figures-out)
@@ -99,8 +100,9 @@ add_test(NAME discrepancies_quick_study5
 set_tests_properties(discrepancies_quick_study5 PROPERTIES LABELS figures TIMEOUT 600)
 foreach(fig IN LISTS GRANSEG_FIGURE_IDS)
   add_test(NAME figure_claim_${fig} COMMAND granseg-figure check ${fig} --profile quick --out ${test_figures})
-  # 77: the profile marks the claim realisation-dependent at its size; reported, not judged.
-  set_tests_properties(figure_claim_${fig} PROPERTIES FIXTURES_REQUIRED quick_figures LABELS figures SKIP_RETURN_CODE 77)
+  set_tests_properties(figure_claim_${fig} PROPERTIES FIXTURES_REQUIRED quick_figures LABELS figures)
+  add_test(NAME figure_control_${fig} COMMAND granseg-figure check ${fig} --controls --profile quick --out ${test_figures})
+  set_tests_properties(figure_control_${fig} PROPERTIES FIXTURES_REQUIRED quick_figures LABELS figures SKIP_RETURN_CODE 77)
   add_test(NAME figure_claim_${fig}_paper COMMAND granseg-figure check ${fig} --profile paper --skip-missing)
   set_tests_properties(figure_claim_${fig}_paper PROPERTIES LABELS figures SKIP_RETURN_CODE 77)
 endforeach()

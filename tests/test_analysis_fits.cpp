@@ -194,3 +194,31 @@ TEST(CombineRuns, SeveralRunsGiveTheStandardErrorOfTheMean) {
   EXPECT_NEAR(p.error, std::sqrt(14.0 / 12.0), 1e-15);
   EXPECT_TRUE(std::isnan(combine_runs({2.0}).error));
 }
+
+// The straight line the claims' trends are judged by: exact on a noiseless line, and its slope's
+// error equal to the scatter of slopes fitted to noisy copies (an error model that ignored the
+// weights, or scaled them by chi^2, would miss by the noise's factor).
+TEST(FitLine, RecoversAnExactLineAndItsSlopeErrorMatchesTheScatter) {
+  const auto x = grid(0.40, 0.76, 9);
+  std::vector<double> y, e(x.size(), 0.01);
+  for (double c : x) y.push_back(0.5 + 0.3 * c);
+  const FitResult exact = fit_line(x, y, e);
+  ASSERT_TRUE(exact.converged) << exact.reason;
+  EXPECT_NEAR(exact.parameter("b").value, 0.3, 1e-12);
+  EXPECT_NEAR(exact.parameter("a").value, 0.5, 1e-12);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  std::vector<double> slopes;
+  for (int k = 0; k < 2000; ++k) {
+    std::vector<double> yn = y;
+    for (double& v : yn) v += noise(rng);
+    slopes.push_back(fit_line(x, yn, e).parameter("b").value);
+  }
+  const double mean = std::accumulate(slopes.begin(), slopes.end(), 0.0) / slopes.size();
+  double var = 0;
+  for (double s : slopes) var += (s - mean) * (s - mean) / (slopes.size() - 1);
+  // 2000 samples: the sample sd is within 1.6 % of the true one at 1 sd; 5 % is 3 sd.
+  EXPECT_NEAR(std::sqrt(var) / exact.parameter("b").error, 1.0, 0.05);
+  EXPECT_FALSE(fit_line({0.1, 0.2}, {1, 2}, {0.1, 0.1}).converged);
+  EXPECT_FALSE(fit_line({0.1, 0.2, 0.3}, {1, 2, 3}, {0.1, 0.0, 0.1}).converged);
+}

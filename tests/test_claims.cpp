@@ -17,6 +17,8 @@
 #include "figures/pipeline/claims.hpp"
 #include "figures/pipeline/figure_data.hpp"
 #include "figures/pipeline/figure_tables.hpp"
+#include "figures/pipeline/plan.hpp"
+#include "figures/pipeline/verdict.hpp"
 
 namespace {
 
@@ -48,10 +50,13 @@ class Controls : public ::testing::Test {
     return granseg::figures::check_claim(id, dir_.string(), profile, kClaims);
   }
   bool condition(const granseg::figures::ClaimResult& r, const std::string& id) {
+    return outcome(r, id) == granseg::figures::Outcome::kHolds;
+  }
+  granseg::figures::Outcome outcome(const granseg::figures::ClaimResult& r, const std::string& id) {
     for (const auto& c : r.conditions)
-      if (c.id == id) return c.passed;
+      if (c.id == id) return c.outcome;
     ADD_FAILURE() << "no condition " << id << " in " << r.measured;
-    return false;
+    return granseg::figures::Outcome::kHolds;
   }
   fs::path dir_;
 };
@@ -106,8 +111,12 @@ Table domains(double c, double area_rise, const std::vector<Measure>& measures) 
   return t;
 }
 
+// W's one close-packed cluster, on the quick profile's scale (m).
+constexpr double kOneClusterW = 6e-3;
+
 Table w_block(double start, double late, double error) {
   Table t = with_holds(layout::kWBlock);
+  t.keys.emplace_back(layout::kOneCluster, fmt(kOneClusterW));
   t.keys.emplace_back(layout::kStart, fmt(start));
   t.keys.emplace_back(layout::kStartError, fmt(error));
   t.keys.emplace_back(layout::kLate, fmt(late));
@@ -117,9 +126,10 @@ Table w_block(double start, double late, double error) {
   return t;
 }
 
-// A time-series curve of Figs. 3 and 4 (only its start and late keys are judged).
-Table curve(double c, double start, double late, double error) {
+// A time-series curve of Figs. 3 and 4 (only its keys are judged), with its one-cluster value.
+Table curve(double c, double start, double late, double error, double one_cluster) {
   Table t = with_holds(layout::kCurveBlock);
+  t.keys.emplace_back(layout::kOneCluster, fmt(one_cluster));
   t.keys.emplace_back(layout::kC, fmt(c));
   t.keys.emplace_back(layout::kStart, fmt(start));
   t.keys.emplace_back(layout::kStartError, fmt(error));
@@ -173,44 +183,67 @@ TEST_F(Controls, Fig2FailsOnAnIsotropicLiquid) {
 
 // ---- Figs. 3 and 4: time series ----------------------------------------------------------------
 
-std::vector<Table> curves(double base, double top_rise, double low_rise, double error) {
+std::vector<Table> curves(double base, double top_rise, double low_rise, double error, double one_cluster) {
   std::vector<Table> out;
   for (std::size_t i = 0; i < kScan.size(); ++i) {
     const double rise = i == 0 ? low_rise : top_rise * static_cast<double>(i) / (kScan.size() - 1);
-    out.push_back(curve(kScan[i], base, base + rise, error));
+    out.push_back(curve(kScan[i], base, base + rise, error, one_cluster));
   }
   return out;
 }
 TEST_F(Controls, Fig3FlatThenRisingPasses) {
-  write("fig3.dat", curves(1.2e-3, 1.5e-3, 0.0, 5e-5));
+  write("fig3.dat", curves(1.2e-3, 1.5e-3, 0.0, 5e-5, kOneClusterW));
   EXPECT_TRUE(check("fig3").passed) << check("fig3").measured;
 }
 TEST_F(Controls, Fig3FailsWithoutDriving) {
-  write("fig3.dat", curves(1.2e-3, 0.0, 0.0, 5e-5));
-  EXPECT_FALSE(condition(check("fig3"), "highest_rises"));
+  write("fig3.dat", curves(1.2e-3, 0.0, 0.0, 5e-5, kOneClusterW));
+  EXPECT_EQ(outcome(check("fig3"), "highest_rises"), granseg::figures::Outcome::kFails);
 }
 TEST_F(Controls, Fig3FailsWhenTheLowestCoarsens) {
-  // A rise at the lowest C of a third of the top's: the gas coarsens, which the paper denies.
-  write("fig3.dat", curves(1.2e-3, 1.5e-3, 5e-4, 5e-5));
-  EXPECT_FALSE(condition(check("fig3"), "lowest_flat"));
+  // A rise at the lowest C of two thirds of the top's: the gas coarsens, which the paper denies.
+  write("fig3.dat", curves(1.2e-3, 1.5e-3, 1e-3, 5e-5, kOneClusterW));
+  EXPECT_EQ(outcome(check("fig3"), "lowest_flat"), granseg::figures::Outcome::kFails);
+}
+TEST_F(Controls, Fig3IsUnresolvedWhereTheIndexIsWithinItsErrorsOfTheThreshold) {
+  // The lowest C's W index 0.104 +- 0.015: neither mixed nor segregated by 2 errors.
+  write("fig3.dat", curves(1.2e-3, 1.5e-3, 5e-4, 5e-5, kOneClusterW));
+  const auto r = check("fig3");
+  EXPECT_EQ(outcome(r, "lowest_flat"), granseg::figures::Outcome::kUnresolved) << r.measured;
+  EXPECT_FALSE(r.passed);
+}
+TEST_F(Controls, Fig3FailsWhenTheLateWDoesNotIncreaseWithC) {
+  // Coarsened at the highest C only, the others all at one late value above the start: the
+  // trend over C is carried by one point and the rest fall, so no rise with C is resolved.
+  auto t = curves(1.2e-3, 1.5e-3, 0.0, 5e-5, kOneClusterW);
+  for (std::size_t i = 0; i + 1 < t.size(); ++i)
+    for (auto& [k, v] : t[i].keys)
+      if (k == layout::kLate) v = fmt(2.6e-3 - 1e-4 * static_cast<double>(i));
+  write("fig3.dat", t);
+  EXPECT_NE(outcome(check("fig3"), "increases_with_C"), granseg::figures::Outcome::kHolds) << check("fig3").measured;
 }
 TEST_F(Controls, Fig4FlatThenRisingInOrderPasses) {
-  write("fig4.dat", curves(0.55, 0.1, 0.0, 0.003));
+  write("fig4.dat", curves(0.55, 0.1, 0.0, 0.003, 0.75));
   EXPECT_TRUE(check("fig4").passed) << check("fig4").measured;
 }
 TEST_F(Controls, Fig4FailsWhenTheOrderOfCIsLost) {
-  auto t = curves(0.55, 0.1, 0.0, 0.003);
+  auto t = curves(0.55, 0.1, 0.0, 0.003, 0.75);
   for (auto& [k, v] : t[5].keys)
     if (k == layout::kLate) v = "0.56";  // far below its neighbours (0.621, 0.636)
   write("fig4.dat", t);
   EXPECT_FALSE(condition(check("fig4"), "ordered"));
 }
 TEST_F(Controls, Fig4PaperRiseAtTheTopIsJudgedAtThePaperProfileOnly) {
-  write("fig4.dat", curves(0.55, 0.05, 0.0, 0.003));  // a rise of 0.05 where the paper has 0.15
-  EXPECT_FALSE(condition(check("fig4", "paper"), "rise_at_0.717"));
+  write("fig4.dat", curves(0.55, 0.05, 0.0, 0.003, 0.75));  // a rise of 0.05 where the paper has 0.15
+  EXPECT_EQ(outcome(check("fig4", "paper"), "rise_at_0.717"), granseg::figures::Outcome::kFails);
   for (const auto& c : check("fig4", "quick").conditions) EXPECT_NE(c.id, "rise_at_0.717");
-  write("fig4.dat", curves(0.55, 0.15, 0.0, 0.003));
+  write("fig4.dat", curves(0.55, 0.15, 0.0, 0.001, 0.75));
   EXPECT_TRUE(condition(check("fig4", "paper"), "rise_at_0.717"));
+  // The paper's 0.15 to its two digits: a rise of 0.103 (the paper profile's) does not agree.
+  write("fig4.dat", curves(0.55, 0.103, 0.0, 0.004, 0.75));
+  EXPECT_EQ(outcome(check("fig4", "paper"), "rise_at_0.717"), granseg::figures::Outcome::kFails);
+  // Our error above the paper's resolution: an agreement is unresolved.
+  write("fig4.dat", curves(0.55, 0.15, 0.0, 0.01, 0.75));
+  EXPECT_EQ(outcome(check("fig4", "paper"), "rise_at_0.717"), granseg::figures::Outcome::kUnresolved);
 }
 
 // ---- Fig. 5: W_sat(C), the onset and the shape -------------------------------------------------
@@ -221,7 +254,7 @@ Table w_sat(const std::function<double(double)>& shape) {
   xs.push_back(0.740);
   xs.push_back(0.762);
   std::vector<Point> ps;
-  for (double x : xs) ps.push_back({x, shape(x), 0.03 * shape(x), 1.2e-3, 5e-5, NAN});
+  for (double x : xs) ps.push_back({x, shape(x), 0.03 * shape(x), 1.2e-3, 5e-5, kOneClusterW});
   Table t = series(layout::kMainSeries, ps);
   granseg::figures::add_transition_fits(t, {0.647, 0.049});
   return t;
@@ -239,7 +272,7 @@ TEST_F(Controls, Fig5FailsOnAFlatWsat) {
   write("fig5.dat", {w_sat([](double) { return 1.2e-3; })});
   const auto r = check("fig5");
   EXPECT_FALSE(r.passed);
-  EXPECT_FALSE(condition(r, "rises"));
+  EXPECT_EQ(outcome(r, "rises"), granseg::figures::Outcome::kFails);
 }
 TEST_F(Controls, Fig5FailsOnTheSquareRootForm) {
   // Ref. [7]'s form with its onset at the paper's 0.58: the onset agrees, the shape does not.
@@ -440,7 +473,13 @@ TEST_F(Controls, Fig13FailsOnSegregationInTheBulk) {
   write("fig13.summary.dat", {walls(0.3, 0.6, 0.8)});
   const auto r = check("fig13");
   EXPECT_FALSE(r.passed);
-  EXPECT_FALSE(condition(r, "at_walls"));
+  EXPECT_EQ(outcome(r, "at_walls"), granseg::figures::Outcome::kFails);
+}
+TEST_F(Controls, Fig13DoesNotCountWallsTheStartAlreadyCrowds) {
+  // The wall strips dense from the start (the replica initial condition) and no denser late.
+  write("fig13.summary.dat",
+        {domains(0.604, 0.3, {{"wall_density_x", 2.8, 2.8, 0.1}, {"wall_density_y", 2.9, 2.9, 0.1}})});
+  EXPECT_FALSE(condition(check("fig13"), "at_walls"));
 }
 TEST_F(Controls, Fig14SegregationAwayFromTheWallsPasses) {
   write("fig14.summary.dat", {walls(0.2, 0.5, 0.5)});
@@ -469,6 +508,12 @@ TEST_F(Controls, Fig15FailsOnOneClusterAtTheWall) {
   EXPECT_FALSE(condition(r, "groups"));
   EXPECT_FALSE(condition(r, "some_at_walls"));
 }
+TEST_F(Controls, Fig15DoesNotCountTheMixedStartsChanceGroups) {
+  // Three chance groups at the start, as many late: a mixed state's, not coagulation's.
+  write("fig15.summary.dat",
+        {domains(0.604, 0.3, {{"groups", 3.0, 3.2, 0.1}, {"wall_attached_fraction", 0.1, 0.3, 0.03}})});
+  EXPECT_FALSE(condition(check("fig15"), "groups"));
+}
 TEST_F(Controls, Fig15FailsWithoutCoagulation) {
   write("fig15.summary.dat",
         {domains(0.604, 0.01, {{"groups", 0.5, 0.5, 0.2}, {"wall_attached_fraction", 0.0, 0.0, 0.01}})});
@@ -492,6 +537,90 @@ TEST_F(Controls, AClaimsFileWithAConditionTheCodeDoesNotCheckIsAnError) {
   }
   write("fig10.dat", scan({0.0, 0.02, 0.1, 0.3}));
   EXPECT_THROW(granseg::figures::check_claim("fig10", dir_.string(), "quick", claims.string()), std::runtime_error);
+}
+
+// ---- The figure's outcome: data and controls, through the command line's judge ----------------
+
+namespace gf = granseg::figures;
+
+// A claims file of one figure whose control must fail `segregated_high`.
+class Outcomes : public Controls {
+ protected:
+  std::string claims() {
+    const fs::path claims = dir_ / "claims.toml";
+    std::ofstream f(claims);
+    f << "[defaults]\nz_rise = 3.0\nz_resolve = 2.0\nsegregation_index = 0.1\n"
+         "[fig10]\nquote = \"q\"\nconditions = [ { id = \"mixed_low\" }, { id = \"segregated_high\" }, "
+         "{ id = \"increases_with_C\" } ]\ncontrols = { p_undriven = [\"segregated_high\"] }\n";
+    return claims.string();
+  }
+  void write_control(const std::vector<Table>& tables) {
+    fs::create_directories(dir_ / "control-p_undriven");
+    granseg::analysis::write_tables((dir_ / "control-p_undriven" / "fig10.dat").string(), tables);
+  }
+  gf::Verdict judge() { return gf::judge_figure("fig10", dir_.string(), "quick", claims(), {"p_undriven"}); }
+};
+
+TEST_F(Outcomes, ReproducedWhenTheDataHoldAndTheControlFails) {
+  write("fig10.dat", scan({0.0, 0.02, 0.1, 0.3}));
+  write_control(scan({0.0, 0.0, 0.01, 0.01}));
+  const gf::Verdict v = judge();
+  EXPECT_EQ(v.outcome, gf::FigureOutcome::kReproduced) << v.why();
+}
+TEST_F(Outcomes, NotResolvedWhenTheControlMeetsTheMechanismToo) {
+  write("fig10.dat", scan({0.0, 0.02, 0.1, 0.3}));
+  write_control(scan({0.0, 0.02, 0.1, 0.3}));
+  const gf::Verdict v = judge();
+  EXPECT_EQ(v.outcome, gf::FigureOutcome::kNotResolved) << v.why();
+  EXPECT_EQ(v.of(*v.claim.condition("segregated_high")), gf::Outcome::kUnresolved);
+}
+TEST_F(Outcomes, NotResolvedWithoutTheControlsTable) {
+  write("fig10.dat", scan({0.0, 0.02, 0.1, 0.3}));
+  EXPECT_EQ(judge().outcome, gf::FigureOutcome::kNotResolved);
+}
+TEST_F(Outcomes, NotReproducedWhenAConditionFails) {
+  // The paper-scale picture of Fig. 10: mixed at every C.
+  write("fig10.dat", scan({0.0, 0.0, 0.01, 0.02}));
+  write_control(scan({0.0, 0.0, 0.01, 0.01}));
+  const gf::Verdict v = judge();
+  EXPECT_EQ(v.outcome, gf::FigureOutcome::kNotReproduced) << v.why();
+  EXPECT_NE(v.why().find("segregated_high"), std::string::npos) << v.why();
+}
+TEST_F(Outcomes, ClaimsAndFiguresMustNameTheSameControls) {
+  write("fig10.dat", scan({0.0, 0.02, 0.1, 0.3}));
+  EXPECT_THROW(gf::judge_figure("fig10", dir_.string(), "quick", claims(), {}), std::runtime_error);
+  EXPECT_THROW(gf::judge_figure("fig10", dir_.string(), "quick", claims(), {"p_undriven", "other"}),
+               std::runtime_error);
+}
+TEST_F(Outcomes, TheCommittedOutcomeIsReadWithWhereItIsWritten) {
+  const fs::path file = dir_ / "outcomes.toml";
+  {
+    std::ofstream f(file);
+    f << "[quick]\nfig10 = { outcome = \"not reproduced\", measured = \"index 0.02 +- 0.03\" }\n"
+         "fig11 = { outcome = \"passes\", measured = \"x\" }\nfig12 = { outcome = \"reproduced\" }\n";
+  }
+  const gf::ExpectedOutcome e = gf::expected_outcome("fig10", "quick", file.string());
+  EXPECT_TRUE(e.found);
+  EXPECT_EQ(e.outcome, gf::FigureOutcome::kNotReproduced);
+  EXPECT_NE(e.where.find("outcomes.toml:2"), std::string::npos) << e.where;
+  EXPECT_FALSE(gf::expected_outcome("fig10", "paper", file.string()).found);
+  EXPECT_THROW(gf::expected_outcome("fig11", "quick", file.string()), std::runtime_error);  // not an outcome word
+  EXPECT_THROW(gf::expected_outcome("fig12", "quick", file.string()), std::runtime_error);  // no numbers
+}
+// Every figure of the real files: each control of figures.toml has its conditions in claims.toml,
+// each naming a condition the figure judges, and every profile has an expectation per figure.
+TEST(RealClaims, EveryFigureHasControlsWhoseConditionsItJudges) {
+  const gf::PlanPaths paths{std::string(GRANSEG_SOURCE_DIR) + "/paper_params", fs::temp_directory_path().string()};
+  for (const auto& id : gf::figure_ids(paths)) {
+    const auto controls = gf::figure_controls(id, paths);
+    EXPECT_FALSE(controls.empty()) << id << " has no control";
+    for (const auto& c : controls) {
+      const auto conds = gf::control_conditions(id, c.name, kClaims);
+      EXPECT_FALSE(conds.empty()) << id << " control " << c.name;
+    }
+    const auto e = gf::expected_outcome(id, "quick", std::string(GRANSEG_SOURCE_DIR) + "/paper_params/outcomes.toml");
+    EXPECT_TRUE(e.found) << id << " has no expected outcome at the quick profile";
+  }
 }
 
 }  // namespace

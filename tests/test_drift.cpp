@@ -75,10 +75,10 @@ TEST(NightlyProfile, IsThePaperProfileWithTheChartsUpdateInterval) {
   }
   EXPECT_EQ(plan_figure("fig5", "nightly", source_paths(), 1).runs_per_point,
             plan_figure("fig5", "paper", source_paths(), 1).runs_per_point);
-  // The paper profile's notes on its known discrepancies hold for the nightly too.
-  EXPECT_EQ(profile_notes("fig10", "nightly", source_paths()).known_discrepancy,
-            profile_notes("fig10", "paper", source_paths()).known_discrepancy);
-  EXPECT_FALSE(profile_notes("fig10", "nightly", source_paths()).known_discrepancy.empty());
+  // The controls run at the nightly profile as at the paper's: the same scenes and sizes.
+  for (const auto& c : figure_controls("fig10", source_paths()))
+    EXPECT_EQ(plan_figure("fig10", "nightly", source_paths(), 1, c.name).all_runs().size(),
+              plan_figure("fig10", "paper", source_paths(), 1, c.name).all_runs().size());
 }
 
 TEST(NightlyProfile, AnUnknownProfileListsTheProfiles) {

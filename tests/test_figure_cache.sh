@@ -2,14 +2,17 @@
 # The run cache of the figure pipeline, without simulating: a run is keyed by its resolved
 # scene, so marking every run of a figure as present makes it fully cached, and editing one
 # family scene invalidates exactly the runs that extend it; another realisation (--first-seed)
-# shares no run with the default one. Also: bad figure or profile names are refused naming the
-# file, and a profile's notes (known discrepancy, realisation-dependent) decide a check's verdict.
+# shares no run with the default one; a control's runs share the keys of the figure's runs of
+# equal physics. Also: bad figure or profile names are refused naming the file, and a figure's
+# outcome, computed from its table and its control's, is checked against outcomes.toml.
 set -euo pipefail
 figure=$1; source=$2
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 cp -r "$source/paper_params" "$work/paper_params"
-plan() { "$figure" plan "$@" --source "$work" --cache "$work/cache"; }
+plan_all() { "$figure" plan "$@" --source "$work" --cache "$work/cache"; }
+# The figure's own runs: the listing up to its first control.
+plan() { plan_all "$@" | sed '/^fig[0-9]* control /,$d'; }
 
 [ "$(plan fig9 | grep -c missing)" -eq 6 ] || fail "fig9 should plan 6 missing runs"
 # Fig. 9's standard series is the same physics as the quarter-tray scan, and Fig. 3 shares
@@ -20,6 +23,11 @@ a=$(plan fig3 | awk '/C=0.401 #1/ {print $1}'); b=$(plan fig5 | awk '/C=0.401 #1
 # since an empty file is no run; test_figure_runs.sh shows such files are run again).
 for k in $(plan fig9 | awk '/missing/ {print $1}'); do touch "$work/cache/$k.h5"; done
 [ "$(plan fig9 | grep -cE ' (cached|stale) ')" -eq 6 ] || fail "fig9 has no file at some key after its runs exist"
+
+# Fig. 9's control (Table I noise restored) is the box points' physics: at their compacities it
+# shares their runs; at the other two it needs runs of its own.
+[ "$(plan_all fig9 | sed -n '/^fig9 control standard_noise/,$p' | grep -c missing)" -eq 2 ] ||
+  fail "fig9's control should miss exactly the 2 runs the box points do not have"
 
 # Halve the low noise of Fig. 9: its 4 low-noise runs change, its 2 standard runs do not.
 sed -i 's/^noise_x = 1.0e-8 /noise_x = 0.5e-8 /' "$work/paper_params/fig09_low_noise.toml"
@@ -36,35 +44,49 @@ plan fig5 --first-seed 11 | awk '/#/ {print $1}' | sort > "$work/keys.seed11"
 [ -z "$(comm -12 "$work/keys.default" "$work/keys.seed11")" ] || fail "--first-seed 11 reused default runs"
 plan fig5 --first-seed 11 | grep -q 'C=0.401 #12' || fail "the second run of a point should have seed 12"
 
-# Judging a claim against a profile's notes, on a hand-made Fig. 10 table that stays mixed at
-# every C (its condition segregated_high fails, mixed_low passes): plain, it fails (1); with
-# segregated_high a known discrepancy, the failure is expected (0); realisation-dependent, it is
-# reported and not judged while mixed_low is still judged (0); a known discrepancy noted for the
-# passing condition fails (1); a note naming no condition of the claim is refused (2).
-mkdir -p "$work/out/judging"
+# A figure's outcome from a hand-made Fig. 10 table that stays mixed at every C (segregated_high
+# fails) and its control's: "not reproduced"; check exits 0 where outcomes.toml expects that, 1
+# where it expects another outcome or has none (naming both and the file's line), and a profile
+# that tries to switch a condition off is refused (2).
+mkdir -p "$work/out/judging/control-p_undriven"
 cat > "$work/out/judging/fig10.dat" <<'TABLE'
 # block 0: test
 # holds = series
 # series = main
 # x late late_error start start_error one_cluster segregation_index segregation_index_error
 0.35 0.68 0.001 0.68 0.001 0.75 0 0.02
+0.5 0.68 0.001 0.68 0.001 0.75 0 0.02
 0.65 0.68 0.001 0.68 0.001 0.75 0 0.02
 TABLE
+cp "$work/out/judging/fig10.dat" "$work/out/judging/control-p_undriven/fig10.dat"
+printf 'description = "test"\n' > "$work/paper_params/profiles/judging.toml"
 judge() {
-  printf 'description = "test"\n%s\n' "$1" > "$work/paper_params/profiles/judging.toml"
+  printf '%s\n' "$1" > "$work/paper_params/outcomes.toml"
   set +e; out=$("$figure" check fig10 --profile judging --source "$work" --out "$work/out" 2>&1); rc=$?; set -e
 }
-judge ''; [ $rc -eq 1 ] && echo "$out" | grep -q '^fig10: FAIL' || fail "plain failing claim: rc $rc, $out"
-judge $'[fig10.known_discrepancy]\nsegregated_high = "test"'
-[ $rc -eq 0 ] && echo "$out" | grep -q 'fails, known: test' || fail "known discrepancy: rc $rc, $out"
-judge $'[fig10.realisation_dependent]\nsegregated_high = "test"'
-[ $rc -eq 0 ] && echo "$out" | grep -q 'not judged' || fail "realisation-dependent: rc $rc, $out"
-judge $'[fig10.realisation_dependent]\nsegregated_high = "test"\nmixed_low = "test"'
-[ $rc -eq 77 ] || fail "nothing judged should be skipped: rc $rc, $out"
-judge $'[fig10.known_discrepancy]\nsegregated_high = "test"\nmixed_low = "test"'
-[ $rc -eq 1 ] && echo "$out" | grep -q 'remove' || fail "a passing known discrepancy: rc $rc, $out"
-judge $'[fig10.known_discrepancy]\nsegregated = "test"'
-[ $rc -eq 2 ] && echo "$out" | grep -q "names 'segregated', not a condition" || fail "a note on no condition: rc $rc, $out"
+judge '[judging]
+fig10 = { outcome = "not reproduced", measured = "test" }'
+[ $rc -eq 0 ] && echo "$out" | grep -q '^fig10: not reproduced: fails: segregated_high' || fail "as expected: rc $rc, $out"
+judge '[judging]
+fig10 = { outcome = "reproduced", measured = "test" }'
+[ $rc -eq 1 ] && echo "$out" | grep -q 'computed not reproduced, expected reproduced (.*outcomes.toml:2' ||
+  fail "a differing outcome: rc $rc, $out"
+judge '[other]'
+[ $rc -eq 1 ] && echo "$out" | grep -q 'no expected outcome for fig10 at profile judging' || fail "no expectation: rc $rc, $out"
+judge '[judging]
+fig10 = { outcome = "passes", measured = "test" }'
+[ $rc -eq 2 ] && echo "$out" | grep -q "outcomes.toml:2: key 'judging.fig10.outcome' must be" || fail "a bad word: rc $rc, $out"
+# The controls alone: the control table is as mixed as the figure's, so it fails its condition;
+# where the figure is not expected to be reproduced its controls are not required to (77).
+judge '[judging]
+fig10 = { outcome = "not reproduced", measured = "test" }'
+set +e; out=$("$figure" check fig10 --controls --profile judging --source "$work" --out "$work/out" 2>&1); rc=$?; set -e
+[ $rc -eq 77 ] && echo "$out" | grep -q 'control p_undriven (fails the mechanism)' || fail "controls: rc $rc, $out"
+for note in known_discrepancy realisation_dependent; do
+  printf 'description = "test"\n[fig10.%s]\nsegregated_high = "test"\n' $note > "$work/paper_params/profiles/judging.toml"
+  set +e; out=$(plan fig10 --profile judging 2>&1); rc=$?; set -e
+  echo "$out" | grep -q "unknown key 'fig10.$note'" || fail "a profile note $note was accepted: $out"
+done
 
 set +e
 msg=$("$figure" make fig99 --source "$work" --cache "$work/cache" 2>&1); rc=$?

@@ -12,6 +12,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "analysis/fits.hpp"
 #include "analysis/tables.hpp"
 #include "figures/pipeline/figure_tables.hpp"
 
@@ -123,11 +124,11 @@ class Judge {
     return false;
   }
 
-  void record(const std::string& condition, bool passed, const std::string& measured) {
+  void record(const std::string& condition, Outcome outcome, const std::string& measured) {
     if (!applies(condition)) return;
     evaluated_.insert(condition);
     result.conditions.push_back(
-        {condition, condition_table(condition)["reading"].value_or(std::string()), passed, measured});
+        {condition, condition_table(condition)["reading"].value_or(std::string()), outcome, measured});
   }
 
   ClaimResult finish() {
@@ -136,9 +137,9 @@ class Judge {
         throw ClaimsFileError(file_ + ": " + id_ + "." + name + " is not a condition the code checks");
     result.passed = !result.conditions.empty();
     for (const auto& c : result.conditions) {
-      result.passed = result.passed && c.passed;
+      result.passed = result.passed && c.holds();
       result.measured +=
-          (result.measured.empty() ? "" : "; ") + c.id + " " + (c.passed ? "ok" : "FAILS") + ": " + c.measured;
+          (result.measured.empty() ? "" : "; ") + c.id + " " + outcome_name(c.outcome) + ": " + c.measured;
     }
     return result;
   }
@@ -159,67 +160,125 @@ class Judge {
   std::set<std::string> evaluated_;
 };
 
-// The error models of claims.toml's header.
-bool rises(double late, double late_error, double start, double start_error, double z) {
-  return late - start > z * std::hypot(late_error, start_error);
+// --- the error models of claims.toml's header ----------------------------------------------
+
+enum class Side { kAbove, kBelow };
+
+// A statistic against a threshold: holds when it lies beyond the threshold on the claim's side
+// by more than z errors, fails when it lies beyond it on the other side by more than z errors,
+// and is unresolved when the threshold is within z errors of it.
+Outcome beyond(double value, double error, double threshold, Side side, double z) {
+  if (!std::isfinite(value)) return Outcome::kFails;
+  const double margin = side == Side::kAbove ? value - threshold : threshold - value;
+  const double band = std::isfinite(error) ? z * error : INFINITY;
+  if (margin > band) return Outcome::kHolds;
+  if (-margin > band) return Outcome::kFails;
+  return Outcome::kUnresolved;
 }
-bool flat(double late, double late_error, double start, double start_error, double z) {
-  return std::abs(late - start) < z * std::hypot(late_error, start_error);
+// A decision with no error of its own (a fit's criterion, a peak already tested for significance).
+Outcome decided(bool holds) { return holds ? Outcome::kHolds : Outcome::kFails; }
+// Every part must hold: one failing part fails the whole, else one unresolved leaves it unresolved.
+Outcome all_of(std::initializer_list<Outcome> parts) {
+  Outcome o = Outcome::kHolds;
+  for (Outcome p : parts) {
+    if (p == Outcome::kFails) return Outcome::kFails;
+    if (p == Outcome::kUnresolved) o = Outcome::kUnresolved;
+  }
+  return o;
 }
-bool agrees(double ours, double error, double paper, double paper_error, double z) {
-  return std::abs(ours - paper) < z * std::hypot(error, paper_error);
+Outcome all_of(const std::vector<Outcome>& parts) {
+  Outcome o = Outcome::kHolds;
+  for (Outcome p : parts) o = all_of({o, p});
+  return o;
+}
+// One part holding suffices: every part failing fails the whole.
+Outcome any_of(std::initializer_list<Outcome> parts) {
+  Outcome o = Outcome::kFails;
+  for (Outcome p : parts) {
+    if (p == Outcome::kHolds) return Outcome::kHolds;
+    if (p == Outcome::kUnresolved) o = Outcome::kUnresolved;
+  }
+  return o;
+}
+// "agrees": the difference from the paper's number within z combined errors; unresolved where
+// our own error exceeds the paper's resolution (the data could not tell a disagreement there).
+Outcome agrees(double ours, double error, double paper, double paper_error, double z) {
+  if (!std::isfinite(ours) || !std::isfinite(error)) return Outcome::kFails;
+  if (std::abs(ours - paper) > z * std::hypot(error, paper_error)) return Outcome::kFails;
+  return error <= paper_error ? Outcome::kHolds : Outcome::kUnresolved;
+}
+
+// A weighted straight line through (x, y +- e): its slope and the slope's error.
+struct Trend {
+  double slope = NAN, error = NAN;
+  std::string text(const std::string& unit) const {
+    return std::isfinite(slope) ? "slope " + pm(slope, error) + unit : std::string("no fit");
+  }
+};
+Trend trend(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& e) {
+  const analysis::FitResult f = analysis::fit_line(x, y, e);
+  if (!f.converged) return {};
+  return {f.parameter("b").value, f.parameter("b").error};
 }
 
 // Segregation on the scale from the mixed start (0) to one close-packed cluster (1).
 struct Segregation {
   double index, error;
-  bool segregated(double threshold, double z) const { return index >= threshold && index > z * error; }
-  bool mixed(double threshold) const { return index < threshold; }
   std::string text() const { return "segregation index " + pm(index, error); }
 };
 Segregation segregation_of(const SatPoint& p) { return {p.index, p.index_error}; }
-Segregation segregation_of(const Table& domains, const std::string& source) {
-  const double start = domains.number(layout::kStart, source), late = domains.number(layout::kLate, source);
-  const double range = domains.number(layout::kOneCluster, source) - start;
-  return {(late - start) / range,
-          std::hypot(domains.number(layout::kLateError, source), domains.number(layout::kStartError, source)) /
-              std::abs(range)};
+Segregation segregation_of(double start, double start_error, double late, double late_error, double one_cluster) {
+  const double range = one_cluster - start;
+  return {(late - start) / range, std::hypot(late_error, start_error) / std::abs(range)};
+}
+Segregation segregation_of(const Table& block, const std::string& source) {
+  return segregation_of(block.number(layout::kStart, source), block.number(layout::kStartError, source),
+                        block.number(layout::kLate, source), block.number(layout::kLateError, source),
+                        block.number(layout::kOneCluster, source));
 }
 
+// Segregated: the index at or above the threshold by z_resolve errors, and its rise from the
+// mixed start significant by z_rise. Mixed: below the threshold by z_resolve errors.
+Outcome segregated(const Judge& j, const std::string& id, const Segregation& s) {
+  return all_of({beyond(s.index, s.error, j.param(id, "segregation_index"), Side::kAbove, j.param(id, "z_resolve")),
+                 beyond(s.index, s.error, 0.0, Side::kAbove, j.param(id, "z_rise"))});
+}
+Outcome mixed(const Judge& j, const std::string& id, const Segregation& s) {
+  return beyond(s.index, s.error, j.param(id, "segregation_index"), Side::kBelow, j.param(id, "z_resolve"));
+}
 void segregated_condition(Judge& j, const std::string& id, const Segregation& s) {
-  j.record(id, s.segregated(j.param(id, "segregation_index"), j.param(id, "z_rise")),
-           s.text() + " (segregated from " + fmt(j.param(id, "segregation_index")) + ")");
+  j.record(id, segregated(j, id, s), s.text() + " (segregated from " + fmt(j.param(id, "segregation_index")) + ")");
 }
 void mixed_condition(Judge& j, const std::string& id, const Segregation& s) {
-  j.record(id, s.mixed(j.param(id, "segregation_index")),
-           s.text() + " (mixed below " + fmt(j.param(id, "segregation_index")) + ")");
+  j.record(id, mixed(j, id, s), s.text() + " (mixed below " + fmt(j.param(id, "segregation_index")) + ")");
 }
 
 // A domain measure's start and late window means from a run's domain block.
 struct Window {
   double start, start_error, late, late_error;
+  double rise() const { return late - start; }
+  double rise_error() const { return std::hypot(late_error, start_error); }
+  std::string text() const { return fmt(start) + " -> " + pm(late, late_error); }
 };
 Window window(const Table& t, const std::string& measure, const std::string& source) {
   return {t.number(measure + "_start", source), t.number(measure + "_start_error", source),
           t.number(measure + "_late", source), t.number(measure + "_late_error", source)};
+}
+// Above its mixed start by z_rise errors.
+Outcome grown(const Judge& j, const std::string& id, const Window& w) {
+  return beyond(w.rise(), w.rise_error(), 0.0, Side::kAbove, j.param(id, "z_rise"));
 }
 
 // --- the figures ---------------------------------------------------------------------------
 
 void fig1(Judge& j, const std::string& dir) {
   const Data d = Data::load(dir + "/fig1.summary.dat");
-  const Table& w = d.block(layout::kWBlock);
-  const Table& dom = d.block(layout::kDomainsBlock);
-  auto est = [&](const Table& t) {
-    return Window{t.number(layout::kStart, d.path), t.number(layout::kStartError, d.path),
-                  t.number(layout::kLate, d.path), t.number(layout::kLateError, d.path)};
-  };
-  const Window wv = est(w), av = est(dom);
-  j.record("W_grows", rises(wv.late, wv.late_error, wv.start, wv.start_error, j.param("W_grows", "z_rise")),
-           "W " + fmt(wv.start) + " -> " + pm(wv.late, std::hypot(wv.late_error, wv.start_error)) + " m");
-  j.record("area_grows", rises(av.late, av.late_error, av.start, av.start_error, j.param("area_grows", "z_rise")),
-           "available area " + fmt(av.start) + " -> " + pm(av.late, std::hypot(av.late_error, av.start_error)));
-  segregated_condition(j, "segregated", segregation_of(dom, d.path));
+  const Segregation w = segregation_of(d.block(layout::kWBlock), d.path);
+  j.record("W_grows", segregated(j, "W_grows", w),
+           "W " + w.text() + " (W from " + fmt(d.block(layout::kWBlock).number(layout::kStart, d.path)) + " to " +
+               fmt(d.block(layout::kWBlock).number(layout::kLate, d.path)) + " m, one cluster " +
+               fmt(d.block(layout::kWBlock).number(layout::kOneCluster, d.path)) + " m)");
+  segregated_condition(j, "segregated", segregation_of(d.block(layout::kDomainsBlock), d.path));
 }
 
 void fig2(Judge& j, const std::string& dir) {
@@ -228,52 +287,72 @@ void fig2(Judge& j, const std::string& dir) {
   mixed_condition(j, "gas_mixed", segregation_of(gas, d.path));
   const Table& liquid = d.block_at(layout::kDomainsBlock, j.param("liquid_domains", "C"));
   segregated_condition(j, "liquid_domains", segregation_of(liquid, d.path));
+  // Slight: grown from the mixed start's own anisotropy, and short of stripes.
   const Window la = window(liquid, "anisotropy", d.path);
-  const double z = j.param("liquid_slightly_anisotropic", "z_rise"),
-               stripe = j.param("liquid_slightly_anisotropic", "stripe_anisotropy");
-  j.record("liquid_slightly_anisotropic", la.late > 1 + z * la.late_error && la.late < stripe,
-           "late anisotropy " + pm(la.late, la.late_error) + " (start " + fmt(la.start) + ")");
+  const std::string sl = "liquid_slightly_anisotropic";
+  j.record(sl,
+           all_of({grown(j, sl, la), beyond(la.late, la.late_error, j.param(sl, "stripe_anisotropy"), Side::kBelow,
+                                            j.param(sl, "z_resolve"))}),
+           "anisotropy " + la.text() + ", rise " + pm(la.rise(), la.rise_error()));
   const Table& stripes = d.block_at(layout::kDomainsBlock, j.param("stripes", "C"));
   const Window sa = window(stripes, "anisotropy", d.path);
   const Segregation ss = segregation_of(stripes, d.path);
-  j.record("stripes",
-           ss.segregated(j.param("stripes", "segregation_index"), j.param("stripes", "z_rise")) &&
-               sa.late >= j.param("stripes", "stripe_anisotropy"),
-           ss.text() + ", late anisotropy " + pm(sa.late, sa.late_error) + " (stripes from " +
-               fmt(j.param("stripes", "stripe_anisotropy")) + ")");
+  j.record(
+      "stripes",
+      all_of({segregated(j, "stripes", ss), beyond(sa.late, sa.late_error, j.param("stripes", "stripe_anisotropy"),
+                                                   Side::kAbove, j.param("stripes", "z_resolve"))}),
+      ss.text() + ", anisotropy " + sa.text() + " (stripes from " + fmt(j.param("stripes", "stripe_anisotropy")) + ")");
 }
 
 struct Curve {
-  double c, start, start_error, late, late_error;
+  double c, start, start_error, late, late_error, one_cluster;
+  Segregation segregation() const { return segregation_of(start, start_error, late, late_error, one_cluster); }
 };
 std::vector<Curve> curves(const Data& d) {
   std::vector<Curve> out;
   for (const Table* t : d.blocks(layout::kCurveBlock))
     out.push_back({t->number(layout::kC, d.path), t->number(layout::kStart, d.path),
                    t->number(layout::kStartError, d.path), t->number(layout::kLate, d.path),
-                   t->number(layout::kLateError, d.path)});
+                   t->number(layout::kLateError, d.path), t->number(layout::kOneCluster, d.path)});
   if (out.empty()) throw DataError(d.path + ": no curves");
   std::sort(out.begin(), out.end(), [](const Curve& a, const Curve& b) { return a.c < b.c; });
   return out;
 }
 std::string curve_text(const Curve& c) {
-  return "C = " + fmt(c.c) + ": " + pm(c.start, c.start_error) + " -> " + pm(c.late, c.late_error);
+  return "C = " + fmt(c.c) + ": " + pm(c.start, c.start_error) + " -> " + pm(c.late, c.late_error) + ", " +
+         c.segregation().text();
 }
 
-void flat_then_rise(Judge& j, const std::vector<Curve>& cs) {
+// The late values' weighted trend against C, over the curves (or points) given.
+template <class P, class F>
+Trend trend_of(const std::vector<P>& ps, F x_of) {
+  std::vector<double> x, y, e;
+  for (const auto& p : ps) {
+    x.push_back(x_of(p));
+    y.push_back(p.late);
+    e.push_back(p.late_error);
+  }
+  return trend(x, y, e);
+}
+
+// Figs. 3 and 4: no coarsening at the lowest C, coarsening at the highest, a late value that
+// increases with C.
+void flat_then_rise(Judge& j, const std::vector<Curve>& cs, const std::string& unit) {
   const Curve &low = cs.front(), &high = cs.back();
-  j.record("lowest_flat", flat(low.late, low.late_error, low.start, low.start_error, j.param("lowest_flat", "z_rise")),
-           curve_text(low));
-  j.record("highest_rises",
-           rises(high.late, high.late_error, high.start, high.start_error, j.param("highest_rises", "z_rise")),
-           curve_text(high));
+  mixed_condition(j, "lowest_flat", low.segregation());
+  j.result.conditions.back().measured = curve_text(low);
+  segregated_condition(j, "highest_rises", high.segregation());
+  j.result.conditions.back().measured = curve_text(high);
+  const Trend t = trend_of(cs, [](const Curve& c) { return c.c; });
+  j.record("increases_with_C", beyond(t.slope, t.error, 0.0, Side::kAbove, j.param("increases_with_C", "z_rise")),
+           "late value against C: " + t.text(unit + " per unit C"));
 }
 
-void fig3(Judge& j, const std::string& dir) { flat_then_rise(j, curves(Data::load(dir + "/fig3.dat"))); }
+void fig3(Judge& j, const std::string& dir) { flat_then_rise(j, curves(Data::load(dir + "/fig3.dat")), " m"); }
 
 void fig4(Judge& j, const std::string& dir) {
   const auto cs = curves(Data::load(dir + "/fig4.dat"));
-  flat_then_rise(j, cs);
+  flat_then_rise(j, cs, "");
   int inversions = 0;
   std::string lates;
   const double z = j.param("ordered", "z_rise");
@@ -281,7 +360,10 @@ void fig4(Judge& j, const std::string& dir) {
     lates += (i ? ", " : "") + fmt(cs[i].late);
     if (i > 0 && cs[i].late < cs[i - 1].late - z * std::hypot(cs[i].late_error, cs[i - 1].late_error)) ++inversions;
   }
-  j.record("ordered", inversions == 0,
+  // The caption's "always remain in the same order": no late value below the next lower C's by
+  // z_rise combined errors. An inversion is resolved; none, with these errors, is as far as the
+  // data can tell.
+  j.record("ordered", decided(inversions == 0),
            "late values by C: " + lates + " (" + std::to_string(inversions) + " inversions)");
   if (j.applies("rise_at_0.717")) {
     const double c = j.param("rise_at_0.717", "C");
@@ -305,24 +387,24 @@ void fig5(Judge& j, const std::string& dir) {
   const Table& s = d.series(layout::kMainSeries);
   const auto ps = points(s, d.path);
   const SatPoint &low = ps.front(), &high = ps.back();
-  j.record("rises", rises(high.late, high.late_error, low.late, low.late_error, j.param("rises", "z_rise")),
+  j.record("rises", segregated(j, "rises", segregation_of(high)),
            "W_sat " + pm(low.late, low.late_error) + " m (C = " + fmt(low.x) + ") -> " +
-               pm(high.late, high.late_error) + " m (C = " + fmt(high.x) + ")");
+               pm(high.late, high.late_error) + " m (C = " + fmt(high.x) + "), W " + segregation_of(high).text());
   const bool sqrt_ok = key_or_nan(s, "sqrt_ok", d.path) == 1, sig_ok = key_or_nan(s, "sigmoid_ok", d.path) == 1;
   {
     const double ct = sqrt_ok ? s.number("sqrt_C_t", d.path) : NAN,
                  e = sqrt_ok ? s.number("sqrt_C_t_err", d.path) : NAN;
     j.record("sqrt_onset",
-             sqrt_ok && agrees(ct, e, j.param("sqrt_onset", "paper"), j.param("sqrt_onset", "paper_error"),
-                               j.param("sqrt_onset", "z_agree")),
+             agrees(ct, e, j.param("sqrt_onset", "paper"), j.param("sqrt_onset", "paper_error"),
+                    j.param("sqrt_onset", "z_agree")),
              sqrt_ok ? "square-root C_t = " + pm(ct, e) : std::string("square-root fit failed"));
   }
   {
     const double on = sig_ok ? s.number("sigmoid_onset", d.path) : NAN,
                  e = sig_ok ? s.number("sigmoid_onset_err", d.path) : NAN;
     j.record("half_slope_onset",
-             sig_ok && agrees(on, e, j.param("half_slope_onset", "paper"), j.param("half_slope_onset", "paper_error"),
-                              j.param("half_slope_onset", "z_agree")),
+             agrees(on, e, j.param("half_slope_onset", "paper"), j.param("half_slope_onset", "paper_error"),
+                    j.param("half_slope_onset", "z_agree")),
              sig_ok ? "half-slope onset " + pm(on, e) + " (sigmoid C_t = " +
                           pm(s.number("sigmoid_C_t", d.path), s.number("sigmoid_C_t_err", d.path)) + ", width " +
                           fmt(s.number("sigmoid_width", d.path)) + ")"
@@ -361,11 +443,16 @@ void fig5(Judge& j, const std::string& dir) {
     auto below = [&](std::size_t k) {
       return slopes[top].value - slopes[k].value > z * std::hypot(slopes[top].error, slopes[k].error);
     };
-    const bool ok = slopes.size() >= 3 && top > 0 && top + 1 < slopes.size() && below(0) && below(slopes.size() - 1);
+    // The steepest interior, and the first and last below it by z_rise: held; the steepest at
+    // an end, or an end slope above every interior one by z_rise: failed.
+    const bool interior = slopes.size() >= 3 && top > 0 && top + 1 < slopes.size();
+    Outcome o = Outcome::kUnresolved;
+    if (interior && below(0) && below(slopes.size() - 1)) o = Outcome::kHolds;
+    if (slopes.size() < 3 || !interior) o = Outcome::kFails;
     auto text = [&](const Slope& sl) {
       return pm(sl.value, sl.error) + " (C = " + fmt(sl.from) + "-" + fmt(sl.to) + ")";
     };
-    j.record("slow_fast_slow", ok,
+    j.record("slow_fast_slow", o,
              "slopes (m per unit C): first " + text(slopes.front()) + ", steepest " + text(slopes[top]) + ", last " +
                  text(slopes.back()));
   }
@@ -374,7 +461,7 @@ void fig5(Judge& j, const std::string& dir) {
     const double aic_sqrt = sqrt_ok ? s.number("sqrt_chi2", d.path) + 2 * 3 : NAN;
     const double aic_sig = sig_ok ? s.number("sigmoid_chi2", d.path) + 2 * 4 : NAN;
     j.record(
-        "sigmoid_better", sqrt_ok && sig_ok && aic_sqrt - aic_sig > margin,
+        "sigmoid_better", decided(sqrt_ok && sig_ok && aic_sqrt - aic_sig > margin),
         "chi^2 sqrt " +
             (sqrt_ok ? fmt(s.number("sqrt_chi2", d.path)) + " / " + fmt(s.number("sqrt_dof", d.path)) : "(failed)") +
             ", sigmoid " +
@@ -389,22 +476,23 @@ void fig5(Judge& j, const std::string& dir) {
 void fig6(Judge& j, const std::string& dir) {
   const Data d = Data::load(dir + "/fig6.dat");
   const auto ps = points(d.series(layout::kMainSeries), d.path);
-  const SatPoint &low = ps.front(), &high = ps.back();
-  j.record("rises", rises(high.late, high.late_error, low.late, low.late_error, j.param("rises", "z_rise")),
-           "area_sat " + pm(low.late, low.late_error) + " (C = " + fmt(low.x) + ") -> " +
-               pm(high.late, high.late_error) + " (C = " + fmt(high.x) + ")");
+  const Trend t = trend_of(ps, [](const SatPoint& p) { return p.x; });
+  j.record("rises", beyond(t.slope, t.error, 0.0, Side::kAbove, j.param("rises", "z_rise")),
+           "area_sat against C: " + t.text(" per unit C") + " (" + pm(ps.front().late, ps.front().late_error) +
+               " at C = " + fmt(ps.front().x) + " -> " + pm(ps.back().late, ps.back().late_error) + " at " +
+               fmt(ps.back().x) + ")");
   const SatPoint& driven = point_at(ps, j.param("segregated_driven", "C"), d.path);
   segregated_condition(j, "segregated_driven", segregation_of(driven));
   const auto undriven = points(d.series("no oscillation"), d.path);
   const SatPoint& still = point_at(undriven, j.param("still_mixed", "C"), d.path);
   const Segregation st = segregation_of(still);
   j.record("still_mixed",
-           st.mixed(j.param("still_mixed", "segregation_index")) &&
-               rises(driven.late, driven.late_error, still.late, still.late_error, j.param("still_mixed", "z_rise")),
+           all_of({mixed(j, "still_mixed", st),
+                   beyond(driven.late - still.late, std::hypot(driven.late_error, still.late_error), 0.0, Side::kAbove,
+                          j.param("still_mixed", "z_rise"))}),
            "no oscillation: " + fmt(still.start) + " -> " + pm(still.late, still.late_error) + ", " + st.text() +
                "; driven " + pm(driven.late, driven.late_error));
 }
-
 struct PeakRow {
   double c, position, height, width, significance;
 };
@@ -462,7 +550,7 @@ void record_both_rules(Judge& j, const std::array<const char*, 3>& ids,
                        const std::function<RuleVerdicts(int)>& judge_rule) {
   const RuleVerdicts paper = judge_rule(0), clipped = judge_rule(1);
   for (int k = 0; k < 3; ++k)
-    j.record(ids[k], paper.pass[k], with_clipped(paper.pass[k], clipped.pass[k], paper.text[k]));
+    j.record(ids[k], decided(paper.pass[k]), with_clipped(paper.pass[k], clipped.pass[k], paper.text[k]));
 }
 
 void fig7(Judge& j, const std::string& dir) {
@@ -499,7 +587,7 @@ void fig8(Judge& j, const std::string& dir) {
   const auto cs = compacities_of(d);
   const double low_density = j.param("low_peak_always", "low_density");
   const double high = j.param("high_peak_at_high_C", "low_density");
-  record_both_rules(j, {"low_peak_always", "high_peak_at_high_C", "two_peaks_at_high_C"}, [&](int rule) {
+  const auto judge_rule = [&](int rule) {
     RuleVerdicts v;
     const auto all = significant_peaks(d, rule);
     std::string missing, lows;
@@ -523,40 +611,59 @@ void fig8(Judge& j, const std::string& dir) {
     v.text[1] = "C = " + fmt(cs.back()) + ": rightmost peak at " + fmt(rightmost);
     v.text[2] = "C = " + fmt(cs.back()) + ": peaks at " + peaks_text(top);
     return v;
-  });
+  };
+  // The low-density peak "always present": under both cell rules, so that a peak made by the
+  // open cells at the walls alone does not count.
+  const RuleVerdicts paper = judge_rule(0), clipped = judge_rule(1);
+  j.record("low_peak_always", decided(paper.pass[0] && clipped.pass[0]),
+           with_clipped(paper.pass[0], clipped.pass[0], paper.text[0]));
+  for (int k = 1; k < 3; ++k)
+    j.record(k == 1 ? "high_peak_at_high_C" : "two_peaks_at_high_C", decided(paper.pass[k]),
+             with_clipped(paper.pass[k], clipped.pass[k], paper.text[k]));
 }
 
 std::string points_text(const std::vector<SatPoint>& ps) {
   std::string s;
   for (const auto& p : ps)
     s += (s.empty() ? "" : ", ") + fmt(p.x) + ": " + fmt(p.start) + " -> " + pm(p.late, p.late_error) + " (index " +
-         fmt(p.index) + ")";
+         pm(p.index, p.index_error) + ")";
   return s;
 }
 
 void fig9(Judge& j, const std::string& dir) {
   const Data d = Data::load(dir + "/fig9.dat");
   const auto low = points(d.series("sigma -> 0.1 sigma"), d.path), standard = points(d.series("standard"), d.path);
-  bool all = true;
-  for (const auto& p : low)
-    all = all && segregation_of(p).segregated(j.param("all_segregated", "segregation_index"),
-                                              j.param("all_segregated", "z_rise"));
-  j.record("all_segregated", all, "low noise " + points_text(low));
-  bool not_below = true;
-  for (const auto& s : standard) {
-    const SatPoint& l = point_at(low, s.x, d.path);
-    not_below = not_below && !rises(s.late, s.late_error, l.late, l.late_error, j.param("noise_prevents", "z_rise"));
-  }
-  const bool standard_mixed = segregation_of(standard.front()).mixed(j.param("noise_prevents", "segregation_index"));
-  j.record("noise_prevents", standard_mixed && not_below, "standard noise " + points_text(standard));
+  std::vector<Outcome> each;
+  for (const auto& p : low) each.push_back(segregated(j, "all_segregated", segregation_of(p)));
+  j.record("all_segregated", all_of(each), "low noise " + points_text(low));
+  // Noise prevents segregation: where the standard noise stays mixed (its lowest C), the low noise
+  // is more segregated by the segregation threshold.
+  const SatPoint& s = standard.front();
+  const SatPoint& l = point_at(low, s.x, d.path);
+  const double gain = l.index - s.index, gain_error = std::hypot(l.index_error, s.index_error);
+  j.record("noise_prevents",
+           all_of({mixed(j, "noise_prevents", segregation_of(s)),
+                   beyond(gain, gain_error, j.param("noise_prevents", "segregation_index"), Side::kAbove,
+                          j.param("noise_prevents", "z_resolve"))}),
+           "C = " + fmt(s.x) + ": standard index " + pm(s.index, s.index_error) + ", low noise's higher by " +
+               pm(gain, gain_error) + "; standard noise " + points_text(standard));
 }
 
+// Figs. 10 and 12: mixed at low C, segregated at high C, the index rising with C.
 void mixed_then_segregated(Judge& j, const std::string& dir, const std::string& id) {
   const Data d = Data::load(dir + "/" + id + ".dat");
   const auto ps = points(d.series(layout::kMainSeries), d.path);
   mixed_condition(j, "mixed_low", segregation_of(ps.front()));
   segregated_condition(j, "segregated_high", segregation_of(ps.back()));
-  j.result.conditions.back().measured += "; " + points_text(ps);
+  std::vector<double> x, y, e;
+  for (const auto& p : ps) {
+    x.push_back(p.x);
+    y.push_back(p.index);
+    e.push_back(p.index_error);
+  }
+  const Trend t = trend(x, y, e);
+  j.record("increases_with_C", beyond(t.slope, t.error, 0.0, Side::kAbove, j.param("increases_with_C", "z_rise")),
+           "segregation index against C: " + t.text(" per unit C") + "; " + points_text(ps));
 }
 
 void fig11(Judge& j, const std::string& dir) {
@@ -564,10 +671,24 @@ void fig11(Judge& j, const std::string& dir) {
   const auto ps = points(d.series(layout::kMainSeries), d.path);
   segregated_condition(j, "segregated_low_noise", segregation_of(ps.front()));
   mixed_condition(j, "mixed_high_noise", segregation_of(ps.back()));
+  std::vector<double> x, y, e;
+  for (const auto& p : ps) {
+    x.push_back(std::log10(p.x));
+    y.push_back(p.index);
+    e.push_back(p.index_error);
+  }
+  const Trend t = trend(x, y, e);
   j.record(
-      "falls",
-      rises(ps.front().late, ps.front().late_error, ps.back().late, ps.back().late_error, j.param("falls", "z_rise")),
-      points_text(ps));
+      "falls", beyond(t.slope, t.error, 0.0, Side::kBelow, j.param("falls", "z_rise")),
+      "segregation index against log10(sigma / sigma_standard): " + t.text(" per decade") + "; " + points_text(ps));
+}
+
+// Congregated at a wall: its strip's late density at least wall_congregation times the bulk's
+// (by z_resolve errors), and grown from the mixed start (by z_rise errors), so that a start that
+// already has its c's at the wall does not count.
+Outcome congregated(const Judge& j, const std::string& id, const Window& w) {
+  return all_of({beyond(w.late, w.late_error, j.param(id, "wall_congregation"), Side::kAbove, j.param(id, "z_resolve")),
+                 grown(j, id, w)});
 }
 
 void fig13(Judge& j, const std::string& dir) {
@@ -575,11 +696,8 @@ void fig13(Judge& j, const std::string& dir) {
   const Table& dom = d.block(layout::kDomainsBlock);
   segregated_condition(j, "segregated", segregation_of(dom, d.path));
   const Window x = window(dom, "wall_density_x", d.path), y = window(dom, "wall_density_y", d.path);
-  const double level = j.param("at_walls", "wall_congregation");
-  auto congregated = [&](const Window& w) { return w.late >= level; };
-  j.record("at_walls", congregated(x) || congregated(y),
-           "wall-strip density / bulk: x walls " + fmt(x.start) + " -> " + pm(x.late, x.late_error) + ", y walls " +
-               fmt(y.start) + " -> " + pm(y.late, y.late_error));
+  j.record("at_walls", any_of({congregated(j, "at_walls", x), congregated(j, "at_walls", y)}),
+           "wall-strip density / bulk: x walls " + x.text() + ", y walls " + y.text());
 }
 
 void fig14(Judge& j, const std::string& dir) {
@@ -587,10 +705,14 @@ void fig14(Judge& j, const std::string& dir) {
   const Table& dom = d.block(layout::kDomainsBlock);
   segregated_condition(j, "segregated", segregation_of(dom, d.path));
   const Window x = window(dom, "wall_density_x", d.path), y = window(dom, "wall_density_y", d.path);
-  j.record("not_at_y_walls", y.late < j.param("not_at_y_walls", "wall_congregation"),
-           "y walls " + fmt(y.start) + " -> " + pm(y.late, y.late_error));
-  j.record("not_at_x_walls", x.late < j.param("not_at_x_walls", "wall_congregation"),
-           "x walls " + fmt(x.start) + " -> " + pm(x.late, x.late_error));
+  j.record("not_at_y_walls",
+           beyond(y.late, y.late_error, j.param("not_at_y_walls", "wall_congregation"), Side::kBelow,
+                  j.param("not_at_y_walls", "z_resolve")),
+           "y walls " + y.text());
+  j.record("not_at_x_walls",
+           beyond(x.late, x.late_error, j.param("not_at_x_walls", "wall_congregation"), Side::kBelow,
+                  j.param("not_at_x_walls", "z_resolve")),
+           "x walls " + x.text());
 }
 
 void fig15(Judge& j, const std::string& dir) {
@@ -598,11 +720,17 @@ void fig15(Judge& j, const std::string& dir) {
   const Table& dom = d.block(layout::kDomainsBlock);
   segregated_condition(j, "segregated", segregation_of(dom, d.path));
   const Window g = window(dom, "groups", d.path), a = window(dom, "wall_attached_fraction", d.path);
-  j.record("groups", g.late >= 2,
-           "late groups of " + fmt(dom.number(layout::kGroupSizeKey, d.path)) + "+ c's: " + pm(g.late, g.late_error));
+  // Several groups, and more than the mixed start's chance ones.
+  j.record("groups",
+           all_of({beyond(g.late, g.late_error, j.param("groups", "min_groups"), Side::kAbove,
+                          j.param("groups", "z_resolve")),
+                   grown(j, "groups", g)}),
+           "groups of " + fmt(dom.number(layout::kGroupSizeKey, d.path)) + "+ c's: " + g.text());
   const double z = j.param("some_at_walls", "z_rise");
-  j.record("some_at_walls", a.late - z * a.late_error > 0 && a.late + z * a.late_error < 1,
-           "late fraction of grouped c's in wall-attached groups " + pm(a.late, a.late_error));
+  j.record(
+      "some_at_walls",
+      all_of({beyond(a.late, a.late_error, 0.0, Side::kAbove, z), beyond(a.late, a.late_error, 1.0, Side::kBelow, z)}),
+      "late fraction of grouped c's in wall-attached groups " + pm(a.late, a.late_error));
 }
 
 using Check = std::function<void(Judge&, const std::string&)>;
@@ -629,12 +757,35 @@ toml::table parse_claims(const std::string& path) {
   }
 }
 
+const toml::table* controls_table(const toml::table& file, const std::string& id, const std::string& claims_file) {
+  const toml::node* n = file[id]["controls"].node();
+  if (!n) return nullptr;
+  const toml::table* t = n->as_table();
+  if (!t) throw ClaimsFileError(claims_file + ": " + id + ".controls must be a table of NAME = [conditions]");
+  return t;
+}
+
 }  // namespace
+
+const char* outcome_name(Outcome o) {
+  switch (o) {
+    case Outcome::kHolds: return "holds";
+    case Outcome::kFails: return "fails";
+    case Outcome::kUnresolved: return "unresolved";
+  }
+  return "?";
+}
+
+const ConditionResult* ClaimResult::condition(const std::string& id) const {
+  for (const auto& c : conditions)
+    if (c.id == id) return &c;
+  return nullptr;
+}
 
 ClaimResult check_claim(const std::string& id, const std::string& dir, const std::string& profile,
                         const std::string& claims_file) {
   const auto it = checks().find(id);
-  if (it == checks().end()) return {false, "no claim defined for " + id, "", {}};
+  if (it == checks().end()) return {false, false, "no claim defined for " + id, "", {}};
   const toml::table file = parse_claims(claims_file);
   Judge judge(file, id, profile, claims_file);
   try {
@@ -642,10 +793,37 @@ ClaimResult check_claim(const std::string& id, const std::string& dir, const std
   } catch (const ClaimsFileError&) { throw; } catch (const std::exception& e) {
     ClaimResult r = judge.result;
     r.passed = false;
+    r.readable = false;
     r.measured = std::string("data table unreadable: ") + e.what();
     return r;
   }
   return judge.finish();
+}
+
+std::vector<std::string> claim_controls(const std::string& id, const std::string& claims_file) {
+  const toml::table file = parse_claims(claims_file);
+  std::vector<std::string> out;
+  if (const toml::table* t = controls_table(file, id, claims_file))
+    for (const auto& [name, v] : *t) out.emplace_back(name.str());
+  return out;
+}
+
+std::vector<std::string> control_conditions(const std::string& id, const std::string& control,
+                                            const std::string& claims_file) {
+  const toml::table file = parse_claims(claims_file);
+  std::vector<std::string> out;
+  const toml::table* t = controls_table(file, id, claims_file);
+  if (!t || !t->contains(control)) return out;
+  const toml::array* a = (*t)[control].as_array();
+  if (!a || a->empty())
+    throw ClaimsFileError(claims_file + ": " + id + ".controls." + control +
+                          " must be a non-empty array of conditions");
+  for (const auto& e : *a) {
+    const auto name = e.value<std::string>();
+    if (!name) throw ClaimsFileError(claims_file + ": " + id + ".controls." + control + " must hold condition ids");
+    out.push_back(*name);
+  }
+  return out;
 }
 
 }  // namespace granseg::figures

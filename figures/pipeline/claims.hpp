@@ -1,5 +1,5 @@
 // The paper's claim about each figure, checked on the figure's data table. The claims'
-// readings, tolerances and error models are data (paper_params/claims.toml); this code measures
+// readings, thresholds and error models are data (paper_params/claims.toml); this code measures
 // what each condition names and compares. Used by the CTest label `figures` and by REPORT.md.
 #pragma once
 #include <string>
@@ -7,18 +7,27 @@
 
 namespace granseg::figures {
 
+// A condition's outcome, computed from the statistic and its error: it holds (beyond its
+// threshold on the claim's side by more than z errors), fails (beyond it on the other side), or
+// is unresolved (the threshold lies within z errors: the data cannot tell at this profile).
+enum class Outcome { kHolds, kFails, kUnresolved };
+const char* outcome_name(Outcome o);  // "holds", "fails", "unresolved"
+
 struct ConditionResult {
   std::string id;
   std::string reading;  // the condition, as claims.toml words it
-  bool passed = false;
-  std::string measured;  // the numbers the verdict rests on
+  Outcome outcome = Outcome::kFails;
+  std::string measured;  // the numbers the outcome rests on
+  bool holds() const { return outcome == Outcome::kHolds; }
 };
 
 struct ClaimResult {
-  bool passed = false;   // every condition passed
+  bool passed = false;   // every condition holds
+  bool readable = true;  // false: the data table is missing or unreadable (measured says why)
   std::string claim;     // the paper's sentence
-  std::string measured;  // the conditions' verdicts and numbers, in a line
+  std::string measured;  // the conditions' outcomes and numbers, in a line
   std::vector<ConditionResult> conditions;
+  const ConditionResult* condition(const std::string& id) const;  // nullptr when not judged here
 };
 
 // Reads <data_dir>/<id>.dat (and its .summary.dat) and the figure's entry of `claims_file`;
@@ -26,5 +35,12 @@ struct ClaimResult {
 // claim; a claims file that does not match the code (a condition either lacks) is an error.
 ClaimResult check_claim(const std::string& id, const std::string& data_dir, const std::string& profile,
                         const std::string& claims_file);
+
+// The conditions of `id` that control `control` must fail (claims.toml: [figN.controls]
+// NAME = [conditions]); empty when the claims file names no such control.
+std::vector<std::string> control_conditions(const std::string& id, const std::string& control,
+                                            const std::string& claims_file);
+// Every control the claims file names for `id`, in file order.
+std::vector<std::string> claim_controls(const std::string& id, const std::string& claims_file);
 
 }  // namespace granseg::figures

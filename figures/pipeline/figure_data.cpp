@@ -69,6 +69,13 @@ int c_count(const RunFile& f) {
 double one_cluster(const RunFile& f) {
   return one_cluster_available_area(c_count(f), f.radius()[kC], f.radius()[kP], f.box());
 }
+// The same cluster's W, with the in-situ W's own image parameters.
+double one_cluster_w(const RunFile& f) {
+  return one_cluster_stripe_width(c_count(f), f.radius()[kC], f.box(), StripeWidthParams{});
+}
+double one_cluster_of(const RunFile& f, const std::string& measure) {
+  return measure == "W" ? one_cluster_w(f) : one_cluster(f);
+}
 
 struct TimeSeries {
   std::vector<double> t, y;
@@ -407,6 +414,7 @@ void snapshots(const FigurePlan& plan, const PlanPaths& paths, std::vector<Table
     key(w, layout::kC, run->compacity);
     const TimeSeries ws = measure_series(f, "W");
     estimate_keys(w, estimate_run(ws));
+    key(w, layout::kOneCluster, one_cluster_w(f));
     w.columns = {"time_s", "W_m"};
     for (std::size_t k = 0; k < ws.t.size(); ++k) w.rows.push_back({ws.t[k], ws.y[k]});
     summary.push_back(std::move(w));
@@ -422,9 +430,11 @@ void time_series(const FigurePlan& plan, const PlanPaths& paths, std::vector<Tab
   for (const Series& s : plan.series) {
     std::vector<PointEstimate> estimates;
     std::vector<std::vector<TimeSeries>> series_of_points;
+    std::vector<double> one_clusters;
     for (const Point& p : s.points) {
       PointEstimate e;
       e.x = p.runs[0].compacity;
+      one_clusters.push_back(one_cluster_of(RunFile(run_file_path(paths, p.runs[0])), plan.measure));
       std::vector<TimeSeries> ts;
       for (const RunSpec& r : p.runs) {
         ts.push_back(measure_series(RunFile(run_file_path(paths, r)), plan.measure));
@@ -446,6 +456,7 @@ void time_series(const FigurePlan& plan, const PlanPaths& paths, std::vector<Tab
       key(t, layout::kStartError, e.start_error);
       key(t, layout::kLate, e.late);
       key(t, layout::kLateError, e.late_error);
+      key(t, layout::kOneCluster, one_clusters[i]);
       key(t, layout::kFitsFailed, static_cast<double>(e.fits_failed));
       key(t, layout::kUnsaturated, static_cast<double>(e.unsaturated));
       key(t, layout::kRuns, static_cast<double>(e.runs.size()));
@@ -485,7 +496,6 @@ void fit_keys(Table& t, const std::string& prefix, const FitResult& fit) {
 
 void saturation(const FigurePlan& plan, const PlanPaths& paths, std::vector<Table>& data,
                 std::vector<Table>& runs_out) {
-  const bool area = plan.measure == "area";
   Table runs = runs_table("each run of the figure's points");
   for (std::size_t si = 0; si < plan.series.size(); ++si) {
     const Series& s = plan.series[si];
@@ -497,7 +507,7 @@ void saturation(const FigurePlan& plan, const PlanPaths& paths, std::vector<Tabl
       for (const RunSpec& r : p.runs) {
         const RunFile f(run_file_path(paths, r));
         e.runs.push_back(estimate_run(measure_series(f, plan.measure)));
-        if (&r == &p.runs.front()) one_clusters.push_back(area ? one_cluster(f) : kNaN);
+        if (&r == &p.runs.front()) one_clusters.push_back(one_cluster_of(f, plan.measure));
       }
       estimates.push_back(std::move(e));
     }
@@ -509,7 +519,7 @@ void saturation(const FigurePlan& plan, const PlanPaths& paths, std::vector<Tabl
     t.comments.push_back(
         "late: the exponential fit's y_sat; start: the mean of 1-3 s (after the initial condition's "
         "relaxation); both the mean of the runs; errors: one run's own, or the pooled scatter between runs "
-        "(pooled_*); one_cluster: the available area "
+        "(pooled_*); one_cluster: the measure (W or the available area) "
         "with every c in one close-packed cluster; segregation_index: (late - start) / (one_cluster - "
         "start)");
     t.columns = {"x", "late", "late_error", "start", "start_error", "one_cluster", "fits_failed", "unsaturated"};

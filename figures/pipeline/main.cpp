@@ -36,6 +36,7 @@ struct Options {
   int jobs = 1;
   bool no_plot = false;
   bool skip_missing = false;
+  bool controls_only = false;  // check: only that each control fails its mechanism conditions
   std::string launcher = "local";
   int first_seed = 1;     // the realisation: run k of a point has seed first_seed + k - 1
   int second_seed = 2;    // reference: the first seed of the realisation that measures the scatter
@@ -117,16 +118,26 @@ int make(const Options& o, const std::string& granseg) {
     plans.push_back(plan_figure(id, o.profile, paths_of(o), o.first_seed));
     std::fprintf(stderr, "granseg-figure: %s (%s), profile %s: %zu runs\n", id.c_str(), plans.back().title.c_str(),
                  o.profile.c_str(), plans.back().all_runs().size());
+    for (const Control& c : figure_controls(id, paths_of(o))) {
+      plans.push_back(plan_figure(id, o.profile, paths_of(o), o.first_seed, c.name));
+      std::fprintf(stderr, "granseg-figure: %s control %s (%s): %zu runs\n", id.c_str(), c.name.c_str(),
+                   c.removes.c_str(), plans.back().all_runs().size());
+    }
   }
   for (const auto& plan : plans)
     for (const RunSpec* r : plan.all_runs()) runs.push_back(r);
   run_missing(runs, paths_of(o), {granseg, o.jobs, "W", o.launcher});
+  // Controls first, so that a figure's plot can show them beside its data.
+  std::stable_partition(plans.begin(), plans.end(), [](const FigurePlan& p) { return !p.control.empty(); });
   for (const auto& plan : plans) {
-    write_figure_data(plan, paths_of(o), {commit}, data_dir(o));
-    if (!o.no_plot) plot(plan, o, commit);
-    const std::string plots = o.no_plot ? "" : plot_dir(o) + "/" + plan.id + ".{png,pdf}, ";
-    std::fprintf(stderr, "granseg-figure: %s written: %sdata %s/%s.dat\n", plan.id.c_str(), plots.c_str(),
-                 data_dir(o).c_str(), plan.id.c_str());
+    const std::string dir = plan.control.empty() ? data_dir(o) : control_data_dir(data_dir(o), plan.control);
+    write_figure_data(plan, paths_of(o), {commit}, dir);
+    const bool plotted = !o.no_plot && plan.control.empty();
+    if (plotted) plot(plan, o, commit);
+    const std::string plots = plotted ? plot_dir(o) + "/" + plan.id + ".{png,pdf}, " : "";
+    std::fprintf(stderr, "granseg-figure: %s%s written: %sdata %s/%s.dat\n", plan.id.c_str(),
+                 plan.control.empty() ? "" : (" control " + plan.control).c_str(), plots.c_str(), dir.c_str(),
+                 plan.id.c_str());
   }
   std::fprintf(stderr, "granseg-figure: %zu figure(s) in %.1f s wall\n", plans.size(),
                std::chrono::duration<double>(Clock::now() - start).count());
@@ -135,47 +146,96 @@ int make(const Options& o, const std::string& granseg) {
 
 int show_plan(const Options& o) {
   for (const auto& id : expand(o, true)) {
-    const FigurePlan plan = plan_figure(id, o.profile, paths_of(o), o.first_seed);
-    std::printf("%s: %s (%s)\n", id.c_str(), plan.title.c_str(), kind_name(plan.kind));
-    for (const RunSpec* r : plan.all_runs()) {
-      const std::string stale = stale_reason(paths_of(o), *r);
-      std::printf("  %s  %-8s  C = %.4f  %s%s\n", r->hash.c_str(),
-                  !stale.empty()               ? "stale"
-                  : is_cached(paths_of(o), *r) ? "cached"
-                                               : "missing",
-                  r->compacity, r->label.c_str(), stale.empty() ? "" : ("  (" + stale + ")").c_str());
+    std::vector<FigurePlan> plans = {plan_figure(id, o.profile, paths_of(o), o.first_seed)};
+    for (const Control& c : figure_controls(id, paths_of(o)))
+      plans.push_back(plan_figure(id, o.profile, paths_of(o), o.first_seed, c.name));
+    for (const FigurePlan& plan : plans) {
+      std::printf("%s%s: %s (%s)\n", id.c_str(), plan.control.empty() ? "" : (" control " + plan.control).c_str(),
+                  plan.title.c_str(), kind_name(plan.kind));
+      for (const RunSpec* r : plan.all_runs()) {
+        const std::string stale = stale_reason(paths_of(o), *r);
+        std::printf("  %s  %-8s  C = %.4f  %s%s\n", r->hash.c_str(),
+                    !stale.empty()               ? "stale"
+                    : is_cached(paths_of(o), *r) ? "cached"
+                                                 : "missing",
+                    r->compacity, r->label.c_str(), stale.empty() ? "" : ("  (" + stale + ")").c_str());
+      }
     }
   }
   return 0;
 }
 
-// CTest's SKIP_RETURN_CODE: the paper-profile checks skip where no paper data exists yet.
+// CTest's SKIP_RETURN_CODE: the paper-profile checks skip where no paper data exists yet, and a
+// control check skips where the figure is not expected to be reproduced.
 constexpr int kSkipped = 77;
 
+std::string outcomes_file(const Options& o) { return paths_of(o).params_dir + "/outcomes.toml"; }
+
 Verdict judge(const std::string& id, const Options& o) {
-  return {check_claim(id, data_dir(o), o.profile, paths_of(o).params_dir + "/claims.toml"),
-          profile_notes(id, o.profile, paths_of(o))};
+  std::vector<std::string> controls;
+  for (const Control& c : figure_controls(id, paths_of(o))) controls.push_back(c.name);
+  return judge_figure(id, data_dir(o), o.profile, paths_of(o).params_dir + "/claims.toml", controls);
+}
+
+// The computed outcome against the committed one: "" when they agree, else why not.
+std::string against_expected(const std::string& id, const Verdict& v, const Options& o) {
+  const ExpectedOutcome e = expected_outcome(id, o.profile, outcomes_file(o));
+  if (!e.found)
+    return "no expected outcome for " + id + " at profile " + o.profile + " in " + outcomes_file(o) +
+           " (computed: " + figure_outcome_name(v.outcome) + ")";
+  if (e.outcome == v.outcome) return "";
+  return std::string("computed ") + figure_outcome_name(v.outcome) + ", expected " + figure_outcome_name(e.outcome) +
+         " (" + e.where + ", measured: " + e.measured + ")";
+}
+
+void print_condition(const Verdict& v, const ConditionResult& c) {
+  const Outcome k = v.of(c);
+  std::printf("  %s: %s%s\n    %s\n    measured: %s\n", c.id.c_str(), outcome_name(k),
+              k != c.outcome ? " (holds on the data, and a control meant to fail it meets it too)" : "",
+              c.reading.c_str(), c.measured.c_str());
 }
 
 int check(const Options& o) {
-  int failed = 0, judged = 0;
+  int differing = 0;
   for (const auto& id : expand(o)) {
     if (o.skip_missing && !fs::exists(data_dir(o) + "/" + id + ".dat")) {
       std::printf("%s: SKIP: no %s data in %s (run `make %s PROFILE=%s`)\n", id.c_str(), o.profile.c_str(),
                   data_dir(o).c_str(), id.c_str(), o.profile.c_str());
       return kSkipped;
     }
-    const Verdict j = judge(id, o);
-    std::printf("%s: %s\n  paper: \"%s\"\n", id.c_str(), j.summary(false).c_str(), j.claim.claim.c_str());
-    for (const auto& c : j.claim.conditions)
-      std::printf("  %s: %s\n    %s\n    measured: %s\n", c.id.c_str(), j.condition_line(c).c_str(), c.reading.c_str(),
-                  c.measured.c_str());
-    if (j.claim.conditions.empty()) std::printf("  %s\n", j.claim.measured.c_str());
-    failed += j.as_expected() ? 0 : 1;
-    judged += j.judged() ? 1 : 0;
+    const Verdict v = judge(id, o);
+    const std::string differs = against_expected(id, v, o);
+    if (o.controls_only) {
+      const ExpectedOutcome e = expected_outcome(id, o.profile, outcomes_file(o));
+      bool all_fail = !v.controls.empty();
+      for (const auto& k : v.controls) {
+        std::printf("%s %s\n", id.c_str(), k.line().c_str());
+        all_fail = all_fail && k.fails_mechanism();
+      }
+      if (!e.found || e.outcome != FigureOutcome::kReproduced) {
+        std::printf("%s: SKIP: not expected to be reproduced at profile %s, so its controls need not fail\n",
+                    id.c_str(), o.profile.c_str());
+        return kSkipped;
+      }
+      if (!all_fail) {
+        std::printf("%s: a control does not fail the conditions carrying the mechanism it removes\n", id.c_str());
+        ++differing;
+      }
+      continue;
+    }
+    std::printf("%s: %s: %s\n  paper: \"%s\"\n", id.c_str(), figure_outcome_name(v.outcome), v.why().c_str(),
+                v.claim.claim.c_str());
+    for (const auto& c : v.claim.conditions) print_condition(v, c);
+    if (!v.claim.readable) std::printf("  %s\n", v.claim.measured.c_str());
+    for (const auto& k : v.controls) std::printf("  %s\n", k.line().c_str());
+    if (!differs.empty()) {
+      std::printf("%s: OUTCOME DIFFERS: %s\n", id.c_str(), differs.c_str());
+      ++differing;
+    } else {
+      std::printf("%s: %s, as expected at profile %s\n", id.c_str(), figure_outcome_name(v.outcome), o.profile.c_str());
+    }
   }
-  if (failed) return 1;
-  return judged == 0 ? kSkipped : 0;  // CTest shows a check of nothing judged as skipped
+  return differing ? 1 : 0;
 }
 
 // A figure's first run (simulated if the cache lacks it), or a run file, as a movie.
@@ -323,24 +383,26 @@ int report(const Options& o) {
   std::ofstream f(path + ".tmp");
   f << "# Figure report (profile " << o.profile << ", commit " << git_commit(o.source) << ")\n\n"
     << "Each figure's data table (" << data_dir(o) << "/figN.dat) against the paper's claim; "
-    << "each condition's reading, tolerance and error model are in paper_params/claims.toml.\n\n"
-    << "| figure | claim | result | measured |\n|---|---|---|---|\n";
+    << "each condition's reading, threshold and error model are in paper_params/claims.toml, each "
+       "control's scenes in paper_params/figures.toml, the committed outcomes in paper_params/outcomes.toml.\n\n"
+    << "| figure | claim | outcome | conditions and controls |\n|---|---|---|---|\n";
   int failed = 0;
   for (const auto& id : figure_ids(paths_of(o))) {
-    const Verdict j = judge(id, o);
+    const Verdict v = judge(id, o);
+    const std::string differs = against_expected(id, v, o);
     std::string measured;
-    for (const auto& c : j.claim.conditions)
-      measured += (measured.empty() ? "" : "<br>") + c.id + " (" + j.condition_line(c) + "): " + c.measured;
-    f << "| [" << id << "](" << id << ".png) | " << j.claim.claim << " | " << j.summary(true) << " | "
-      << (measured.empty() ? j.claim.measured : measured) << " |\n";
-    failed += j.as_expected() ? 0 : 1;
+    for (const auto& c : v.claim.conditions)
+      measured += (measured.empty() ? "" : "<br>") + c.id + " (" + outcome_name(v.of(c)) + "): " + c.measured;
+    for (const auto& k : v.controls) measured += "<br>" + k.line();
+    f << "| [" << id << "](" << id << ".png) | " << v.claim.claim << " | **" << figure_outcome_name(v.outcome) << "**"
+      << (differs.empty() ? " (as expected)" : "; **differs**: " + differs) << " | "
+      << (measured.empty() ? v.claim.measured : measured) << " |\n";
+    failed += differs.empty() ? 0 : 1;
   }
   const int drifted = o.reference.empty() ? 0 : report_drift(o, f);
   f.close();
   fs::rename(path + ".tmp", path);
-  std::fprintf(stderr,
-               "granseg-figure: wrote %s (%d not as expected: failing, or passing despite a known discrepancy; "
-               "%d drifted)\n",
+  std::fprintf(stderr, "granseg-figure: wrote %s (%d outcomes differ from paper_params/outcomes.toml; %d drifted)\n",
                path.c_str(), failed, drifted);
   return failed == 0 && drifted == 0 ? 0 : 1;
 }
@@ -375,9 +437,13 @@ int main(int argc, char** argv) {
   make_cmd->add_option("--granseg", granseg, "the granseg executable");
   auto* plan_cmd = app.add_subcommand("plan", "list a figure's runs and whether they are cached");
   common(plan_cmd);
-  auto* check_cmd = app.add_subcommand("check", "check the paper's claim on a figure's data table");
+  auto* check_cmd = app.add_subcommand(
+      "check", "judge a figure's claim on its data and controls; exit 1 where the outcome differs from outcomes.toml");
   common(check_cmd);
   check_cmd->add_flag("--skip-missing", o.skip_missing, "exit 77 (skipped) when the profile has no data table");
+  check_cmd->add_flag("--controls", o.controls_only,
+                      "only the controls: exit 1 unless each fails a condition carrying its mechanism (77 where "
+                      "the figure is not expected to be reproduced)");
   auto* movie_cmd = app.add_subcommand("movie", "a run's stored frames as a movie (.mp4 or .gif), drawn as Fig. 1");
   movie_cmd->add_option("run", o.movie_source, "a run file (.h5), or a figure (fig1 ...) whose first run to show")
       ->required();

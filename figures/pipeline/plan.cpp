@@ -204,33 +204,53 @@ toml::table load_profile(const std::string& profile, const PlanPaths& paths) {
 
 }  // namespace
 
-ProfileNotes profile_notes(const std::string& id, const std::string& profile, const PlanPaths& paths) {
-  ProfileNotes notes;
-  notes.file = profile_path(profile, paths);
-  const toml::table prof = load_profile(profile, paths);
-  auto read = [&](const char* kind, std::map<std::string, std::string>& out) {
-    const toml::node_view<const toml::node> node = prof[id][kind];
-    if (!node) return;
-    const toml::table* t = node.as_table();
-    if (!t)
-      throw PlanError(notes.file + ": key '" + id + "." + kind +
-                      "' must be a table of condition = \"why\" (conditions in "
-                      "paper_params/claims.toml)");
-    for (const auto& [condition, why] : *t) {
-      const auto text = why.value<std::string>();
-      if (!text)
-        throw PlanError(notes.file + ": key '" + id + "." + kind + "." + std::string(condition.str()) +
-                        "' must be a string");
-      out[std::string(condition.str())] = *text;
+std::vector<Control> figure_controls(const std::string& id, const PlanPaths& paths) {
+  const std::string file = manifest_path(id, paths);
+  const toml::table manifest = parse_file(file);
+  std::vector<Control> out;
+  const toml::node* n = manifest[id]["control"].node();
+  if (!n) return out;
+  const toml::array* a = n->as_array();
+  if (!a) throw PlanError(file + ": key '" + id + ".control' must be an array of tables ([[" + id + ".control]])");
+  for (const auto& e : *a) {
+    const toml::table* t = e.as_table();
+    if (!t) throw PlanError(file + ": key '" + id + ".control' entries must be tables");
+    require_known(*t, {"name", "removes", "sentence", "scenes"}, file, id + ".control.");
+    Control c;
+    c.name = (*t)["name"].value_or(std::string());
+    c.removes = (*t)["removes"].value_or(std::string());
+    c.sentence = (*t)["sentence"].value_or(std::string());
+    const toml::table* sc = (*t)["scenes"].as_table();
+    if (c.name.empty() || c.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos)
+      throw PlanError(file + ":" + std::to_string(t->source().begin.line) + ": key '" + id +
+                      ".control.name' must be a non-empty name of a-z, 0-9 and _");
+    if (c.removes.empty() || c.sentence.empty())
+      throw PlanError(file + ":" + std::to_string(t->source().begin.line) + ": control '" + c.name + "' of " + id +
+                      " needs 'removes' and 'sentence' (what it takes away, and the paper's sentence naming it)");
+    if (!sc || sc->empty())
+      throw PlanError(file + ":" + std::to_string(t->source().begin.line) + ": control '" + c.name + "' of " + id +
+                      " needs 'scenes' = { \"figure's scene\" = \"control's scene\" }");
+    for (const auto& [from, to] : *sc) {
+      const auto target = to.value<std::string>();
+      if (!target || !fs::exists(paths.params_dir + "/" + *target))
+        throw PlanError(file + ":" + std::to_string(to.source().begin.line) + ": control '" + c.name + "' of " + id +
+                        ": scene '" + std::string(from.str()) + "' replaced by a file that is not in " +
+                        paths.params_dir);
+      c.scenes[std::string(from.str())] = *target;
     }
-  };
-  read("known_discrepancy", notes.known_discrepancy);
-  read("realisation_dependent", notes.realisation_dependent);
-  return notes;
+    for (const auto& o : out)
+      if (o.name == c.name) throw PlanError(file + ": two controls of " + id + " named '" + c.name + "'");
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+std::string control_data_dir(const std::string& data_dir, const std::string& control) {
+  return data_dir + "/control-" + control;
 }
 
 FigurePlan plan_figure(const std::string& id, const std::string& profile, const PlanPaths& paths,
-                       std::int64_t first_seed) {
+                       std::int64_t first_seed, const std::string& control) {
   const std::string manifest_file = manifest_path(id, paths);
   const std::string profile_file = profile_path(profile, paths);
   const toml::table manifest = parse_file(manifest_file);
@@ -239,7 +259,7 @@ FigurePlan plan_figure(const std::string& id, const std::string& profile, const 
   if (!fig) throw PlanError(manifest_file + ": no figure '" + id + "'");
   require_known(*fig,
                 {"title", "kind", "measure", "runs_per_point", "times", "frames", "transition_fits",
-                 "experimental_transition", "series"},
+                 "experimental_transition", "series", "control"},
                 manifest_file, id + ".");
 
   std::set<std::string> profile_keys = {"description", "runs_per_point", "scene"};  // "extends" is merged away
@@ -247,14 +267,25 @@ FigurePlan plan_figure(const std::string& id, const std::string& profile, const 
   for (const auto& f : study_ids(paths)) profile_keys.insert(f);
   require_known(prof, profile_keys, profile_file, "");
   const toml::table* prof_fig = prof[id].as_table();
-  if (prof_fig)
-    require_known(*prof_fig,
-                  {"times", "runs_per_point", "scene", "frames", "known_discrepancy", "realisation_dependent"},
-                  profile_file, id + ".");
+  if (prof_fig) require_known(*prof_fig, {"times", "runs_per_point", "scene", "frames"}, profile_file, id + ".");
 
   FigurePlan plan;
   plan.id = id;
   plan.profile = profile;
+  plan.control = control;
+  std::map<std::string, std::string> replaced;
+  if (!control.empty()) {
+    const auto controls = figure_controls(id, paths);
+    const auto c = std::find_if(controls.begin(), controls.end(), [&](const Control& k) { return k.name == control; });
+    if (c == controls.end()) {
+      std::string names;
+      for (const auto& k : controls) names += (names.empty() ? "" : ", ") + k.name;
+      throw PlanError(manifest_file + ": " + id + " has no control '" + control +
+                      "' (controls: " + (names.empty() ? "none" : names) + ")");
+    }
+    replaced = c->scenes;
+  }
+  std::set<std::string> used;  // the replaced scenes some series uses
   plan.title = (*fig)["title"].value_or(std::string(id));
   const std::string kind = (*fig)["kind"].value_or(std::string());
   static const std::vector<std::pair<std::string, Kind>> kinds = {{"snapshots", Kind::kSnapshots},
@@ -301,6 +332,10 @@ FigurePlan plan_figure(const std::string& id, const std::string& profile, const 
     Series out;
     out.name = (*st)["name"].value_or(std::string());
     out.scene_file = (*st)["scene"].value_or(std::string());
+    if (const auto r = replaced.find(out.scene_file); r != replaced.end()) {
+      used.insert(r->first);
+      out.scene_file = r->second;
+    }
     const std::string family = fs::absolute(paths.params_dir + "/" + out.scene_file).lexically_normal().string();
     if (out.scene_file.empty() || !fs::exists(family))
       throw PlanError(manifest_file + ": key '" + id + ".series.scene' = \"" + out.scene_file + "\" names no file in " +
@@ -335,7 +370,7 @@ FigurePlan plan_figure(const std::string& id, const std::string& profile, const 
         run.replica = replica;
         run.seed = seed;
         run.label =
-            id + (out.name.empty() ? "" : " " + out.name) +
+            id + (control.empty() ? "" : " control " + control) + (out.name.empty() ? "" : " " + out.name) +
             (out.scan.empty() ? ""
                               : " " + std::string(out.scan == "compacity" ? "C" : "sigma") + "=" + format_value(v)) +
             " #" + std::to_string(seed);
@@ -369,6 +404,10 @@ FigurePlan plan_figure(const std::string& id, const std::string& profile, const 
     }
     plan.series.push_back(std::move(out));
   }
+  for (const auto& [from, to] : replaced)
+    if (!used.count(from))
+      throw PlanError(manifest_file + ": control '" + control + "' of " + id + " replaces '" + from +
+                      "', which no series of the figure uses");
   return plan;
 }
 

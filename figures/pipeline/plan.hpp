@@ -54,6 +54,7 @@ struct FigurePlan {
   bool transition_fits = false;
   std::vector<double> experimental_transition;  // {C_t, error}
   std::vector<Series> series;
+  std::string control;  // "" for the figure itself, else the control whose scenes replace its own
   std::vector<const RunSpec*> all_runs() const;
 };
 
@@ -68,18 +69,21 @@ std::vector<std::string> study_ids(const PlanPaths& paths);
 bool is_study(const std::string& id);
 std::string manifest_path(const std::string& id, const PlanPaths& paths);  // figures.toml or studies.toml
 // first_seed picks the realisation: run k of each point gets seed first_seed + k - 1.
-FigurePlan plan_figure(const std::string& id, const std::string& profile, const PlanPaths& paths,
-                       std::int64_t first_seed = 1);
-// What a profile notes about a figure's claim conditions, each note naming the condition and why
-// (measured, over the realisations tried): a known discrepancy is expected to fail at this
-// profile; a realisation-dependent condition holds for some realisations at this size and not
-// others, and is reported, not judged. In the profile: [figN.known_discrepancy] cond = "why".
-struct ProfileNotes {
-  std::map<std::string, std::string> known_discrepancy;
-  std::map<std::string, std::string> realisation_dependent;
-  std::string file;  // the profile, for messages
+// A control of a figure: the figure's scans with the paper's mechanism removed (figures.toml:
+// [[figN.control]] name, removes, sentence, scenes = { "figure's scene" = "control's scene" }).
+struct Control {
+  std::string name;
+  std::string removes;   // what the control scenes take away
+  std::string sentence;  // the paper's sentence naming that mechanism
+  std::map<std::string, std::string> scenes;
 };
-ProfileNotes profile_notes(const std::string& id, const std::string& profile, const PlanPaths& paths);
+std::vector<Control> figure_controls(const std::string& id, const PlanPaths& paths);
+// A control's tables sit beside the figure's, in <data_dir>/control-<name>/.
+std::string control_data_dir(const std::string& data_dir, const std::string& control);
+// control: "" for the figure, or one of figure_controls(id)'s names (its scenes replace the
+// figure's; everything else, the profile's overrides and the seeds included, is the figure's).
+FigurePlan plan_figure(const std::string& id, const std::string& profile, const PlanPaths& paths,
+                       std::int64_t first_seed = 1, const std::string& control = "");
 
 // Cache layout: <cache_dir>/<hash>.toml (the scene), .h5 (the run), .log (its progress).
 std::string run_scene_path(const PlanPaths& paths, const RunSpec& run);
