@@ -23,8 +23,16 @@ if (domain_panel eq 'walls') {
   set title 'c density in the wall strips / the bulk''s (congregation: >= 2)' font ',10'
   set ylabel 'strip density / bulk' offset 0, 0
   set yrange [0:*]
-  b = word(domain_blocks, 1) - 1
-  plot extra index b using 1:7 with lines lt 1 title 'x walls (end walls)', \
-       extra index b using 1:8 with lines lt 2 title 'y walls', \
-       2 with lines dt 2 lc rgb 'gray40' notitle
+  # One run: its x and y walls; several (a scan of C): the y walls of each, by C.
+  if (words(domain_blocks) == 1) {
+    b = word(domain_blocks, 1) - 1
+    plot extra index b using 1:7 with lines lt 1 title 'x walls (end walls)', \
+         extra index b using 1:8 with lines lt 2 title 'y walls', \
+         2 with lines dt 2 lc rgb 'gray40' notitle
+  } else {
+    wall_titles = system("grep '^# block' '".extra."' | grep 'domain measures' | sed -E 's/.*C = ([0-9.]+).*/\\1/'")
+    plot for [k=1:words(domain_blocks)] extra index (word(domain_blocks, k) - 1) using 1:8 \
+         with lines lt k title sprintf('y walls, C = %.3f', word(wall_titles, k) + 0), \
+         2 with lines dt 2 lc rgb 'gray40' notitle
+  }
 }

@@ -17,4 +17,6 @@ set label 1 sprintf('experiment: C_t = %.3f {/Symbol \261} %.3f', experiment_Ct,
 set samples 400
 plot data index 0 using 1:2:3 with yerrorbars lt 1 ps 1.5 title sprintf('simulation (mean of %s runs)', runs_per_point), \
      (sqrt_ok ? sqrt_form(x) : 1/0) with lines lt 2 title (sqrt_ok ? sprintf('square root, C_t = %.3f {/Symbol \261} %.3f', sqrt_C_t, sqrt_C_t_err) : 'square-root fit failed'), \
-     (sigmoid_ok ? sigmoid_form(x) : 1/0) with lines lt 3 title (sigmoid_ok ? sprintf('sigmoid, C_t = %.3f {/Symbol \261} %.3f', sigmoid_C_t, sigmoid_C_t_err) : 'sigmoid fit failed')
+     (sigmoid_ok ? sigmoid_form(x) : 1/0) with lines lt 3 title (sigmoid_ok ? sprintf('sigmoid, C_t = %.3f {/Symbol \261} %.3f', sigmoid_C_t, sigmoid_C_t_err) : 'sigmoid fit failed'), \
+     for [k=1:words(control_files)] word(control_files, k) index 0 using 1:2:3 with yerrorbars \
+         lc rgb control_colour pt 6 ps 1.2 title 'control: '.word(control_names, k) noenhanced

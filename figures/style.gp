@@ -1,5 +1,6 @@
 # Shared style of every figure. The pipeline (granseg-figure) sets: dir (this folder), data
-# (the figure's table), extra (its .fits or .summary.dat), out, term (png or pdf), stamp.
+# (the figure's table), extra (its .fits or .summary.dat), out, term (png or pdf), stamp, and
+# control_names, control_files (the controls' tables, space-separated; empty when none is made).
 if (term eq 'pdf') {
   set terminal pdfcairo enhanced size 7in,4.5in font 'Helvetica,10'
 } else {
@@ -15,6 +16,10 @@ runs_per_point = system("sed -n 's/.*; runs per point \\([0-9]*\\);.*/\\1/p' '".
 if (strlen(runs_per_point) == 0) runs_per_point = '1'
 # Provenance in a corner: figure, profile, git commit, number of runs.
 set label 999 stamp at screen 0.995, 0.008 right font ',8' tc rgb 'gray40' front
+if (!exists("control_files")) control_files = ''
+if (!exists("control_names")) control_names = ''
+# Controls (the mechanism removed) are drawn faint, open symbols, in this colour.
+control_colour = '#a6acaf'
 # c's bronze, p's black (the captions colour the p's black).
 c_colour = 0xb87333
 p_colour = 0x000000

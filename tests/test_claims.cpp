@@ -144,14 +144,35 @@ const std::vector<double> kScan = {0.401, 0.446, 0.491, 0.536, 0.582, 0.627, 0.6
 
 // ---- Fig. 1: coarsening ------------------------------------------------------------------------
 
+// Fig. 1's run: the area rises by `rise` of its range (0.55 -> 0.75), `quarter` of the way by a
+// quarter of the run (t = 10 s of 40 s; windows centred at 2, 10 and 35 s).
+Table coarsening(double rise, double quarter) {
+  Table t = domains(0.672, rise, {{"available_area", 0.55, 0.55 + 0.2 * rise, 0.003}});
+  auto key = [&](const std::string& k, double v) { t.keys.emplace_back(k, fmt(v)); };
+  key("available_area_quarter", 0.55 + 0.2 * rise * quarter);
+  key("available_area_quarter_error", 0.003);
+  key("start_time_s", 2.0);
+  key("quarter_time_s", 10.0);
+  key("late_time_s", 35.0);
+  return t;
+}
 TEST_F(Controls, Fig1CoarseningPasses) {
-  write("fig1.summary.dat", {domains(0.672, 0.3, {}), w_block(1.2e-3, 2.5e-3, 5e-5)});
+  write("fig1.summary.dat", {coarsening(0.3, 0.7), w_block(1.2e-3, 2.5e-3, 5e-5)});
   EXPECT_TRUE(check("fig1").passed) << check("fig1").measured;
 }
 TEST_F(Controls, Fig1FailsWithoutCoarsening) {
   // No driving: W and the area stay at their start.
-  write("fig1.summary.dat", {domains(0.672, 0.005, {}), w_block(1.2e-3, 1.21e-3, 5e-5)});
-  EXPECT_FALSE(check("fig1").passed);
+  write("fig1.summary.dat", {coarsening(0.005, 0.5), w_block(1.2e-3, 1.21e-3, 5e-5)});
+  const auto r = check("fig1");
+  EXPECT_FALSE(r.passed);
+  EXPECT_EQ(outcome(r, "segregated"), granseg::figures::Outcome::kFails);
+  EXPECT_EQ(outcome(r, "W_grows"), granseg::figures::Outcome::kFails);
+}
+TEST_F(Controls, Fig1FailsWhenTheCoarseningIsNotFastThenSlow) {
+  // A steady rise: a quarter of it in the first quarter of the run (rates 0.0019 and 0.0018 per s
+  // over 2-10 s and 10-35 s), not the paper's rapid start.
+  write("fig1.summary.dat", {coarsening(0.3, 0.2), w_block(1.2e-3, 2.5e-3, 5e-5)});
+  EXPECT_NE(outcome(check("fig1"), "fast_then_slow"), granseg::figures::Outcome::kHolds) << check("fig1").measured;
 }
 
 // ---- Fig. 2: gas, liquid, stripes --------------------------------------------------------------
@@ -491,6 +512,16 @@ TEST_F(Controls, Fig14FailsOnAFig13State) {
   const auto r = check("fig14");
   EXPECT_FALSE(r.passed);
   EXPECT_FALSE(condition(r, "not_at_y_walls"));
+}
+TEST_F(Controls, Fig14IsJudgedWhereTheScanSegregates) {
+  // Mixed at C = 0.60 (its walls do not matter), segregated at 0.70 off the walls: holds; the same
+  // with the c's at the y walls at 0.70: fails.
+  write("fig14.summary.dat", {domains(0.60, 0.02, {{"wall_density_x", 1.0, 0.9, 0.1}, {"wall_density_y", 1.0, 3.0, 0.1}}),
+                              domains(0.70, 0.3, {{"wall_density_x", 1.0, 0.5, 0.1}, {"wall_density_y", 1.0, 0.6, 0.1}})});
+  EXPECT_TRUE(check("fig14").passed) << check("fig14").measured;
+  write("fig14.summary.dat", {domains(0.60, 0.02, {{"wall_density_x", 1.0, 0.9, 0.1}, {"wall_density_y", 1.0, 1.0, 0.1}}),
+                              domains(0.70, 0.3, {{"wall_density_x", 1.0, 0.5, 0.1}, {"wall_density_y", 1.0, 3.0, 0.1}})});
+  EXPECT_EQ(outcome(check("fig14"), "not_at_y_walls"), granseg::figures::Outcome::kFails);
 }
 TEST_F(Controls, Fig14FailsWithoutSegregation) {
   write("fig14.summary.dat", {walls(0.02, 0.9, 0.9)});

@@ -13,11 +13,13 @@ figure=$1; fixture=$2; work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 out=$work/out; mkdir -p "$out/quick" "$out/quick-seed2"
 cp "$fixture"/quick/*.dat "$fixture"/quick/*.fits "$out/quick/"
+# The controls' tables too: the report computes each figure's outcome from them.
+cp -r "$fixture"/quick/control-* "$out/quick/"
 if "$figure" reference fig10 --profile quick --out "$out" --to "$work/ref" 2> "$work/refused.log"; then
   fail "a reference without its second realisation was written"
 fi
 grep -q 'quick-seed2/fig10.dat is missing (make fig10 PROFILE=quick FIRST_SEED=2)' "$work/refused.log" || fail "refusal unclear: $(cat "$work/refused.log")"
-cp "$out"/quick/* "$out/quick-seed2/"
+cp -r "$out"/quick/* "$out/quick-seed2/"
 # The series rows: x late late_error start start_error ...
 awk '!/^#/ && NF > 5 { $2 = sprintf("%.17g", $2 + 3 * $3); $4 = sprintf("%.17g", $4 + $5) } { print }' \
   "$out/quick/fig10.dat" > "$out/quick-seed2/fig10.dat"

@@ -192,7 +192,7 @@ Outcome all_of(const std::vector<Outcome>& parts) {
   return o;
 }
 // One part holding suffices: every part failing fails the whole.
-Outcome any_of(std::initializer_list<Outcome> parts) {
+Outcome any_of(const std::vector<Outcome>& parts) {
   Outcome o = Outcome::kFails;
   for (Outcome p : parts) {
     if (p == Outcome::kHolds) return Outcome::kHolds;
@@ -278,7 +278,22 @@ void fig1(Judge& j, const std::string& dir) {
            "W " + w.text() + " (W from " + fmt(d.block(layout::kWBlock).number(layout::kStart, d.path)) + " to " +
                fmt(d.block(layout::kWBlock).number(layout::kLate, d.path)) + " m, one cluster " +
                fmt(d.block(layout::kWBlock).number(layout::kOneCluster, d.path)) + " m)");
-  segregated_condition(j, "segregated", segregation_of(d.block(layout::kDomainsBlock), d.path));
+  const Table& dom = d.block(layout::kDomainsBlock);
+  segregated_condition(j, "segregated", segregation_of(dom, d.path));
+  // Rapid, then slower: the available area's rate of rise over the run's first quarter above its
+  // rate over the rest, by z_rise combined errors (window means of the area, as the start's).
+  const Window a = window(dom, "available_area", d.path);
+  const double q = dom.number("available_area_quarter", d.path), qe = dom.number("available_area_quarter_error", d.path);
+  const double t0 = dom.number("start_time_s", d.path), tq = dom.number("quarter_time_s", d.path),
+               tl = dom.number("late_time_s", d.path);
+  const double early = (q - a.start) / (tq - t0), early_error = std::hypot(qe, a.start_error) / (tq - t0);
+  const double late = (a.late - q) / (tl - tq), late_error = std::hypot(a.late_error, qe) / (tl - tq);
+  // The two rates share the quarter window: its error enters both with opposite signs.
+  const double diff_error = std::sqrt(std::pow(a.start_error / (tq - t0), 2) + std::pow(a.late_error / (tl - tq), 2) +
+                                      std::pow(qe * (1 / (tq - t0) + 1 / (tl - tq)), 2));
+  j.record("fast_then_slow", beyond(early - late, diff_error, 0.0, Side::kAbove, j.param("fast_then_slow", "z_rise")),
+           "available area's rate " + pm(early, early_error) + " per s over " + fmt(t0) + "-" + fmt(tq) + " s, then " +
+               pm(late, late_error) + " per s to " + fmt(tl) + " s");
 }
 
 void fig2(Judge& j, const std::string& dir) {
@@ -700,19 +715,35 @@ void fig13(Judge& j, const std::string& dir) {
            "wall-strip density / bulk: x walls " + x.text() + ", y walls " + y.text());
 }
 
+// Fig. 14 over a scan of C (the paper gives none): segregated somewhere in the scan, and at every
+// C that segregates, the c's off the y walls and the driving end walls.
 void fig14(Judge& j, const std::string& dir) {
   const Data d = Data::load(dir + "/fig14.summary.dat");
-  const Table& dom = d.block(layout::kDomainsBlock);
-  segregated_condition(j, "segregated", segregation_of(dom, d.path));
-  const Window x = window(dom, "wall_density_x", d.path), y = window(dom, "wall_density_y", d.path);
-  j.record("not_at_y_walls",
-           beyond(y.late, y.late_error, j.param("not_at_y_walls", "wall_congregation"), Side::kBelow,
-                  j.param("not_at_y_walls", "z_resolve")),
-           "y walls " + y.text());
-  j.record("not_at_x_walls",
-           beyond(x.late, x.late_error, j.param("not_at_x_walls", "wall_congregation"), Side::kBelow,
-                  j.param("not_at_x_walls", "z_resolve")),
-           "x walls " + x.text());
+  std::vector<Outcome> any, y_walls, x_walls;
+  std::string seg, ys, xs;
+  for (const Table* dom : d.blocks(layout::kDomainsBlock)) {
+    const std::string c = "C = " + fmt(dom->number(layout::kC, d.path));
+    const Segregation s = segregation_of(*dom, d.path);
+    const Outcome o = segregated(j, "segregated", s);
+    any.push_back(o);
+    seg += (seg.empty() ? "" : "; ") + c + ": " + s.text();
+    if (o != Outcome::kHolds) continue;
+    const Window x = window(*dom, "wall_density_x", d.path), y = window(*dom, "wall_density_y", d.path);
+    y_walls.push_back(beyond(y.late, y.late_error, j.param("not_at_y_walls", "wall_congregation"), Side::kBelow,
+                             j.param("not_at_y_walls", "z_resolve")));
+    x_walls.push_back(beyond(x.late, x.late_error, j.param("not_at_x_walls", "wall_congregation"), Side::kBelow,
+                             j.param("not_at_x_walls", "z_resolve")));
+    ys += (ys.empty() ? "" : "; ") + c + ": " + y.text();
+    xs += (xs.empty() ? "" : "; ") + c + ": " + x.text();
+  }
+  if (any.empty()) throw DataError(d.path + ": no domain blocks");
+  j.record("segregated", any_of(any), seg);
+  // Where nothing segregates there is nothing to keep off the walls: unresolved.
+  const std::string none = "no compacity of the scan segregated";
+  j.record("not_at_y_walls", y_walls.empty() ? Outcome::kUnresolved : all_of(y_walls),
+           ys.empty() ? none : "y walls " + ys);
+  j.record("not_at_x_walls", x_walls.empty() ? Outcome::kUnresolved : all_of(x_walls),
+           xs.empty() ? none : "x walls " + xs);
 }
 
 void fig15(Judge& j, const std::string& dir) {

@@ -352,6 +352,32 @@ void window_keys(Table& t, const std::string& column) {
   key(t, column + "_late_error", le);
 }
 
+// The time course of a run's available area (Fig. 1's "rapid ... followed by slower
+// coarsening"): its mean over kStartWindow around a quarter of the run, and the centres of the
+// start, quarter and late (last quarter) windows, as keys available_area_quarter (and _error),
+// start_time_s, quarter_time_s and late_time_s.
+void course_keys(Table& t) {
+  const TimeSeries ts{t.column("time_s", "domain series"), t.column("available_area", "domain series")};
+  const std::size_t n = ts.t.size();
+  double quarter = kNaN, quarter_error = kNaN, tq = kNaN, ts0 = kNaN, tl = kNaN;
+  if (n >= 8) {
+    const auto [a, b] = start_window(ts);
+    ts0 = 0.5 * (ts.t[a] + ts.t[b - 1]);
+    tq = ts.t.front() + 0.25 * (ts.t.back() - ts.t.front());
+    std::size_t from = 0, to = 0;
+    while (from < n && ts.t[from] < tq - 0.5 * kStartWindow) ++from;
+    to = from;
+    while (to < n && ts.t[to] < tq + 0.5 * kStartWindow) ++to;
+    std::tie(quarter, quarter_error) = window_mean(ts, from, std::max(to, std::min(from + 2, n)));
+    tl = 0.5 * (ts.t[n - std::max<std::size_t>(2, n / 4)] + ts.t.back());
+  }
+  key(t, "available_area_quarter", quarter);
+  key(t, "available_area_quarter_error", quarter_error);
+  key(t, "start_time_s", ts0);
+  key(t, "quarter_time_s", tq);
+  key(t, "late_time_s", tl);
+}
+
 void estimate_keys(Table& t, const RunEstimate& e) {
   key(t, layout::kStart, e.start);
   key(t, layout::kStartError, e.start_error);
@@ -406,9 +432,10 @@ void snapshots(const FigurePlan& plan, const PlanPaths& paths, std::vector<Table
     TimeSeries area{d.column("time_s", "domains"), d.column("available_area", "domains")};
     estimate_keys(d, estimate_run(area));
     key(d, layout::kOneCluster, one_cluster(f));
-    for (const char* m : {"mean_cluster_size", "largest_fraction", "groups", "wall_attached_fraction", "wall_density_x",
-                          "wall_density_y", "anisotropy"})
+    for (const char* m : {"available_area", "mean_cluster_size", "largest_fraction", "groups",
+                          "wall_attached_fraction", "wall_density_x", "wall_density_y", "anisotropy"})
       window_keys(d, m);
+    course_keys(d);
     summary.push_back(std::move(d));
     Table w = block(summary, layout::kWBlock, "W against time (" + run->label + ", C = " + fmt(run->compacity) + ")");
     key(w, layout::kC, run->compacity);

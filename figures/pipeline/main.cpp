@@ -91,18 +91,37 @@ std::string git_commit(const std::string& source) {
   return s;
 }
 
+std::string outcomes_file(const Options& o) { return paths_of(o).params_dir + "/outcomes.toml"; }
+
+Verdict judge(const std::string& id, const Options& o) {
+  std::vector<std::string> controls;
+  for (const Control& c : figure_controls(id, paths_of(o))) controls.push_back(c.name);
+  return judge_figure(id, data_dir(o), o.profile, paths_of(o).params_dir + "/claims.toml", controls);
+}
+
 void plot(const FigurePlan& plan, const Options& o, const std::string& commit) {
   const std::string script = o.source + "/figures/" + (is_study(plan.id) ? "studies/" : "") + plan.id + ".gp";
   if (!fs::exists(script)) throw PlanError(script + ": no gnuplot script for " + plan.id);
   const std::string dat = data_dir(o) + "/" + plan.id;
   const std::string stamp = plan.id + " | profile " + plan.profile +
                             (o.first_seed == 1 ? "" : " | first seed " + std::to_string(o.first_seed)) + " | commit " +
-                            commit + " | " + std::to_string(plan.all_runs().size()) + " runs";
+                            commit + " | " + std::to_string(plan.all_runs().size()) + " runs" +
+                            (is_study(plan.id) ? "" : std::string(" | ") + figure_outcome_name(judge(plan.id, o).outcome));
+  // The controls' tables, for the scripts that draw them faintly beside the data.
+  std::string control_names, control_files;
+  if (!is_study(plan.id))
+    for (const Control& c : figure_controls(plan.id, paths_of(o))) {
+      const std::string file = control_data_dir(data_dir(o), c.name) + "/" + plan.id + ".dat";
+      if (!fs::exists(file)) continue;
+      control_names += (control_names.empty() ? "" : " ") + c.name;
+      control_files += (control_files.empty() ? "" : " ") + file;
+    }
   for (const char* term : {"png", "pdf"}) {
     const std::string target = plot_dir(o) + "/" + plan.id + "." + term;
     const std::string cmd = "gnuplot -e \"dir='" + o.source + "/figures/'; data='" + dat + ".dat'; extra='" + dat +
                             (plan.kind == Kind::kSnapshots ? ".summary.dat" : ".fits") + "'; out='" + target +
-                            ".tmp'; term='" + term + "'; stamp='" + stamp + "'\" '" + script + "'";
+                            ".tmp'; term='" + term + "'; stamp='" + stamp + "'; control_names='" + control_names +
+                            "'; control_files='" + control_files + "'\" '" + script + "'";
     if (std::system(cmd.c_str()) != 0) throw PlanError("gnuplot failed on " + script + " (command: " + cmd + ")");
     fs::rename(target + ".tmp", target);
   }
@@ -168,14 +187,6 @@ int show_plan(const Options& o) {
 // CTest's SKIP_RETURN_CODE: the paper-profile checks skip where no paper data exists yet, and a
 // control check skips where the figure is not expected to be reproduced.
 constexpr int kSkipped = 77;
-
-std::string outcomes_file(const Options& o) { return paths_of(o).params_dir + "/outcomes.toml"; }
-
-Verdict judge(const std::string& id, const Options& o) {
-  std::vector<std::string> controls;
-  for (const Control& c : figure_controls(id, paths_of(o))) controls.push_back(c.name);
-  return judge_figure(id, data_dir(o), o.profile, paths_of(o).params_dir + "/claims.toml", controls);
-}
 
 // The computed outcome against the committed one: "" when they agree, else why not.
 std::string against_expected(const std::string& id, const Verdict& v, const Options& o) {
