@@ -496,6 +496,20 @@ TEST_F(Controls, Fig13FailsOnSegregationInTheBulk) {
   EXPECT_FALSE(r.passed);
   EXPECT_EQ(outcome(r, "at_walls"), granseg::figures::Outcome::kFails);
 }
+TEST_F(Controls, Fig13IsJudgedWhereTheScanSegregates) {
+  // Mixed at C = 0.50 (its walls uncrowded), segregated at the walls at 0.60: holds; segregated in
+  // the bulk at 0.70 as well: fails.
+  const Table mixed = domains(0.50, 0.01, {{"wall_density_x", 1.0, 1.0, 0.1}, {"wall_density_y", 1.0, 1.1, 0.1}});
+  const Table walls = domains(0.60, 0.3, {{"wall_density_x", 1.0, 2.8, 0.1}, {"wall_density_y", 1.0, 3.2, 0.1}});
+  const Table bulk = domains(0.70, 0.3, {{"wall_density_x", 1.0, 0.8, 0.1}, {"wall_density_y", 1.0, 0.9, 0.1}});
+  write("fig13.summary.dat", {mixed, walls});
+  EXPECT_TRUE(check("fig13").passed) << check("fig13").measured;
+  write("fig13.summary.dat", {mixed, walls, bulk});
+  EXPECT_EQ(outcome(check("fig13"), "at_walls"), granseg::figures::Outcome::kFails);
+  // Nothing segregates: nothing to place at the walls.
+  write("fig13.summary.dat", {mixed});
+  EXPECT_EQ(outcome(check("fig13"), "at_walls"), granseg::figures::Outcome::kUnresolved);
+}
 TEST_F(Controls, Fig13DoesNotCountWallsTheStartAlreadyCrowds) {
   // The wall strips dense from the start (the replica initial condition) and no denser late.
   write("fig13.summary.dat",
@@ -516,11 +530,13 @@ TEST_F(Controls, Fig14FailsOnAFig13State) {
 TEST_F(Controls, Fig14IsJudgedWhereTheScanSegregates) {
   // Mixed at C = 0.60 (its walls do not matter), segregated at 0.70 off the walls: holds; the same
   // with the c's at the y walls at 0.70: fails.
-  write("fig14.summary.dat", {domains(0.60, 0.02, {{"wall_density_x", 1.0, 0.9, 0.1}, {"wall_density_y", 1.0, 3.0, 0.1}}),
-                              domains(0.70, 0.3, {{"wall_density_x", 1.0, 0.5, 0.1}, {"wall_density_y", 1.0, 0.6, 0.1}})});
+  write("fig14.summary.dat",
+        {domains(0.60, 0.02, {{"wall_density_x", 1.0, 0.9, 0.1}, {"wall_density_y", 1.0, 3.0, 0.1}}),
+         domains(0.70, 0.3, {{"wall_density_x", 1.0, 0.5, 0.1}, {"wall_density_y", 1.0, 0.6, 0.1}})});
   EXPECT_TRUE(check("fig14").passed) << check("fig14").measured;
-  write("fig14.summary.dat", {domains(0.60, 0.02, {{"wall_density_x", 1.0, 0.9, 0.1}, {"wall_density_y", 1.0, 1.0, 0.1}}),
-                              domains(0.70, 0.3, {{"wall_density_x", 1.0, 0.5, 0.1}, {"wall_density_y", 1.0, 3.0, 0.1}})});
+  write("fig14.summary.dat",
+        {domains(0.60, 0.02, {{"wall_density_x", 1.0, 0.9, 0.1}, {"wall_density_y", 1.0, 1.0, 0.1}}),
+         domains(0.70, 0.3, {{"wall_density_x", 1.0, 0.5, 0.1}, {"wall_density_y", 1.0, 3.0, 0.1}})});
   EXPECT_EQ(outcome(check("fig14"), "not_at_y_walls"), granseg::figures::Outcome::kFails);
 }
 TEST_F(Controls, Fig14FailsWithoutSegregation) {

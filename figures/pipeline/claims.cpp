@@ -283,7 +283,8 @@ void fig1(Judge& j, const std::string& dir) {
   // Rapid, then slower: the available area's rate of rise over the run's first quarter above its
   // rate over the rest, by z_rise combined errors (window means of the area, as the start's).
   const Window a = window(dom, "available_area", d.path);
-  const double q = dom.number("available_area_quarter", d.path), qe = dom.number("available_area_quarter_error", d.path);
+  const double q = dom.number("available_area_quarter", d.path),
+               qe = dom.number("available_area_quarter_error", d.path);
   const double t0 = dom.number("start_time_s", d.path), tq = dom.number("quarter_time_s", d.path),
                tl = dom.number("late_time_s", d.path);
   const double early = (q - a.start) / (tq - t0), early_error = std::hypot(qe, a.start_error) / (tq - t0);
@@ -706,21 +707,17 @@ Outcome congregated(const Judge& j, const std::string& id, const Window& w) {
                  grown(j, id, w)});
 }
 
-void fig13(Judge& j, const std::string& dir) {
-  const Data d = Data::load(dir + "/fig13.summary.dat");
-  const Table& dom = d.block(layout::kDomainsBlock);
-  segregated_condition(j, "segregated", segregation_of(dom, d.path));
-  const Window x = window(dom, "wall_density_x", d.path), y = window(dom, "wall_density_y", d.path);
-  j.record("at_walls", any_of({congregated(j, "at_walls", x), congregated(j, "at_walls", y)}),
-           "wall-strip density / bulk: x walls " + x.text() + ", y walls " + y.text());
-}
-
-// Fig. 14 over a scan of C (the paper gives none): segregated somewhere in the scan, and at every
-// C that segregates, the c's off the y walls and the driving end walls.
-void fig14(Judge& j, const std::string& dir) {
-  const Data d = Data::load(dir + "/fig14.summary.dat");
-  std::vector<Outcome> any, y_walls, x_walls;
-  std::string seg, ys, xs;
+// Figs. 13 and 14 scan C (the paper gives none): segregated at some C of the scan, and each
+// wall condition judged at every C that segregates (unresolved where none does: there is
+// nothing to place at or off the walls).
+struct WallCondition {
+  std::string id;
+  std::function<Outcome(const Window& x, const Window& y)> judge;
+};
+void where_segregated(Judge& j, const Data& d, const std::vector<WallCondition>& walls) {
+  std::vector<Outcome> any;
+  std::vector<std::vector<Outcome>> each(walls.size());
+  std::string seg, at;
   for (const Table* dom : d.blocks(layout::kDomainsBlock)) {
     const std::string c = "C = " + fmt(dom->number(layout::kC, d.path));
     const Segregation s = segregation_of(*dom, d.path);
@@ -729,21 +726,30 @@ void fig14(Judge& j, const std::string& dir) {
     seg += (seg.empty() ? "" : "; ") + c + ": " + s.text();
     if (o != Outcome::kHolds) continue;
     const Window x = window(*dom, "wall_density_x", d.path), y = window(*dom, "wall_density_y", d.path);
-    y_walls.push_back(beyond(y.late, y.late_error, j.param("not_at_y_walls", "wall_congregation"), Side::kBelow,
-                             j.param("not_at_y_walls", "z_resolve")));
-    x_walls.push_back(beyond(x.late, x.late_error, j.param("not_at_x_walls", "wall_congregation"), Side::kBelow,
-                             j.param("not_at_x_walls", "z_resolve")));
-    ys += (ys.empty() ? "" : "; ") + c + ": " + y.text();
-    xs += (xs.empty() ? "" : "; ") + c + ": " + x.text();
+    for (std::size_t k = 0; k < walls.size(); ++k) each[k].push_back(walls[k].judge(x, y));
+    at += (at.empty() ? "" : "; ") + c + ": x walls " + x.text() + ", y walls " + y.text();
   }
   if (any.empty()) throw DataError(d.path + ": no domain blocks");
   j.record("segregated", any_of(any), seg);
-  // Where nothing segregates there is nothing to keep off the walls: unresolved.
-  const std::string none = "no compacity of the scan segregated";
-  j.record("not_at_y_walls", y_walls.empty() ? Outcome::kUnresolved : all_of(y_walls),
-           ys.empty() ? none : "y walls " + ys);
-  j.record("not_at_x_walls", x_walls.empty() ? Outcome::kUnresolved : all_of(x_walls),
-           xs.empty() ? none : "x walls " + xs);
+  for (std::size_t k = 0; k < walls.size(); ++k)
+    j.record(walls[k].id, each[k].empty() ? Outcome::kUnresolved : all_of(each[k]),
+             at.empty() ? "no compacity of the scan segregated" : "wall-strip density / bulk's, " + at);
+}
+
+void fig13(Judge& j, const std::string& dir) {
+  where_segregated(j, Data::load(dir + "/fig13.summary.dat"),
+                   {{"at_walls", [&](const Window& x, const Window& y) {
+                       return any_of({congregated(j, "at_walls", x), congregated(j, "at_walls", y)});
+                     }}});
+}
+
+void fig14(Judge& j, const std::string& dir) {
+  auto off = [&](const std::string& id, const Window& w) {
+    return beyond(w.late, w.late_error, j.param(id, "wall_congregation"), Side::kBelow, j.param(id, "z_resolve"));
+  };
+  where_segregated(j, Data::load(dir + "/fig14.summary.dat"),
+                   {{"not_at_y_walls", [&](const Window&, const Window& y) { return off("not_at_y_walls", y); }},
+                    {"not_at_x_walls", [&](const Window& x, const Window&) { return off("not_at_x_walls", x); }}});
 }
 
 void fig15(Judge& j, const std::string& dir) {

@@ -103,10 +103,11 @@ void plot(const FigurePlan& plan, const Options& o, const std::string& commit) {
   const std::string script = o.source + "/figures/" + (is_study(plan.id) ? "studies/" : "") + plan.id + ".gp";
   if (!fs::exists(script)) throw PlanError(script + ": no gnuplot script for " + plan.id);
   const std::string dat = data_dir(o) + "/" + plan.id;
-  const std::string stamp = plan.id + " | profile " + plan.profile +
-                            (o.first_seed == 1 ? "" : " | first seed " + std::to_string(o.first_seed)) + " | commit " +
-                            commit + " | " + std::to_string(plan.all_runs().size()) + " runs" +
-                            (is_study(plan.id) ? "" : std::string(" | ") + figure_outcome_name(judge(plan.id, o).outcome));
+  const std::string stamp =
+      plan.id + " | profile " + plan.profile +
+      (o.first_seed == 1 ? "" : " | first seed " + std::to_string(o.first_seed)) + " | commit " + commit + " | " +
+      std::to_string(plan.all_runs().size()) + " runs" +
+      (is_study(plan.id) ? "" : std::string(" | ") + figure_outcome_name(judge(plan.id, o).outcome));
   // The controls' tables, for the scripts that draw them faintly beside the data.
   std::string control_names, control_files;
   if (!is_study(plan.id))
@@ -207,7 +208,7 @@ void print_condition(const Verdict& v, const ConditionResult& c) {
 }
 
 int check(const Options& o) {
-  int differing = 0;
+  int differing = 0, controls_judged = 0;
   for (const auto& id : expand(o)) {
     if (o.skip_missing && !fs::exists(data_dir(o) + "/" + id + ".dat")) {
       std::printf("%s: SKIP: no %s data in %s (run `make %s PROFILE=%s`)\n", id.c_str(), o.profile.c_str(),
@@ -226,8 +227,9 @@ int check(const Options& o) {
       if (!e.found || e.outcome != FigureOutcome::kReproduced) {
         std::printf("%s: SKIP: not expected to be reproduced at profile %s, so its controls need not fail\n",
                     id.c_str(), o.profile.c_str());
-        return kSkipped;
+        continue;
       }
+      ++controls_judged;
       if (!all_fail) {
         std::printf("%s: a control does not fail the conditions carrying the mechanism it removes\n", id.c_str());
         ++differing;
@@ -246,7 +248,8 @@ int check(const Options& o) {
       std::printf("%s: %s, as expected at profile %s\n", id.c_str(), figure_outcome_name(v.outcome), o.profile.c_str());
     }
   }
-  return differing ? 1 : 0;
+  if (differing) return 1;
+  return o.controls_only && controls_judged == 0 ? kSkipped : 0;
 }
 
 // A figure's first run (simulated if the cache lacks it), or a run file, as a movie.
