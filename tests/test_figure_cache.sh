@@ -73,6 +73,14 @@ fig10 = { outcome = "reproduced", measured = "test" }'
   fail "a differing outcome: rc $rc, $out"
 judge '[other]'
 [ $rc -eq 1 ] && echo "$out" | grep -q 'no expected outcome for fig10 at profile judging' || fail "no expectation: rc $rc, $out"
+# A profile that extends another takes its committed outcomes where it has none of its own.
+printf 'extends = "judging"\ndescription = "test"\n' > "$work/paper_params/profiles/judging2.toml"
+cp -r "$work/out/judging" "$work/out/judging2"
+judge '[judging]
+fig10 = { outcome = "not reproduced", measured = "test" }'
+set +e; out=$("$figure" check fig10 --profile judging2 --source "$work" --out "$work/out" 2>&1); rc=$?; set -e
+[ $rc -eq 0 ] || fail "the extended profile's outcome was not used: rc $rc, $out"
+rm "$work/paper_params/profiles/judging2.toml"
 judge '[judging]
 fig10 = { outcome = "passes", measured = "test" }'
 [ $rc -eq 2 ] && echo "$out" | grep -q "outcomes.toml:2: key 'judging.fig10.outcome' must be" || fail "a bad word: rc $rc, $out"

@@ -432,8 +432,8 @@ void snapshots(const FigurePlan& plan, const PlanPaths& paths, std::vector<Table
     TimeSeries area{d.column("time_s", "domains"), d.column("available_area", "domains")};
     estimate_keys(d, estimate_run(area));
     key(d, layout::kOneCluster, one_cluster(f));
-    for (const char* m : {"available_area", "mean_cluster_size", "largest_fraction", "groups",
-                          "wall_attached_fraction", "wall_density_x", "wall_density_y", "anisotropy"})
+    for (const char* m : {"available_area", "mean_cluster_size", "largest_fraction", "groups", "wall_attached_fraction",
+                          "wall_density_x", "wall_density_y", "anisotropy"})
       window_keys(d, m);
     course_keys(d);
     summary.push_back(std::move(d));

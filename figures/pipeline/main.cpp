@@ -189,9 +189,18 @@ int show_plan(const Options& o) {
 // control check skips where the figure is not expected to be reproduced.
 constexpr int kSkipped = 77;
 
+// The committed outcome at the profile, else at the profile it extends (the nightly's are the
+// paper's: the same sizes, the same physics).
+ExpectedOutcome expected(const std::string& id, const Options& o) {
+  ExpectedOutcome e = expected_outcome(id, o.profile, outcomes_file(o));
+  const std::string base = profile_base(o.profile, paths_of(o));
+  if (!e.found && !base.empty()) e = expected_outcome(id, base, outcomes_file(o));
+  return e;
+}
+
 // The computed outcome against the committed one: "" when they agree, else why not.
 std::string against_expected(const std::string& id, const Verdict& v, const Options& o) {
-  const ExpectedOutcome e = expected_outcome(id, o.profile, outcomes_file(o));
+  const ExpectedOutcome e = expected(id, o);
   if (!e.found)
     return "no expected outcome for " + id + " at profile " + o.profile + " in " + outcomes_file(o) +
            " (computed: " + figure_outcome_name(v.outcome) + ")";
@@ -218,7 +227,7 @@ int check(const Options& o) {
     const Verdict v = judge(id, o);
     const std::string differs = against_expected(id, v, o);
     if (o.controls_only) {
-      const ExpectedOutcome e = expected_outcome(id, o.profile, outcomes_file(o));
+      const ExpectedOutcome e = expected(id, o);
       bool all_fail = !v.controls.empty();
       for (const auto& k : v.controls) {
         std::printf("%s %s\n", id.c_str(), k.line().c_str());

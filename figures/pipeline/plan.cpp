@@ -204,6 +204,11 @@ toml::table load_profile(const std::string& profile, const PlanPaths& paths) {
 
 }  // namespace
 
+std::string profile_base(const std::string& profile, const PlanPaths& paths) {
+  const toml::table own = parse_file(profile_path(profile, paths));
+  return own["extends"].value_or(std::string());
+}
+
 std::vector<Control> figure_controls(const std::string& id, const PlanPaths& paths) {
   const std::string file = manifest_path(id, paths);
   const toml::table manifest = parse_file(file);

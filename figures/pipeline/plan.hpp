@@ -80,6 +80,10 @@ struct Control {
 std::vector<Control> figure_controls(const std::string& id, const PlanPaths& paths);
 // A control's tables sit beside the figure's, in <data_dir>/control-<name>/.
 std::string control_data_dir(const std::string& data_dir, const std::string& control);
+// The profile a profile extends ("" when none): its committed outcomes stand for the profile's
+// where it has none of its own.
+std::string profile_base(const std::string& profile, const PlanPaths& paths);
+
 // control: "" for the figure, or one of figure_controls(id)'s names (its scenes replace the
 // figure's; everything else, the profile's overrides and the seeds included, is the figure's).
 FigurePlan plan_figure(const std::string& id, const std::string& profile, const PlanPaths& paths,
