@@ -41,8 +41,4 @@ double one_cluster_available_area(int n, double radius_c, double radius_p, const
   return available_area_fraction(close_packed_cluster(n, radius_c, box), box, radius_p);
 }
 
-double one_cluster_stripe_width(int n, double radius_c, const Box& box, const StripeWidthParams& params) {
-  return stripe_width(close_packed_cluster(n, radius_c, box), box, params);
-}
-
 }  // namespace granseg::analysis

@@ -2,7 +2,6 @@
 // scale from mixed to fully segregated.
 #pragma once
 #include "analysis/disks.hpp"
-#include "analysis/stripe_width.hpp"
 
 namespace granseg::analysis {
 
@@ -13,9 +12,5 @@ CDisks close_packed_cluster(int n, double radius, const Box& box);
 // The available area fraction for the p's (available_area_fraction) with every c in that one
 // cluster: the top of the scale on which the available area measures segregation.
 double one_cluster_available_area(int n, double radius_c, double radius_p, const Box& box);
-
-// The mean stripe width W of that one cluster: the top of the same scale for W, so that W's
-// rise is measured, as the available area's, as a fraction of the way from the mixed start.
-double one_cluster_stripe_width(int n, double radius_c, const Box& box, const StripeWidthParams& params);
 
 }  // namespace granseg::analysis

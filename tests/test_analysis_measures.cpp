@@ -461,16 +461,6 @@ TEST(ReferenceStates, OneClusterOfOneAndTwoCsExcludesTheirDisksExactly) {
   EXPECT_THROW(close_packed_cluster(100000, kRc, kTray), std::invalid_argument);
 }
 
-// W's top of scale: a large close-packed cluster is, to its rim, a disc of its hexagonal area
-// N 2 sqrt(3) R_c^2, whose mean chord along x is pi D / 4. Its rim is defined to within R_c (the
-// outer c's centres or their outer edges, and the lattice's steps between), and a radius off by
-// R_c moves the mean chord by 2 R_c / D: 5 % for 400 c's (D = 42 R_c).
-TEST(ReferenceStates, OneClusterStripeWidthIsTheMeanChordOfItsDisc) {
-  const double diameter = 2 * std::sqrt(400 * 2 * std::sqrt(3.0) * kRc * kRc / M_PI);
-  const double w = one_cluster_stripe_width(400, kRc, kTray, StripeWidthParams{});
-  EXPECT_NEAR(w / (M_PI * diameter / 4), 1.0, 2 * kRc / diameter);
-}
-
 TEST(Histogram, NormalisedToUnitAreaWithOutOfRangeCounted) {
   std::vector<double> v = values_with_counts({1, 2, 4, 8, 4, 2, 1, 0, 0, 0});
   v.push_back(1.2);

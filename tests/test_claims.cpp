@@ -111,12 +111,12 @@ Table domains(double c, double area_rise, const std::vector<Measure>& measures) 
   return t;
 }
 
-// W's one close-packed cluster, on the quick profile's scale (m).
-constexpr double kOneClusterW = 6e-3;
+// W's resolution, the pixel of its image: 0.5 R_c (m).
+constexpr double kWResolution = 3.75e-4;
 
 Table w_block(double start, double late, double error) {
   Table t = with_holds(layout::kWBlock);
-  t.keys.emplace_back(layout::kOneCluster, fmt(kOneClusterW));
+  t.keys.emplace_back(layout::kResolution, fmt(kWResolution));
   t.keys.emplace_back(layout::kStart, fmt(start));
   t.keys.emplace_back(layout::kStartError, fmt(error));
   t.keys.emplace_back(layout::kLate, fmt(late));
@@ -126,10 +126,12 @@ Table w_block(double start, double late, double error) {
   return t;
 }
 
-// A time-series curve of Figs. 3 and 4 (only its keys are judged), with its one-cluster value.
+// A time-series curve of Figs. 3 and 4 (only its keys are judged), with its one-cluster value
+// (Fig. 4's available area) and W's resolution (Fig. 3).
 Table curve(double c, double start, double late, double error, double one_cluster) {
   Table t = with_holds(layout::kCurveBlock);
   t.keys.emplace_back(layout::kOneCluster, fmt(one_cluster));
+  t.keys.emplace_back(layout::kResolution, fmt(kWResolution));
   t.keys.emplace_back(layout::kC, fmt(c));
   t.keys.emplace_back(layout::kStart, fmt(start));
   t.keys.emplace_back(layout::kStartError, fmt(error));
@@ -213,21 +215,21 @@ std::vector<Table> curves(double base, double top_rise, double low_rise, double 
   return out;
 }
 TEST_F(Controls, Fig3FlatThenRisingPasses) {
-  write("fig3.dat", curves(1.2e-3, 1.5e-3, 0.0, 5e-5, kOneClusterW));
+  write("fig3.dat", curves(1.2e-3, 1.5e-3, 0.0, 5e-5, NAN));
   EXPECT_TRUE(check("fig3").passed) << check("fig3").measured;
 }
 TEST_F(Controls, Fig3FailsWithoutDriving) {
-  write("fig3.dat", curves(1.2e-3, 0.0, 0.0, 5e-5, kOneClusterW));
+  write("fig3.dat", curves(1.2e-3, 0.0, 0.0, 5e-5, NAN));
   EXPECT_EQ(outcome(check("fig3"), "highest_rises"), granseg::figures::Outcome::kFails);
 }
 TEST_F(Controls, Fig3FailsWhenTheLowestCoarsens) {
   // A rise at the lowest C of two thirds of the top's: the gas coarsens, which the paper denies.
-  write("fig3.dat", curves(1.2e-3, 1.5e-3, 1e-3, 5e-5, kOneClusterW));
+  write("fig3.dat", curves(1.2e-3, 1.5e-3, 1e-3, 5e-5, NAN));
   EXPECT_EQ(outcome(check("fig3"), "lowest_flat"), granseg::figures::Outcome::kFails);
 }
-TEST_F(Controls, Fig3IsUnresolvedWhereTheIndexIsWithinItsErrorsOfTheThreshold) {
-  // The lowest C's W index 0.104 +- 0.015: neither mixed nor segregated by 2 errors.
-  write("fig3.dat", curves(1.2e-3, 1.5e-3, 5e-4, 5e-5, kOneClusterW));
+TEST_F(Controls, Fig3IsUnresolvedWhereTheRiseIsWithinItsErrorsOfTheResolution) {
+  // The lowest C's W rises by 0.50 +- 0.07 mm against the 0.375 mm resolution: within 2 errors.
+  write("fig3.dat", curves(1.2e-3, 1.5e-3, 5e-4, 5e-5, NAN));
   const auto r = check("fig3");
   EXPECT_EQ(outcome(r, "lowest_flat"), granseg::figures::Outcome::kUnresolved) << r.measured;
   EXPECT_FALSE(r.passed);
@@ -235,7 +237,7 @@ TEST_F(Controls, Fig3IsUnresolvedWhereTheIndexIsWithinItsErrorsOfTheThreshold) {
 TEST_F(Controls, Fig3FailsWhenTheLateWDoesNotIncreaseWithC) {
   // Coarsened at the highest C only, the others all at one late value above the start: the
   // trend over C is carried by one point and the rest fall, so no rise with C is resolved.
-  auto t = curves(1.2e-3, 1.5e-3, 0.0, 5e-5, kOneClusterW);
+  auto t = curves(1.2e-3, 1.5e-3, 0.0, 5e-5, NAN);
   for (std::size_t i = 0; i + 1 < t.size(); ++i)
     for (auto& [k, v] : t[i].keys)
       if (k == layout::kLate) v = fmt(2.6e-3 - 1e-4 * static_cast<double>(i));
@@ -275,8 +277,9 @@ Table w_sat(const std::function<double(double)>& shape) {
   xs.push_back(0.740);
   xs.push_back(0.762);
   std::vector<Point> ps;
-  for (double x : xs) ps.push_back({x, shape(x), 0.03 * shape(x), 1.2e-3, 5e-5, kOneClusterW});
+  for (double x : xs) ps.push_back({x, shape(x), 0.03 * shape(x), 1.2e-3, 5e-5, NAN});
   Table t = series(layout::kMainSeries, ps);
+  t.keys.emplace_back(layout::kResolution, fmt(kWResolution));
   granseg::figures::add_transition_fits(t, {0.647, 0.049});
   return t;
 }

@@ -160,6 +160,10 @@ class Judge {
   std::set<std::string> evaluated_;
 };
 
+double key_or_nan(const Table& t, const std::string& name, const std::string& source) {
+  return t.key(name) ? t.number(name, source) : NAN;
+}
+
 // --- the error models of claims.toml's header ----------------------------------------------
 
 enum class Side { kAbove, kBelow };
@@ -269,15 +273,35 @@ Outcome grown(const Judge& j, const std::string& id, const Window& w) {
   return beyond(w.rise(), w.rise_error(), 0.0, Side::kAbove, j.param(id, "z_rise"));
 }
 
+// W's coarsening: its rise from the mixed start against W's resolution (one pixel of the image it
+// is measured on). Coarsened: above it by z_resolve errors and above 0 by z_rise; not coarsened:
+// below it by z_resolve errors.
+struct WRise {
+  double rise, error, resolution;
+  std::string text() const { return "W's rise " + pm(rise, error) + " m (resolution " + fmt(resolution) + " m)"; }
+};
+WRise w_rise(double start, double start_error, double late, double late_error, double resolution) {
+  return {late - start, std::hypot(late_error, start_error), resolution};
+}
+Outcome coarsened(const Judge& j, const std::string& id, const WRise& w) {
+  return all_of({beyond(w.rise, w.error, w.resolution, Side::kAbove, j.param(id, "z_resolve")),
+                 beyond(w.rise, w.error, 0.0, Side::kAbove, j.param(id, "z_rise"))});
+}
+Outcome not_coarsened(const Judge& j, const std::string& id, const WRise& w) {
+  return beyond(w.rise, w.error, w.resolution, Side::kBelow, j.param(id, "z_resolve"));
+}
+
 // --- the figures ---------------------------------------------------------------------------
 
 void fig1(Judge& j, const std::string& dir) {
   const Data d = Data::load(dir + "/fig1.summary.dat");
-  const Segregation w = segregation_of(d.block(layout::kWBlock), d.path);
-  j.record("W_grows", segregated(j, "W_grows", w),
-           "W " + w.text() + " (W from " + fmt(d.block(layout::kWBlock).number(layout::kStart, d.path)) + " to " +
-               fmt(d.block(layout::kWBlock).number(layout::kLate, d.path)) + " m, one cluster " +
-               fmt(d.block(layout::kWBlock).number(layout::kOneCluster, d.path)) + " m)");
+  const Table& wb = d.block(layout::kWBlock);
+  const WRise w = w_rise(wb.number(layout::kStart, d.path), wb.number(layout::kStartError, d.path),
+                         wb.number(layout::kLate, d.path), wb.number(layout::kLateError, d.path),
+                         wb.number(layout::kResolution, d.path));
+  j.record("W_grows", coarsened(j, "W_grows", w),
+           w.text() + ", W from " + fmt(wb.number(layout::kStart, d.path)) + " to " +
+               fmt(wb.number(layout::kLate, d.path)) + " m");
   const Table& dom = d.block(layout::kDomainsBlock);
   segregated_condition(j, "segregated", segregation_of(dom, d.path));
   // Rapid, then slower: the available area's rate of rise over the run's first quarter above its
@@ -321,22 +345,24 @@ void fig2(Judge& j, const std::string& dir) {
 }
 
 struct Curve {
-  double c, start, start_error, late, late_error, one_cluster;
+  double c, start, start_error, late, late_error, one_cluster, resolution;
   Segregation segregation() const { return segregation_of(start, start_error, late, late_error, one_cluster); }
+  WRise w() const { return w_rise(start, start_error, late, late_error, resolution); }
 };
 std::vector<Curve> curves(const Data& d) {
   std::vector<Curve> out;
   for (const Table* t : d.blocks(layout::kCurveBlock))
     out.push_back({t->number(layout::kC, d.path), t->number(layout::kStart, d.path),
                    t->number(layout::kStartError, d.path), t->number(layout::kLate, d.path),
-                   t->number(layout::kLateError, d.path), t->number(layout::kOneCluster, d.path)});
+                   t->number(layout::kLateError, d.path), key_or_nan(*t, layout::kOneCluster, d.path),
+                   key_or_nan(*t, layout::kResolution, d.path)});
   if (out.empty()) throw DataError(d.path + ": no curves");
   std::sort(out.begin(), out.end(), [](const Curve& a, const Curve& b) { return a.c < b.c; });
   return out;
 }
-std::string curve_text(const Curve& c) {
+std::string curve_text(const Curve& c, bool w) {
   return "C = " + fmt(c.c) + ": " + pm(c.start, c.start_error) + " -> " + pm(c.late, c.late_error) + ", " +
-         c.segregation().text();
+         (w ? c.w().text() : c.segregation().text());
 }
 
 // The late values' weighted trend against C, over the curves (or points) given.
@@ -351,24 +377,25 @@ Trend trend_of(const std::vector<P>& ps, F x_of) {
   return trend(x, y, e);
 }
 
-// Figs. 3 and 4: no coarsening at the lowest C, coarsening at the highest, a late value that
-// increases with C.
-void flat_then_rise(Judge& j, const std::vector<Curve>& cs, const std::string& unit) {
+// Figs. 3 (W) and 4 (the available area): no coarsening at the lowest C, coarsening at the
+// highest, a late value that increases with C.
+void flat_then_rise(Judge& j, const std::vector<Curve>& cs, bool w, const std::string& unit) {
   const Curve &low = cs.front(), &high = cs.back();
-  mixed_condition(j, "lowest_flat", low.segregation());
-  j.result.conditions.back().measured = curve_text(low);
-  segregated_condition(j, "highest_rises", high.segregation());
-  j.result.conditions.back().measured = curve_text(high);
+  j.record("lowest_flat", w ? not_coarsened(j, "lowest_flat", low.w()) : mixed(j, "lowest_flat", low.segregation()),
+           curve_text(low, w));
+  j.record("highest_rises",
+           w ? coarsened(j, "highest_rises", high.w()) : segregated(j, "highest_rises", high.segregation()),
+           curve_text(high, w));
   const Trend t = trend_of(cs, [](const Curve& c) { return c.c; });
   j.record("increases_with_C", beyond(t.slope, t.error, 0.0, Side::kAbove, j.param("increases_with_C", "z_rise")),
            "late value against C: " + t.text(unit + " per unit C"));
 }
 
-void fig3(Judge& j, const std::string& dir) { flat_then_rise(j, curves(Data::load(dir + "/fig3.dat")), " m"); }
+void fig3(Judge& j, const std::string& dir) { flat_then_rise(j, curves(Data::load(dir + "/fig3.dat")), true, " m"); }
 
 void fig4(Judge& j, const std::string& dir) {
   const auto cs = curves(Data::load(dir + "/fig4.dat"));
-  flat_then_rise(j, cs, "");
+  flat_then_rise(j, cs, false, "");
   int inversions = 0;
   std::string lates;
   const double z = j.param("ordered", "z_rise");
@@ -394,18 +421,16 @@ void fig4(Judge& j, const std::string& dir) {
   }
 }
 
-double key_or_nan(const Table& t, const std::string& name, const std::string& source) {
-  return t.key(name) ? t.number(name, source) : NAN;
-}
-
 void fig5(Judge& j, const std::string& dir) {
   const Data d = Data::load(dir + "/fig5.dat");
   const Table& s = d.series(layout::kMainSeries);
   const auto ps = points(s, d.path);
   const SatPoint &low = ps.front(), &high = ps.back();
-  j.record("rises", segregated(j, "rises", segregation_of(high)),
+  const WRise highest =
+      w_rise(high.start, high.start_error, high.late, high.late_error, s.number(layout::kResolution, d.path));
+  j.record("rises", coarsened(j, "rises", highest),
            "W_sat " + pm(low.late, low.late_error) + " m (C = " + fmt(low.x) + ") -> " +
-               pm(high.late, high.late_error) + " m (C = " + fmt(high.x) + "), W " + segregation_of(high).text());
+               pm(high.late, high.late_error) + " m (C = " + fmt(high.x) + "), at the highest C " + highest.text());
   const bool sqrt_ok = key_or_nan(s, "sqrt_ok", d.path) == 1, sig_ok = key_or_nan(s, "sigmoid_ok", d.path) == 1;
   {
     const double ct = sqrt_ok ? s.number("sqrt_C_t", d.path) : NAN,

@@ -69,13 +69,12 @@ int c_count(const RunFile& f) {
 double one_cluster(const RunFile& f) {
   return one_cluster_available_area(c_count(f), f.radius()[kC], f.radius()[kP], f.box());
 }
-// The same cluster's W, with the in-situ W's own image parameters.
-double one_cluster_w(const RunFile& f) {
-  return one_cluster_stripe_width(c_count(f), f.radius()[kC], f.box(), StripeWidthParams{});
-}
-double one_cluster_of(const RunFile& f, const std::string& measure) {
-  return measure == "W" ? one_cluster_w(f) : one_cluster(f);
-}
+// W's resolution: the pixel of the image it is measured on (the in-situ W's own parameters).
+// W has no top of scale that does not grow with the tray (one cluster's W grows as sqrt(N_c),
+// the paper's stripes keep their width), so its rises are judged against this instead.
+double w_resolution(const RunFile& f) { return StripeWidthParams{}.pixel * f.radius()[kC]; }
+// The top of the measure's scale (the available area with every c in one cluster), or NaN for W.
+double one_cluster_of(const RunFile& f, const std::string& measure) { return measure == "W" ? kNaN : one_cluster(f); }
 
 struct TimeSeries {
   std::vector<double> t, y;
@@ -441,7 +440,7 @@ void snapshots(const FigurePlan& plan, const PlanPaths& paths, std::vector<Table
     key(w, layout::kC, run->compacity);
     const TimeSeries ws = measure_series(f, "W");
     estimate_keys(w, estimate_run(ws));
-    key(w, layout::kOneCluster, one_cluster_w(f));
+    key(w, layout::kResolution, w_resolution(f));
     w.columns = {"time_s", "W_m"};
     for (std::size_t k = 0; k < ws.t.size(); ++k) w.rows.push_back({ws.t[k], ws.y[k]});
     summary.push_back(std::move(w));
@@ -457,11 +456,13 @@ void time_series(const FigurePlan& plan, const PlanPaths& paths, std::vector<Tab
   for (const Series& s : plan.series) {
     std::vector<PointEstimate> estimates;
     std::vector<std::vector<TimeSeries>> series_of_points;
-    std::vector<double> one_clusters;
+    std::vector<double> one_clusters, resolutions;
     for (const Point& p : s.points) {
       PointEstimate e;
       e.x = p.runs[0].compacity;
-      one_clusters.push_back(one_cluster_of(RunFile(run_file_path(paths, p.runs[0])), plan.measure));
+      const RunFile first(run_file_path(paths, p.runs[0]));
+      one_clusters.push_back(one_cluster_of(first, plan.measure));
+      resolutions.push_back(plan.measure == "W" ? w_resolution(first) : kNaN);
       std::vector<TimeSeries> ts;
       for (const RunSpec& r : p.runs) {
         ts.push_back(measure_series(RunFile(run_file_path(paths, r)), plan.measure));
@@ -484,6 +485,7 @@ void time_series(const FigurePlan& plan, const PlanPaths& paths, std::vector<Tab
       key(t, layout::kLate, e.late);
       key(t, layout::kLateError, e.late_error);
       key(t, layout::kOneCluster, one_clusters[i]);
+      key(t, layout::kResolution, resolutions[i]);
       key(t, layout::kFitsFailed, static_cast<double>(e.fits_failed));
       key(t, layout::kUnsaturated, static_cast<double>(e.unsaturated));
       key(t, layout::kRuns, static_cast<double>(e.runs.size()));
@@ -528,13 +530,17 @@ void saturation(const FigurePlan& plan, const PlanPaths& paths, std::vector<Tabl
     const Series& s = plan.series[si];
     std::vector<PointEstimate> estimates;
     std::vector<double> one_clusters;
+    double resolution = kNaN;
     for (const Point& p : s.points) {
       PointEstimate e;
       e.x = s.scan == "noise_scale" ? p.value : p.runs[0].compacity;
       for (const RunSpec& r : p.runs) {
         const RunFile f(run_file_path(paths, r));
         e.runs.push_back(estimate_run(measure_series(f, plan.measure)));
-        if (&r == &p.runs.front()) one_clusters.push_back(one_cluster_of(f, plan.measure));
+        if (&r == &p.runs.front()) {
+          one_clusters.push_back(one_cluster_of(f, plan.measure));
+          if (plan.measure == "W") resolution = w_resolution(f);
+        }
       }
       estimates.push_back(std::move(e));
     }
@@ -543,6 +549,7 @@ void saturation(const FigurePlan& plan, const PlanPaths& paths, std::vector<Tabl
     key(t, layout::kSeries, s.name.empty() ? std::string(layout::kMainSeries) : s.name);
     key(t, layout::kScan, s.scan == "noise_scale" ? "noise_scale" : "compacity");
     pool_keys(t, scan);
+    if (std::isfinite(resolution)) key(t, layout::kResolution, resolution);
     t.comments.push_back(
         "late: the exponential fit's y_sat; start: the mean of 1-3 s (after the initial condition's "
         "relaxation); both the mean of the runs; errors: one run's own, or the pooled scatter between runs "

@@ -33,6 +33,7 @@ inline constexpr const char* kUnsaturated = "unsaturated";  // runs whose fitted
 inline constexpr const char* kSaturated = "saturated";
 inline constexpr const char* kRuns = "runs";
 inline constexpr const char* kOneCluster = "one_cluster";
+inline constexpr const char* kResolution = "resolution_m";  // W's pixel, below which a change is not resolved
 inline constexpr const char* kGroupSizeKey = "group_size";
 inline constexpr const char* kPooledLateScatter = "pooled_late_relative_scatter";
 inline constexpr const char* kPooledStartScatter = "pooled_start_relative_scatter";
