@@ -19,9 +19,11 @@ std::string scene_path(const std::string& name) { return std::string(GRANSEG_SOU
 std::vector<std::string> scene_files() {
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(std::string(GRANSEG_SOURCE_DIR) + "/paper_params"))
-    // Every scene; figures.toml, studies.toml and claims.toml describe the figures, not a scene.
+    // Every scene; figures.toml, studies.toml, claims.toml and outcomes.toml describe the figures,
+    // not a scene.
     if (e.path().extension() == ".toml" && e.path().filename() != "figures.toml" &&
-        e.path().filename() != "claims.toml" && e.path().filename() != "studies.toml")
+        e.path().filename() != "claims.toml" && e.path().filename() != "studies.toml" &&
+        e.path().filename() != "outcomes.toml")
       names.push_back(e.path().filename());
   std::sort(names.begin(), names.end());
   return names;

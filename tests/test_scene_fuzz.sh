@@ -15,7 +15,7 @@ fail() { echo "FAIL: $*"; exit 1; }
 mkdir -p "$work/paper_params" "$work/tests/data"
 cp "$source"/paper_params/*.toml "$work/paper_params/"
 cp "$source"/tests/data/*.toml "$work/tests/data/"
-rm -f "$work/paper_params/figures.toml" "$work/paper_params/claims.toml"
+rm -f "$work/paper_params/figures.toml" "$work/paper_params/claims.toml" "$work/paper_params/outcomes.toml"
 
 # One mutation of a scene file, chosen by the generator: a number replaced by an extreme, a line
 # deleted or doubled, a key renamed, a value turned into another type, the file cut short, bytes
