@@ -13,7 +13,10 @@ set style fill solid 0.5 border
 letters = 'a b c d e f g h'
 do for [k=0:panels-1] {
   set title sprintf('(%s) C = %.3f', word(letters, k+1), word(compacities, k+1) + 0)
+  # Each control's histogram at the same compacity (its table has the same blocks), faint.
   plot data index k + first using 1:2 with boxes lt 1 title 'paper rule (unbounded cells discarded)', \
-       data index k + first using 1:3 with histeps lt 2 title 'cells clipped to the box'
+       data index k + first using 1:3 with histeps lt 2 title 'cells clipped to the box', \
+       for [c=1:words(control_files)] word(control_files, c) index k + first using 1:2 with histeps \
+           lc rgb control_colour lw 2 title 'control: '.word(control_names, c) noenhanced
 }
 unset multiplot
