@@ -664,9 +664,10 @@ TEST(RealClaims, EveryFigureHasControlsWhoseConditionsItJudges) {
   for (const auto& id : gf::figure_ids(paths)) {
     const auto controls = gf::figure_controls(id, paths);
     EXPECT_FALSE(controls.empty()) << id << " has no control";
+    const auto named = gf::claim_controls(id, kClaims);
     for (const auto& c : controls) {
-      const auto conds = gf::control_conditions(id, c.name, kClaims);
-      EXPECT_FALSE(conds.empty()) << id << " control " << c.name;
+      const auto it = named.find(c.name);
+      EXPECT_TRUE(it != named.end() && !it->second.empty()) << id << " control " << c.name;
     }
     const auto e = gf::expected_outcome(id, "quick", std::string(GRANSEG_SOURCE_DIR) + "/paper_params/outcomes.toml");
     EXPECT_TRUE(e.found) << id << " has no expected outcome at the quick profile";

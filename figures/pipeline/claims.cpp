@@ -365,17 +365,23 @@ std::string curve_text(const Curve& c, bool w) {
          (w ? c.w().text() : c.segregation().text());
 }
 
-// The late values' weighted trend against C, over the curves (or points) given.
-template <class P, class F>
-Trend trend_of(const std::vector<P>& ps, F x_of) {
+// The weighted trend of a value (with its error) against x, over the curves or points given.
+template <class P, class X, class V>
+Trend trend_of(const std::vector<P>& ps, X x_of, V value_of) {
   std::vector<double> x, y, e;
   for (const auto& p : ps) {
+    const auto [value, error] = value_of(p);
     x.push_back(x_of(p));
-    y.push_back(p.late);
-    e.push_back(p.late_error);
+    y.push_back(value);
+    e.push_back(error);
   }
   return trend(x, y, e);
 }
+template <class P>
+std::pair<double, double> late_of(const P& p) {
+  return {p.late, p.late_error};
+}
+std::pair<double, double> index_of(const SatPoint& p) { return {p.index, p.index_error}; }
 
 // Figs. 3 (W) and 4 (the available area): no coarsening at the lowest C, coarsening at the
 // highest, a late value that increases with C.
@@ -386,7 +392,8 @@ void flat_then_rise(Judge& j, const std::vector<Curve>& cs, bool w, const std::s
   j.record("highest_rises",
            w ? coarsened(j, "highest_rises", high.w()) : segregated(j, "highest_rises", high.segregation()),
            curve_text(high, w));
-  const Trend t = trend_of(cs, [](const Curve& c) { return c.c; });
+  const Trend t = trend_of(
+      cs, [](const Curve& c) { return c.c; }, late_of<Curve>);
   j.record("increases_with_C", beyond(t.slope, t.error, 0.0, Side::kAbove, j.param("increases_with_C", "z_rise")),
            "late value against C: " + t.text(unit + " per unit C"));
 }
@@ -517,7 +524,8 @@ void fig5(Judge& j, const std::string& dir) {
 void fig6(Judge& j, const std::string& dir) {
   const Data d = Data::load(dir + "/fig6.dat");
   const auto ps = points(d.series(layout::kMainSeries), d.path);
-  const Trend t = trend_of(ps, [](const SatPoint& p) { return p.x; });
+  const Trend t = trend_of(
+      ps, [](const SatPoint& p) { return p.x; }, late_of<SatPoint>);
   j.record("rises", beyond(t.slope, t.error, 0.0, Side::kAbove, j.param("rises", "z_rise")),
            "area_sat against C: " + t.text(" per unit C") + " (" + pm(ps.front().late, ps.front().late_error) +
                " at C = " + fmt(ps.front().x) + " -> " + pm(ps.back().late, ps.back().late_error) + " at " +
@@ -696,13 +704,8 @@ void mixed_then_segregated(Judge& j, const std::string& dir, const std::string& 
   const auto ps = points(d.series(layout::kMainSeries), d.path);
   mixed_condition(j, "mixed_low", segregation_of(ps.front()));
   segregated_condition(j, "segregated_high", segregation_of(ps.back()));
-  std::vector<double> x, y, e;
-  for (const auto& p : ps) {
-    x.push_back(p.x);
-    y.push_back(p.index);
-    e.push_back(p.index_error);
-  }
-  const Trend t = trend(x, y, e);
+  const Trend t = trend_of(
+      ps, [](const SatPoint& p) { return p.x; }, index_of);
   j.record("increases_with_C", beyond(t.slope, t.error, 0.0, Side::kAbove, j.param("increases_with_C", "z_rise")),
            "segregation index against C: " + t.text(" per unit C") + "; " + points_text(ps));
 }
@@ -712,13 +715,8 @@ void fig11(Judge& j, const std::string& dir) {
   const auto ps = points(d.series(layout::kMainSeries), d.path);
   segregated_condition(j, "segregated_low_noise", segregation_of(ps.front()));
   mixed_condition(j, "mixed_high_noise", segregation_of(ps.back()));
-  std::vector<double> x, y, e;
-  for (const auto& p : ps) {
-    x.push_back(std::log10(p.x));
-    y.push_back(p.index);
-    e.push_back(p.index_error);
-  }
-  const Trend t = trend(x, y, e);
+  const Trend t = trend_of(
+      ps, [](const SatPoint& p) { return std::log10(p.x); }, index_of);
   j.record(
       "falls", beyond(t.slope, t.error, 0.0, Side::kBelow, j.param("falls", "z_rise")),
       "segregation index against log10(sigma / sigma_standard): " + t.text(" per decade") + "; " + points_text(ps));
@@ -862,28 +860,22 @@ ClaimResult check_claim(const std::string& id, const std::string& dir, const std
   return judge.finish();
 }
 
-std::vector<std::string> claim_controls(const std::string& id, const std::string& claims_file) {
+std::map<std::string, std::vector<std::string>> claim_controls(const std::string& id, const std::string& claims_file) {
   const toml::table file = parse_claims(claims_file);
-  std::vector<std::string> out;
-  if (const toml::table* t = controls_table(file, id, claims_file))
-    for (const auto& [name, v] : *t) out.emplace_back(name.str());
-  return out;
-}
-
-std::vector<std::string> control_conditions(const std::string& id, const std::string& control,
-                                            const std::string& claims_file) {
-  const toml::table file = parse_claims(claims_file);
-  std::vector<std::string> out;
+  std::map<std::string, std::vector<std::string>> out;
   const toml::table* t = controls_table(file, id, claims_file);
-  if (!t || !t->contains(control)) return out;
-  const toml::array* a = (*t)[control].as_array();
-  if (!a || a->empty())
-    throw ClaimsFileError(claims_file + ": " + id + ".controls." + control +
-                          " must be a non-empty array of conditions");
-  for (const auto& e : *a) {
-    const auto name = e.value<std::string>();
-    if (!name) throw ClaimsFileError(claims_file + ": " + id + ".controls." + control + " must hold condition ids");
-    out.push_back(*name);
+  if (!t) return out;
+  for (const auto& [key, value] : *t) {
+    const std::string control(key.str());
+    const toml::array* a = value.as_array();
+    if (!a || a->empty())
+      throw ClaimsFileError(claims_file + ": " + id + ".controls." + control +
+                            " must be a non-empty array of conditions");
+    for (const auto& e : *a) {
+      const auto name = e.value<std::string>();
+      if (!name) throw ClaimsFileError(claims_file + ": " + id + ".controls." + control + " must hold condition ids");
+      out[control].push_back(*name);
+    }
   }
   return out;
 }

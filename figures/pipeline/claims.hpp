@@ -2,6 +2,7 @@
 // readings, thresholds and error models are data (paper_params/claims.toml); this code measures
 // what each condition names and compares. Used by the CTest label `figures` and by REPORT.md.
 #pragma once
+#include <map>
 #include <string>
 #include <vector>
 
@@ -36,11 +37,8 @@ struct ClaimResult {
 ClaimResult check_claim(const std::string& id, const std::string& data_dir, const std::string& profile,
                         const std::string& claims_file);
 
-// The conditions of `id` that control `control` must fail (claims.toml: [figN.controls]
-// NAME = [conditions]); empty when the claims file names no such control.
-std::vector<std::string> control_conditions(const std::string& id, const std::string& control,
-                                            const std::string& claims_file);
-// Every control the claims file names for `id`, in file order.
-std::vector<std::string> claim_controls(const std::string& id, const std::string& claims_file);
+// Each control the claims file names for `id` ([figN.controls] NAME = [conditions]) with the
+// conditions it must fail; empty when it names none.
+std::map<std::string, std::vector<std::string>> claim_controls(const std::string& id, const std::string& claims_file);
 
 }  // namespace granseg::figures

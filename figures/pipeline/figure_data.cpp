@@ -363,9 +363,9 @@ void course_keys(Table& t) {
     const auto [a, b] = start_window(ts);
     ts0 = 0.5 * (ts.t[a] + ts.t[b - 1]);
     tq = ts.t.front() + 0.25 * (ts.t.back() - ts.t.front());
-    std::size_t from = 0, to = 0;
+    std::size_t from = 0;
     while (from < n && ts.t[from] < tq - 0.5 * kStartWindow) ++from;
-    to = from;
+    std::size_t to = from;
     while (to < n && ts.t[to] < tq + 0.5 * kStartWindow) ++to;
     std::tie(quarter, quarter_error) = window_mean(ts, from, std::max(to, std::min(from + 2, n)));
     tl = 0.5 * (ts.t[n - std::max<std::size_t>(2, n / 4)] + ts.t.back());
@@ -460,12 +460,14 @@ void time_series(const FigurePlan& plan, const PlanPaths& paths, std::vector<Tab
     for (const Point& p : s.points) {
       PointEstimate e;
       e.x = p.runs[0].compacity;
-      const RunFile first(run_file_path(paths, p.runs[0]));
-      one_clusters.push_back(one_cluster_of(first, plan.measure));
-      resolutions.push_back(plan.measure == "W" ? w_resolution(first) : kNaN);
       std::vector<TimeSeries> ts;
       for (const RunSpec& r : p.runs) {
-        ts.push_back(measure_series(RunFile(run_file_path(paths, r)), plan.measure));
+        const RunFile f(run_file_path(paths, r));
+        if (&r == &p.runs.front()) {
+          one_clusters.push_back(one_cluster_of(f, plan.measure));
+          resolutions.push_back(plan.measure == "W" ? w_resolution(f) : kNaN);
+        }
+        ts.push_back(measure_series(f, plan.measure));
         e.runs.push_back(estimate_run(ts.back()));
       }
       estimates.push_back(std::move(e));

@@ -99,6 +99,14 @@ Verdict judge(const std::string& id, const Options& o) {
   return judge_figure(id, data_dir(o), o.profile, paths_of(o).params_dir + "/claims.toml", controls);
 }
 
+// A figure's plan followed by its controls' (a study has none).
+std::vector<FigurePlan> plans_with_controls(const std::string& id, const Options& o) {
+  std::vector<FigurePlan> plans = {plan_figure(id, o.profile, paths_of(o), o.first_seed)};
+  for (const Control& c : figure_controls(id, paths_of(o)))
+    plans.push_back(plan_figure(id, o.profile, paths_of(o), o.first_seed, c.name));
+  return plans;
+}
+
 void plot(const FigurePlan& plan, const Options& o, const std::string& commit) {
   const std::string script = o.source + "/figures/" + (is_study(plan.id) ? "studies/" : "") + plan.id + ".gp";
   if (!fs::exists(script)) throw PlanError(script + ": no gnuplot script for " + plan.id);
@@ -134,16 +142,13 @@ int make(const Options& o, const std::string& granseg) {
   // Plan every figure first, so that the runs of all of them share the job slots.
   std::vector<FigurePlan> plans;
   std::vector<const RunSpec*> runs;
-  for (const auto& id : expand(o, true)) {
-    plans.push_back(plan_figure(id, o.profile, paths_of(o), o.first_seed));
-    std::fprintf(stderr, "granseg-figure: %s (%s), profile %s: %zu runs\n", id.c_str(), plans.back().title.c_str(),
-                 o.profile.c_str(), plans.back().all_runs().size());
-    for (const Control& c : figure_controls(id, paths_of(o))) {
-      plans.push_back(plan_figure(id, o.profile, paths_of(o), o.first_seed, c.name));
-      std::fprintf(stderr, "granseg-figure: %s control %s (%s): %zu runs\n", id.c_str(), c.name.c_str(),
-                   c.removes.c_str(), plans.back().all_runs().size());
+  for (const auto& id : expand(o, true))
+    for (FigurePlan& p : plans_with_controls(id, o)) {
+      std::fprintf(stderr, "granseg-figure: %s%s (%s), profile %s: %zu runs\n", id.c_str(),
+                   p.control.empty() ? "" : (" control " + p.control).c_str(), p.title.c_str(), o.profile.c_str(),
+                   p.all_runs().size());
+      plans.push_back(std::move(p));
     }
-  }
   for (const auto& plan : plans)
     for (const RunSpec* r : plan.all_runs()) runs.push_back(r);
   run_missing(runs, paths_of(o), {granseg, o.jobs, "W", o.launcher});
@@ -166,10 +171,7 @@ int make(const Options& o, const std::string& granseg) {
 
 int show_plan(const Options& o) {
   for (const auto& id : expand(o, true)) {
-    std::vector<FigurePlan> plans = {plan_figure(id, o.profile, paths_of(o), o.first_seed)};
-    for (const Control& c : figure_controls(id, paths_of(o)))
-      plans.push_back(plan_figure(id, o.profile, paths_of(o), o.first_seed, c.name));
-    for (const FigurePlan& plan : plans) {
+    for (const FigurePlan& plan : plans_with_controls(id, o)) {
       std::printf("%s%s: %s (%s)\n", id.c_str(), plan.control.empty() ? "" : (" control " + plan.control).c_str(),
                   plan.title.c_str(), kind_name(plan.kind));
       for (const RunSpec* r : plan.all_runs()) {

@@ -3,7 +3,6 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
-#include <set>
 #include <stdexcept>
 
 #include "figures/pipeline/plan.hpp"
@@ -87,17 +86,18 @@ Verdict judge_figure(const std::string& id, const std::string& data_dir, const s
                      const std::string& claims_file, const std::vector<std::string>& controls) {
   Verdict v;
   v.claim = check_claim(id, data_dir, profile, claims_file);
-  const std::vector<std::string> named = claim_controls(id, claims_file);
-  for (const auto& n : named)
+  const auto named = claim_controls(id, claims_file);
+  for (const auto& [n, conditions] : named)
     if (!lists(controls, n))
       throw PlanError(claims_file + ": " + id + ".controls names '" + n + "', not a control of figures.toml's " + id);
   for (const auto& n : controls) {
-    if (!lists(named, n))
+    const auto it = named.find(n);
+    if (it == named.end())
       throw PlanError(claims_file + ": " + id + ".controls lacks figures.toml's control '" + n +
                       "' (the conditions it must fail)");
     ControlVerdict k;
     k.name = n;
-    k.mechanism = control_conditions(id, n, claims_file);
+    k.mechanism = it->second;
     for (const auto& c : k.mechanism)
       if (v.claim.readable && !v.claim.condition(c))
         throw PlanError(claims_file + ": " + id + ".controls." + n + " names '" + c +
