@@ -248,6 +248,14 @@ TEST_F(Controls, Fig4FlatThenRisingInOrderPasses) {
   write("fig4.dat", curves(0.55, 0.1, 0.0, 0.003, 0.75));
   EXPECT_TRUE(check("fig4").passed) << check("fig4").measured;
 }
+TEST_F(Controls, Fig4FailsWithoutDriving) {
+  // The no-oscillation control's picture: the area flat at every C, so neither coarsening at the
+  // top nor a rise with C.
+  write("fig4.dat", curves(0.55, 0.0, 0.0, 0.003, 0.75));
+  const auto r = check("fig4");
+  EXPECT_EQ(outcome(r, "highest_rises"), granseg::figures::Outcome::kFails);
+  EXPECT_NE(outcome(r, "increases_with_C"), granseg::figures::Outcome::kHolds);
+}
 TEST_F(Controls, Fig4FailsWhenTheOrderOfCIsLost) {
   auto t = curves(0.55, 0.1, 0.0, 0.003, 0.75);
   for (auto& [k, v] : t[5].keys)
@@ -330,6 +338,14 @@ TEST_F(Controls, Fig6UndrivenStaysMixedPasses) {
   write("fig6.dat", fig6_tables(0.02));
   EXPECT_TRUE(check("fig6").passed) << check("fig6").measured;
 }
+TEST_F(Controls, Fig6FailsWhenTheLateAreaDoesNotRiseWithC) {
+  std::vector<Point> ps;
+  for (double x : kScan) ps.push_back(area_point(x, 0.02));
+  write("fig6.dat", {series(layout::kMainSeries, ps), series("no oscillation", {area_point(0.717, 0.02)})});
+  const auto r = check("fig6");
+  EXPECT_NE(outcome(r, "rises"), granseg::figures::Outcome::kHolds) << r.measured;
+  EXPECT_EQ(outcome(r, "segregated_driven"), granseg::figures::Outcome::kFails);
+}
 TEST_F(Controls, Fig6FailsWhenTheUndrivenSceneSegregatesToo) {
   write("fig6.dat", fig6_tables(0.5));
   EXPECT_FALSE(condition(check("fig6"), "still_mixed"));
@@ -403,6 +419,15 @@ TEST_F(Controls, Fig8LowDensityPeakAtEveryCPasses) {
   write("fig8.dat", voronoi_tables(crossover(), true));
   EXPECT_TRUE(check("fig8").passed) << check("fig8").measured;
 }
+TEST_F(Controls, Fig8FailsWhenTheLowPeakIsTheWallCellsAlone) {
+  // The low-density peak at the highest C only under the paper's cell rule: with the cells
+  // clipped to the box it is gone, so it is made by the open wall cells, not by isolated c's.
+  auto t = voronoi_tables(crossover(), true);
+  Table& peaks = t.front();
+  std::erase_if(peaks.rows, [](const std::vector<double>& r) { return r[0] == 0.740 && r[1] == 1 && r[3] < 0.5; });
+  write("fig8.dat", t);
+  EXPECT_EQ(outcome(check("fig8"), "low_peak_always"), granseg::figures::Outcome::kFails);
+}
 TEST_F(Controls, Fig8FailsOnTheExperimentsSinglePeakMovingRight) {
   // The experiment's Fig. 8: one maximum that moves steadily to the right, no isolated c's.
   write("fig8.dat", voronoi_tables({{0.401, {{0.18, 12}}, 0.18},
@@ -453,6 +478,11 @@ TEST_F(Controls, Fig10FailsWithBothSpeciesUndriven) {
   write("fig10.dat", scan({0.0, 0.005, 0.01, 0.02}));
   EXPECT_FALSE(check("fig10").passed);
 }
+TEST_F(Controls, Fig10FailsWhenTheIndexFallsWithC) {
+  // Segregated at the highest C but more so at the lowest: not "as for the standard parameters".
+  write("fig10.dat", scan({0.5, 0.4, 0.3, 0.2}));
+  EXPECT_EQ(outcome(check("fig10"), "increases_with_C"), granseg::figures::Outcome::kFails);
+}
 TEST_F(Controls, Fig10FailsOnARiseSignificantButSmall) {
   // A rise of 0.0045 in the available area, 15 errors of 0.0003 but 2 % of the way to one
   // cluster: significant, not segregated.
@@ -476,7 +506,10 @@ TEST_F(Controls, Fig11SegregatedAtLowNoiseMixedAtHighPasses) {
 TEST_F(Controls, Fig11FailsWhenNoiseDoesNotMatter) {
   write("fig11.dat", {series(layout::kMainSeries,
                              {area_point(0.1, 0.3), area_point(0.3, 0.3), area_point(1, 0.3), area_point(3, 0.3)})});
-  EXPECT_FALSE(check("fig11").passed);
+  const auto r = check("fig11");
+  EXPECT_FALSE(r.passed);
+  EXPECT_NE(outcome(r, "falls"), granseg::figures::Outcome::kHolds);
+  EXPECT_EQ(outcome(r, "mixed_high_noise"), granseg::figures::Outcome::kFails);
 }
 
 // ---- Figs. 13-15: where the c's go -------------------------------------------------------------
