@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(granseg VERSION 0.7.0 LANGUAGES C CXX)
+project(granseg VERSION 0.8.0 LANGUAGES C CXX)
 
 # The physics model version enters the run cache key: bump it whenever a change alters
 # trajectories for the same scene and seed, and say what changed in CHANGELOG.md. (Scenes without

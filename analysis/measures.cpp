@@ -60,6 +60,12 @@ MeasureContext context_from_scene(const Scene& scene, const StripeWidthParams& s
   return c;
 }
 
+int scalar_measure_count(const std::vector<Measure>& which) {
+  int count = 0;
+  for (Measure m : which) count += m == Measure::kTemperature ? 3 * kSpeciesCount : m == Measure::kVoronoi ? 0 : 1;
+  return count;
+}
+
 std::vector<std::pair<std::string, double>> scalar_measures(const FrameView& f, const std::vector<Measure>& which,
                                                             const MeasureContext& ctx) {
   std::vector<std::pair<std::string, double>> out;

@@ -44,5 +44,7 @@ struct FrameView {
 // voronoi_densities; its per-frame values go into histograms).
 std::vector<std::pair<std::string, double>> scalar_measures(const FrameView& frame, const std::vector<Measure>& which,
                                                             const MeasureContext& context);
+// How many values scalar_measures gives a frame for `which` (what a run file's size counts).
+int scalar_measure_count(const std::vector<Measure>& which);
 
 }  // namespace granseg::analysis

@@ -3,8 +3,10 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <map>
 
 #include "sim/hdf5_io.hpp"
+#include "sim/hdf5_write.hpp"
 #include "sim/run_file_layout.hpp"
 
 namespace granseg::analysis {
@@ -82,6 +84,8 @@ RunFile::RunFile(const std::string& path) : path_(path) {
       const h5::ReadStatus version_status =
           h5::read_scalar_attribute(g, "model_version", H5T_NATIVE_INT, &model_version_);
       const h5::ReadStatus scene_status = h5::read_string_attribute(g, "scene", &scene_text_);
+      if (h5::read_string_attribute(g, "insitu_measures", &insitu_measures_) != h5::ReadStatus::kOk)
+        insitu_measures_.clear();
       H5Gclose(g);
       if (version_status != h5::ReadStatus::kOk) model_version_ = 0;
       if (scene_status != h5::ReadStatus::kOk) scene_text_.clear();
@@ -147,6 +151,136 @@ RunFile::Series RunFile::read_series(const std::string& group) const {
   s.time = read_all<double>(file_, path_, group + "/time", H5T_NATIVE_DOUBLE);
   s.value = read_all<double>(file_, path_, group + "/value", H5T_NATIVE_DOUBLE);
   return s;
+}
+
+namespace {
+
+// Every dataset of the file, by path.
+std::vector<std::string> dataset_paths(hid_t file) {
+  std::vector<std::string> out;
+  H5Ovisit2(
+      file, H5_INDEX_NAME, H5_ITER_NATIVE,
+      [](hid_t, const char* name, const H5O_info_t* info, void* data) -> herr_t {
+        if (info->type != H5O_TYPE_DATASET) return 0;
+        std::string path(1, '/');
+        path.append(name);
+        static_cast<std::vector<std::string>*>(data)->push_back(std::move(path));
+        return 0;
+      },
+      &out, H5O_INFO_BASIC);
+  return out;
+}
+
+// Reads dataset `name` a row (first index) at a time as doubles, handing each row to `row`;
+// "" or why it could not (no checksum, a checksum that fails, a read error).
+template <class Row>
+std::string read_rows(hid_t file, const std::string& name, Row row) {
+  const hid_t d = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
+  if (d < 0) return name + " cannot be opened";
+  const hid_t space = H5Dget_space(d);
+  hsize_t dims[3] = {0, 0, 0};
+  const int rank = H5Sget_simple_extent_dims(space, dims, nullptr);
+  const hid_t plist = H5Dget_create_plist(d);
+  unsigned flags = 0;
+  std::size_t values = 0;
+  unsigned filter_info = 0;
+  const bool checksummed =
+      H5Pget_filter_by_id2(plist, H5Z_FILTER_FLETCHER32, &flags, &values, nullptr, 0, nullptr, &filter_info) >= 0;
+  H5Pclose(plist);
+  std::string why;
+  const hssize_t points = H5Sget_simple_extent_npoints(space);
+  if (rank < 1 || rank > 3) {
+    why = name + " has rank " + std::to_string(rank);
+  } else if (points > 0 && !checksummed) {
+    why = name + " carries no checksum";
+  } else if (points > 0) {
+    hsize_t count[3] = {1, dims[1], dims[2]};
+    const hsize_t per_row = static_cast<hsize_t>(points) / dims[0];
+    std::vector<double> buffer(per_row);
+    const hid_t mem = H5Screate_simple(rank, count, nullptr);
+    for (hsize_t k = 0; k < dims[0] && why.empty(); ++k) {
+      hsize_t start[3] = {k, 0, 0};
+      H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr);
+      if (H5Dread(d, H5T_NATIVE_DOUBLE, mem, space, H5P_DEFAULT, buffer.data()) < 0)
+        why = name + " row " + std::to_string(k) + " fails its checksum or cannot be read";
+      else
+        why = row(k, buffer);
+    }
+    H5Sclose(mem);
+  }
+  H5Sclose(space);
+  H5Dclose(d);
+  return why;
+}
+
+bool ends_with(const std::string& text, const std::string& end) {
+  return text.size() >= end.size() && text.compare(text.size() - end.size(), end.size(), end) == 0;
+}
+
+}  // namespace
+
+std::string run_file_damage(const std::string& path) {
+  try {
+    const RunFile f(path);
+    if (!f.complete()) return "the run is not complete (parameters/complete is not 1)";
+    const Scene scene = parse_scene(f.scene_text(), path + " /parameters/scene");
+    const hid_t file = h5::open_file_quietly(path, H5F_ACC_RDONLY);
+    if (file < 0) return "it cannot be opened";
+    const h5::FileHandle closes{file};
+    std::string kind;
+    const hid_t params = H5Gopen2(file, run_layout::kParameters, H5P_DEFAULT);
+    const h5::ReadStatus status = h5::read_string_attribute(params, "checksums", &kind);
+    H5Gclose(params);
+    if (status != h5::ReadStatus::kOk || kind != h5::kChecksumKind)
+      return "it was written without checksums (/parameters/checksums is not \"" + std::string(h5::kChecksumKind) +
+             "\"; run files carry them from program version 0.8.0)";
+    const Timing& timing = scene.timing;
+    const double reach_x = scene.tray.end_walls_move ? scene.tray.end_wall_amplitude : 0;
+    const std::string position = run_layout::value_of(run_layout::kPosition);
+    const std::string velocity = run_layout::value_of(run_layout::kVelocity);
+    std::map<std::string, hsize_t> rows;  // time-series dataset -> rows
+    for (const std::string& name : dataset_paths(file)) {
+      const bool analysis = name.rfind("/analysis/", 0) == 0;  // written afterwards, by granseg analyze
+      const bool particles =
+          name.rfind("/particles/all/position/", 0) == 0 || name.rfind("/particles/all/velocity/", 0) == 0;
+      const double stride = particles ? timing.position_every : 1;
+      hsize_t count = 0;
+      const std::string why = read_rows(file, name, [&](hsize_t k, const std::vector<double>& row) -> std::string {
+        count = k + 1;
+        if (analysis) return "";
+        const std::string at = name + " row " + std::to_string(k);
+        if (name == position || name == velocity)
+          for (std::size_t i = 0; i + 1 < row.size(); i += 2) {
+            if (!std::isfinite(row[i]) || !std::isfinite(row[i + 1]))
+              return at + " holds a non-finite value (particle " + std::to_string(i / 2) + ")";
+            if (name == position && !(row[i] >= -reach_x && row[i] <= scene.box.length_x + reach_x && row[i + 1] >= 0 &&
+                                      row[i + 1] <= scene.box.length_y))
+              return at + " puts particle " + std::to_string(i / 2) + " outside the box";
+          }
+        if (ends_with(name, "/step") && row.size() == 1 && row[0] != k * stride)
+          return at + " is step " + std::to_string(row[0]) + ", not " + std::to_string(k * stride) + " (a gap)";
+        if (ends_with(name, "/time") && row.size() == 1 &&
+            !(std::abs(row[0] - k * stride * timing.t_takedata) <= 1e-9 * (1 + row[0])))
+          return at + " is t = " + std::to_string(row[0]) + " s, not step times t_takedata";
+        return "";
+      });
+      if (!why.empty()) return why;
+      if (!analysis && (ends_with(name, "/step") || ends_with(name, "/time") || ends_with(name, "/value")))
+        rows[name] = count;
+    }
+    // Every series as long as its step and time, and the frames reaching the run's end.
+    const auto frames = static_cast<hsize_t>(std::floor(timing.duration / timing.t_takedata * (1 + 1e-12))) + 1;
+    for (const auto& [name, n] : rows) {
+      const std::string group = name.substr(0, name.rfind('/'));
+      const bool particles = group == run_layout::kPosition || group == run_layout::kVelocity;
+      const hsize_t expected = particles ? (frames + timing.position_every - 1) / timing.position_every : frames;
+      if (n != expected)
+        return name + " holds " + std::to_string(n) + " rows, not the " + std::to_string(expected) +
+               " frames of a run of " + std::to_string(timing.duration) + " s (cut short?)";
+    }
+    if (!rows.count(run_layout::step_of(run_layout::kPosition))) return "it has no positions";
+  } catch (const std::exception& e) { return std::string("it cannot be read as a run file (") + e.what() + ")"; }
+  return "";
 }
 
 namespace {

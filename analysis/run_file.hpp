@@ -38,6 +38,8 @@ class RunFile {
   // files of other programs).
   const std::string& scene_text() const { return scene_text_; }
   int model_version() const { return model_version_; }
+  // The in-situ measures `granseg run --measure` recorded under /observables (a comma list).
+  const std::string& insitu_measures() const { return insitu_measures_; }
   // Stored frames (positions and velocities share them).
   const std::vector<std::int64_t>& steps() const { return steps_; }
   const std::vector<double>& times() const { return times_; }
@@ -61,6 +63,7 @@ class RunFile {
   double compacity_ = 0;
   std::string scene_text_;
   int model_version_ = 0;
+  std::string insitu_measures_;
   bool complete_ = false;
   std::vector<std::int64_t> steps_;
   std::vector<double> times_;
@@ -76,6 +79,13 @@ struct AnalysisGroup {
 };
 AnalysisGroup time_series(const std::string& name, const std::vector<std::int64_t>& step,
                           const std::vector<double>& time, const std::vector<double>& value);
+
+// Why the run file at `path` cannot be trusted as a complete run of its stored scene, or "" if it
+// can: written without checksums; a dataset that fails its Fletcher-32 checksum or cannot be
+// read (every value is read); a non-finite position or velocity, or a centre outside the box;
+// the time series of unequal lengths, with gaps, or ending before the scene's duration.
+// Reads the whole file, a row at a time.
+std::string run_file_damage(const std::string& path);
 
 // Opens `path` read-write and replaces /analysis/<name> for every group. Each group is built
 // under a temporary name and moved into place, so an error leaves the old one intact.

@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "analysis/insitu.hpp"
+#include "analysis/measures.hpp"
 #include "app/analysis_commands.hpp"
 #include "sim/engine.hpp"
 #include "sim/granseg_version.hpp"
@@ -32,6 +33,7 @@ struct RunArgs {
   double duration = -1;
   double checkpoint_every = 0;  // simulated s; 0 = duration / 50
   double skin = 0;              // m; 0 = engine default
+  bool output_given = false;    // -o on the command line (an empty name is refused, not defaulted)
   bool reference = false, resume = false, quiet = false, force = false;
   std::string measure;  // in-situ measures, comma list (analysis/insitu.hpp)
 };
@@ -62,13 +64,29 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The run file must be a file: found out before simulating, not when it is renamed at the end.
-void check_output_path(const std::string& out) {
-  if (out.empty() || out.back() == '/')
-    throw UsageError("-o " + out + ": the run file needs a file name, not a directory");
-  std::error_code ec;
-  if (std::filesystem::is_directory(out, ec))
-    throw UsageError("-o " + out + ": is a directory; give the run file's name");
+// The run file must be a file: found out before simulating, not when its .part is renamed over
+// whatever the name holds at the end. Nothing but a regular file is replaced (not a FIFO, a device
+// or a directory), and never the scene or a file it extends.
+void check_output_path(const std::string& out, const Scene& scene) {
+  if (out.empty()) throw UsageError("-o \"\": the run file needs a name (leave -o out for <scene>.h5)");
+  if (out.back() == '/') throw UsageError("-o " + out + ": the run file needs a file name, not a directory");
+  namespace fs = std::filesystem;
+  for (const std::string& path : {out, H5mdWriter::part_path(out), H5mdWriter::checkpoint_path(out)}) {
+    std::error_code ec;
+    const fs::file_status status = fs::status(path, ec);
+    if (!fs::exists(status)) continue;
+    if (fs::is_directory(status))
+      throw UsageError("-o " + out + ": " + path + " is a directory; give the run file's name");
+    if (!fs::is_regular_file(status))
+      throw UsageError("-o " + out + ": " + path +
+                       " exists and is not a regular file (a FIFO, device or socket); a run replaces only regular "
+                       "files: give another name");
+    for (const std::string& input : scene.files)
+      if (fs::equivalent(path, input, ec))
+        throw UsageError("-o " + out + ": " + path + " is the scene " + input +
+                         (input == scene.files.front() ? "" : " (extended by " + scene.files.front() + ")") +
+                         ", which the run would replace: give another name");
+  }
 }
 
 // What a scene asks of the machine, refused beyond stated bounds unless --force: a value that is
@@ -77,12 +95,19 @@ void check_output_path(const std::string& out) {
 // the paper's interval, has 3.7e7 update windows).
 constexpr double kMaxWindows = 1e9, kMaxFrames = 1e8, kMaxOutputBytes = 1e11;
 
-void check_cost(const Scene& s) {
+void check_cost(const Scene& s, const std::string& measures) {
   const double windows = s.timing.duration / (0.5 * s.timing.t_minupdate);
+  const double initial_windows = initial_condition_windows(s);
   const double frames = s.timing.duration / s.timing.t_takedata;
-  const double bytes = frames / s.timing.position_every * s.particle_count() * 4 * sizeof(double);
+  const int insitu = measures.empty() ? 0 : analysis::scalar_measure_count(analysis::parse_insitu_measures(measures));
+  const double bytes = H5mdWriter::estimated_bytes(s, insitu);
   char m[512];
-  if (!(windows <= kMaxWindows))
+  if (!(initial_windows <= kMaxWindows))
+    std::snprintf(m, sizeof m,
+                  "%s: key 'initial.equilibration_time' = %.3g s asks the initial condition for %.3g update windows, "
+                  "beyond %.0e; lower it, or run with --force",
+                  s.source.c_str(), s.initial.equilibration_time, initial_windows, kMaxWindows);
+  else if (!(windows <= kMaxWindows))
     std::snprintf(m, sizeof m,
                   "%s: timing.duration / (t_minupdate / 2) = %.3g update windows (t_minupdate = %.3g s), beyond %.0e; "
                   "check the masses and dampings (tau = m / gamma), or run with --force",
@@ -94,7 +119,8 @@ void check_cost(const Scene& s) {
         s.source.c_str(), frames, kMaxFrames);
   else if (!(bytes <= kMaxOutputBytes))
     std::snprintf(m, sizeof m,
-                  "%s: the run file would hold about %.3g GB of positions and velocities, beyond %.0f GB; raise "
+                  "%s: the run file would hold about %.3g GB (positions, velocities and each frame's observables), "
+                  "beyond %.0f GB; raise "
                   "timing.position_every or timing.t_takedata, or run with --force",
                   s.source.c_str(), bytes / 1e9, kMaxOutputBytes / 1e9);
   else
@@ -102,13 +128,43 @@ void check_cost(const Scene& s) {
   throw UsageError(m);
 }
 
+// Simulated seconds between checkpoints: --checkpoint-every, or duration / 50, never below one
+// update window (a shorter one would checkpoint every window; one below the time's own
+// resolution would never advance).
+double checkpoint_interval(double requested, double duration, double update_window) {
+  if (requested > 0 && requested < update_window) {
+    char m[256];
+    std::snprintf(m, sizeof m,
+                  "--checkpoint-every %.3g s is shorter than one update window (t_minupdate / 2 = %.3g s): "
+                  "allowed >= %.3g s",
+                  requested, update_window, update_window);
+    throw UsageError(m);
+  }
+  return requested > 0 ? requested : std::max(duration / 50, update_window);
+}
+
+// The neighbour skin is tuning: beyond the box's smaller side every disk already neighbours every
+// other, and larger values only lose precision (a squared skin past the doubles' range).
+void check_skin(double skin, const Scene& scene) {
+  const double most = std::min(scene.box.length_x, scene.box.length_y);
+  if (skin > most) {
+    char m[256];
+    std::snprintf(m, sizeof m, "--skin %.3g m is out of range: allowed (0, %.3g] m, the box's smaller side", skin,
+                  most);
+    throw UsageError(m);
+  }
+}
+
 int run(const RunArgs& a) {
   Scene scene = load_scene(a.scene_path);
   if (a.seed >= 0) scene.seed = static_cast<std::uint64_t>(a.seed);
   if (a.duration > 0) scene.timing.duration = a.duration;
-  const std::string out = a.output.empty() ? std::filesystem::path(a.scene_path).stem().string() + ".h5" : a.output;
-  check_output_path(out);
-  if (!a.force) check_cost(scene);
+  const std::string out = a.output_given ? a.output : std::filesystem::path(a.scene_path).stem().string() + ".h5";
+  check_output_path(out, scene);
+  if (!a.force) check_cost(scene, a.measure);
+  check_skin(a.skin, scene);
+  // Checked before any file is made: an update window is t_minupdate / 2 (Engine::update_window).
+  const double chunk = checkpoint_interval(a.checkpoint_every, scene.timing.duration, 0.5 * scene.timing.t_minupdate);
   // Held until the run file is complete or the run has failed.
   RunLock lock;
   if (!claim_output(out, lock)) return RunLock::kBusyExitCode;
@@ -137,13 +193,15 @@ int run(const RunArgs& a) {
   }
   analysis::RunObserver observer(scene, a.measure, *writer);
   const double duration = scene.timing.duration;
-  const double chunk = a.checkpoint_every > 0 ? a.checkpoint_every : duration / 50;
   const auto start = Clock::now();
   const double t0 = engine->time();
   const std::uint64_t events0 = engine->observables().events;
   try {
     while (engine->time() < duration) {
-      engine->run_until(std::min(duration, engine->time() + chunk), observer);
+      const double before = engine->time();
+      engine->run_until(std::min(duration, before + chunk), observer);
+      if (!(engine->time() > before))  // a loop that cannot advance must stop, not spin
+        throw std::runtime_error("simulated time did not advance past t = " + std::to_string(before) + " s");
       writer->write_checkpoint(engine->checkpoint());
       if (!a.quiet) {
         const double wall = std::chrono::duration<double>(Clock::now() - start).count();
@@ -228,6 +286,10 @@ int parse_error(const CLI::App& app, const CLI::ParseError& e, int argc, char** 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Files are closed by the code that opened them. HDF5's own exit handler would close again
+  // what failed to close (a .part on a full disk) and crash (SIGSEGV in H5F__close_cb): without
+  // it, such a file is left as a kill leaves it, and the exit code stays the documented one.
+  H5dont_atexit();
   // HDF5's own error stack (tens of kilobytes for one failed write) is not for users: each call
   // that fails is reported by the code that made it, in a line.
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
@@ -240,7 +302,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("scene", ra.scene_path, "scene file (TOML), e.g. paper_params/table1.toml")
       ->required()
       ->check(CLI::ExistingFile);
-  run_cmd->add_option("-o,--output", ra.output, "run file (default: <scene>.h5)");
+  auto* output_opt = run_cmd->add_option("-o,--output", ra.output, "run file (default: <scene>.h5)");
   // The scene file's range for seeds; a larger number is refused, not clamped.
   run_cmd->add_option("--seed", ra.seed, "override the scene's seed (0 ... 2^62)")->check(seed_range());
   run_cmd->add_option("--duration", ra.duration, "override timing.duration, s")->check(positive("s"));
@@ -265,6 +327,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) { return parse_error(app, e, argc, argv); }
   try {
+    ra.output_given = output_opt->count() > 0;
     if (*run_cmd) return run(ra);
     if (*info_cmd) return info(info_path);
     if (analysis_cmds.parsed()) return analysis_cmds.run();

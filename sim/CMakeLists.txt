@@ -1,6 +1,6 @@
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/granseg_version.hpp @ONLY)
 
-set(granseg_sim_sources engine.cpp collapse.cpp neighbours.cpp scene_io.cpp initial.cpp h5md_writer.cpp checkpoint_file.cpp run_lock.cpp storage.cpp)
+set(granseg_sim_sources engine.cpp collapse.cpp neighbours.cpp scene_io.cpp toml_read.cpp initial.cpp h5md_writer.cpp checkpoint_file.cpp run_lock.cpp storage.cpp)
 # The AVX-512 partner scan (vector_scan.cpp), x86-64 only: compiled for AVX-512 and without
 # floating-point contraction, so that each lane rounds as the scalar loop does; the engine asks
 # the CPU before calling it (vector_scan_available).

@@ -1,6 +1,8 @@
 #include "sim/checkpoint_file.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <filesystem>
 
 #include "sim/granseg_version.hpp"
@@ -59,6 +61,95 @@ std::string stored_scene_of(hid_t file, const PartReader& read) {
     read.fail("parameters/model_version",
               "is not this program's model version " + std::to_string(GRANSEG_MODEL_VERSION));
   return scene_text;
+}
+
+// Every restored value, checked against the scene before the engine trusts it: a damaged value
+// (a flipped byte, an edit) must stop the resume, not run on into a file marked complete.
+void check_restored_values(const Scene& scene, const Checkpoint& cp, const PartReader& read) {
+  const ParticleState& s = cp.state;
+  const std::size_t n = s.size();
+  const double h = 0.5 * scene.timing.t_minupdate;
+  // Windows are a power of two times h; 2^40 h is past any run the cost bounds allow.
+  if (cp.window_span < 1 || cp.window_span > (std::int64_t(1) << 40) || (cp.window_span & (cp.window_span - 1)))
+    read.fail("checkpoint/window_span", "is " + std::to_string(cp.window_span) + ", not a power of two up to 2^40");
+  const double t = static_cast<double>(cp.window) * h;
+  const double run_end = scene.timing.duration + static_cast<double>(cp.window_span) * h;
+  if (!(t <= run_end))
+    read.fail("checkpoint/window", "puts the run at t = " + std::to_string(t) + " s, past its end (timing.duration = " +
+                                       std::to_string(scene.timing.duration) + " s)");
+  const double frames_by_then = t / scene.timing.t_takedata + 1;
+  if (std::abs(static_cast<double>(cp.next_frame) - frames_by_then) > 2)
+    read.fail("checkpoint/next_frame", "is " + std::to_string(cp.next_frame) + ", but " +
+                                           std::to_string(static_cast<long long>(frames_by_then)) +
+                                           " frames fall before t = " + std::to_string(t) + " s");
+  std::array<int, kSpeciesCount> count{};
+  for (std::size_t i = 0; i < n; ++i) {
+    if (s.species[i] >= kSpeciesCount)
+      read.fail("checkpoint/species", "holds " + std::to_string(s.species[i]) + " at particle " + std::to_string(i) +
+                                          " (allowed 0 = c, 1 = p)");
+    ++count[s.species[i]];
+  }
+  for (int sp = 0; sp < kSpeciesCount; ++sp)
+    if (count[sp] != scene.species[sp].count)
+      read.fail("checkpoint/species", "holds " + std::to_string(count[sp]) + " " + species_name(sp) + "'s, the scene " +
+                                          std::to_string(scene.species[sp].count));
+  const struct {
+    const char* name;
+    const std::vector<double>& values;
+  } columns[] = {{"x", s.x},         {"y", s.y},         {"vx", s.vx},        {"vy", s.vy},
+                 {"t_pos", s.t_pos}, {"t_vel", s.t_vel}, {"t_coll", s.t_coll}};
+  for (const auto& column : columns)
+    for (std::size_t i = 0; i < n; ++i)
+      if (!std::isfinite(column.values[i]))
+        read.fail(std::string("checkpoint/") + column.name,
+                  "holds a non-finite value at particle " + std::to_string(i));
+  for (std::size_t i = 0; i < n; ++i)
+    for (const auto& [name, clock] : {std::pair<const char*, double>{"t_pos", s.t_pos[i]}, {"t_vel", s.t_vel[i]}})
+      if (!(clock >= 0 && clock <= t))
+        read.fail(std::string("checkpoint/") + name, "holds " + std::to_string(clock) + " s at particle " +
+                                                         std::to_string(i) + ", outside the run so far [0, " +
+                                                         std::to_string(t) + "] s");
+  // Centres at the checkpoint's time, inside the box (the end walls move by their amplitude).
+  std::vector<double> x(n), y(n);
+  const double reach_x = scene.tray.end_walls_move ? scene.tray.end_wall_amplitude : 0;
+  double r_max = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = s.x[i] + s.vx[i] * (t - s.t_pos[i]);
+    y[i] = s.y[i] + s.vy[i] * (t - s.t_pos[i]);
+    r_max = std::max(r_max, scene.species[s.species[i]].radius);
+    if (!(x[i] >= -reach_x && x[i] <= scene.box.length_x + reach_x && y[i] >= 0 && y[i] <= scene.box.length_y))
+      read.fail("checkpoint/x", "and y put particle " + std::to_string(i) + " at (" + std::to_string(x[i]) + ", " +
+                                    std::to_string(y[i]) + ") m at t = " + std::to_string(t) + " s, outside the box");
+  }
+  // No two disks overlap by more than round-off (the engine keeps contacts to 1e-12 m): pairs
+  // found through a grid of cells one largest diameter wide.
+  const double cell = 2 * r_max;
+  const auto cells_x = static_cast<std::size_t>(std::max(1.0, std::ceil((scene.box.length_x + 2 * reach_x) / cell)));
+  const auto cells_y = static_cast<std::size_t>(std::max(1.0, std::ceil(scene.box.length_y / cell)));
+  auto cell_of = [&](std::size_t i) {
+    const auto cx = std::min(cells_x - 1, static_cast<std::size_t>((x[i] + reach_x) / cell));
+    const auto cy = std::min(cells_y - 1, static_cast<std::size_t>(y[i] / cell));
+    return std::pair<std::size_t, std::size_t>{cx, cy};
+  };
+  std::vector<std::vector<std::uint32_t>> grid(cells_x * cells_y);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto [cx, cy] = cell_of(i);
+    grid[cy * cells_x + cx].push_back(static_cast<std::uint32_t>(i));
+  }
+  constexpr double kOverlapAllowed = 1e-9;  // m: a thousand times the engine's round-off
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto [cx, cy] = cell_of(i);
+    for (std::size_t gy = cy == 0 ? 0 : cy - 1; gy <= std::min(cells_y - 1, cy + 1); ++gy)
+      for (std::size_t gx = cx == 0 ? 0 : cx - 1; gx <= std::min(cells_x - 1, cx + 1); ++gx)
+        for (const std::uint32_t j : grid[gy * cells_x + gx]) {
+          if (j <= i) continue;
+          const double reach = scene.species[s.species[i]].radius + scene.species[s.species[j]].radius;
+          const double dx = x[i] - x[j], dy = y[i] - y[j];
+          if (dx * dx + dy * dy < (reach - kOverlapAllowed) * (reach - kOverlapAllowed))
+            read.fail("checkpoint/x", "and y overlap particles " + std::to_string(i) + " and " + std::to_string(j) +
+                                          " by " + std::to_string(reach - std::sqrt(dx * dx + dy * dy)) + " m");
+        }
+  }
 }
 
 }  // namespace
@@ -178,6 +269,7 @@ std::string read_checkpoint(const std::string& part, const std::string& checkpoi
   cp->next_frame = read.attribute_of(g, "next_frame", 0);
   // Written since adaptive windows (model version 4); 1 is what earlier checkpoints meant.
   cp->window_span = H5Aexists(g, "window_span") > 0 ? read.attribute_of(g, "window_span", 1) : 1;
+  check_restored_values(scene, *cp, read);
   return stored_scene;
 }
 

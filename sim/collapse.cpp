@@ -24,7 +24,11 @@ CollapseError collapse_error(const Particles& p, const std::vector<std::uint32_t
     msg << " #" << order[k] << " (" << species_name(p[order[k]].species) << ", in " << busy(order[k])
         << " of the window's last " << events - watch_from << " events, at x = " << p[order[k]].x
         << " m, y = " << p[order[k]].y << " m)";
-  msg << ". Enable the TC model (timing.tc_model = true) or raise restitution.";
+  if (timing.tc_model)
+    msg << ". The TC model is on (timing.t_icolmin = " << timing.t_icolmin
+        << " s): raise timing.t_icolmin or the restitution coefficients, or weaken the drive (tray.amplitude).";
+  else
+    msg << ". Enable the TC model (timing.tc_model = true) or raise the restitution coefficients.";
   return CollapseError(msg.str());
 }
 

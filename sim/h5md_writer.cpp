@@ -1,6 +1,7 @@
 #include "sim/h5md_writer.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -79,6 +80,7 @@ H5mdWriter::H5mdWriter(const std::string& path, const Scene& scene, const Partic
   attr_array<int>(params, "model_version", H5T_NATIVE_INT, {GRANSEG_MODEL_VERSION});
   attr_array<double>(params, "compacity", H5T_NATIVE_DOUBLE, {scene.compacity()});
   attr_array<int>(params, "complete", H5T_NATIVE_INT, {0});
+  attr_string(params, "checksums", kChecksumKind);
   H5Gclose(params);
   H5Fflush(file_, H5F_SCOPE_GLOBAL);
 }
@@ -113,8 +115,7 @@ hid_t H5mdWriter::series(const std::string& group, const std::string& name, hid_
     hsize_t dims[3] = {0, n_, 2}, maxd[3] = {H5S_UNLIMITED, n_, 2}, chunk[3] = {1, n_, 2};
     if (rank == 1) { chunk[0] = 256; }
     hid_t space = H5Screate_simple(rank, dims, maxd);
-    hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
-    H5Pset_chunk(plist, rank, chunk);
+    hid_t plist = checksummed_layout(rank, chunk);
     d = H5Dcreate2(g, name.c_str(), type, space, H5P_DEFAULT, plist, H5P_DEFAULT);
     H5Pclose(plist);
     H5Sclose(space);
@@ -142,6 +143,19 @@ void H5mdWriter::write_observable(const std::string& name, std::int64_t step, do
 // Room asked for before each write: everything since the last flush (HDF5 may still hold it in
 // memory) and this frame, twice over (a chunk and its index entry), and a margin for metadata.
 constexpr std::uintmax_t kRoomMargin = 256u << 10;  // bytes
+
+// The scalar series on_frame writes: kinetic energies (x, y per species), the virial and four wall
+// pressures, the collision counts per kind, the events.
+constexpr int kFrameScalarSeries = 2 * kSpeciesCount + 1 + 4 + kCollisionKinds + 1;
+
+double H5mdWriter::estimated_bytes(const Scene& scene, int insitu_series) {
+  const double frames = std::floor(scene.timing.duration / scene.timing.t_takedata) + 1;
+  const double vector_frames = std::ceil(frames / scene.timing.position_every);
+  const double step_and_time = sizeof(long long) + sizeof(double);
+  const double vectors = 2 * (step_and_time + 2.0 * scene.particle_count() * sizeof(double));  // position, velocity
+  const double scalars = (kFrameScalarSeries + insitu_series) * (step_and_time + sizeof(double));
+  return vector_frames * vectors + frames * scalars;
+}
 
 void H5mdWriter::on_frame(const Frame& f) {
   const bool positions = f.index % position_every_ == 0;

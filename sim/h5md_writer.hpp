@@ -38,6 +38,10 @@ class H5mdWriter final : public Observer {
   void write_checkpoint(const Checkpoint& checkpoint);
   // Marks the file complete, moves it to its final name and removes the checkpoint file.
   void finish(double wall_seconds);
+  // The run file's size, bytes: positions and velocities every position_every frames, and each
+  // frame's observables with `insitu_series` in-situ measures among them (chunk indices and
+  // metadata aside).
+  static double estimated_bytes(const Scene& scene, int insitu_series);
   static std::string part_path(const std::string& path) { return path + ".part"; }
   static std::string checkpoint_path(const std::string& path) { return path + ".checkpoint"; }
   // Removes what an unfinished run to `path` leaves: the .part, the checkpoint, a checkpoint

@@ -40,15 +40,29 @@ inline herr_t write_string_attribute(hid_t obj, const char* name, const std::str
   return status;
 }
 
+// The name granseg's files give their checksum in /parameters/checksums: every dataset with a
+// value carries HDF5's Fletcher-32 filter, which HDF5 checks on every read of a chunk.
+inline constexpr const char* kChecksumKind = "fletcher32";
+
+// A creation property list for a dataset chunked as `chunk`, with the Fletcher-32 checksum.
+inline hid_t checksummed_layout(int rank, const hsize_t* chunk) {
+  const hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_chunk(plist, rank, chunk);
+  H5Pset_fletcher32(plist);
+  return plist;
+}
+
 // A fixed-size dataset of `dims` (one dimension of values.size() if empty), replacing one of
-// the same name.
+// the same name; one checksummed chunk unless it is empty.
 template <class T>
 herr_t write_dataset(hid_t parent, const char* name, hid_t type, const std::vector<T>& values,
                      std::vector<hsize_t> dims = {}) {
   if (dims.empty()) dims = {values.size()};
   if (H5Lexists(parent, name, H5P_DEFAULT) > 0) H5Ldelete(parent, name, H5P_DEFAULT);
   hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
-  hid_t d = H5Dcreate2(parent, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t plist = values.empty() ? H5P_DEFAULT : checksummed_layout(static_cast<int>(dims.size()), dims.data());
+  hid_t d = H5Dcreate2(parent, name, type, space, H5P_DEFAULT, plist, H5P_DEFAULT);
+  if (plist != H5P_DEFAULT) H5Pclose(plist);
   const herr_t status =
       d < 0 ? -1 : (values.empty() ? 0 : H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()));
   if (d >= 0) H5Dclose(d);

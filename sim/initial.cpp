@@ -195,6 +195,12 @@ ParticleState compress_reduced(const Scene& scene, std::uint64_t seed) {
   return s;
 }
 
+// The reduced system's update interval: the p's, whose mass, damping and noise both species take.
+static double equilibration_update_interval(const Scene& scene) {
+  const double tau = scene.species[kP].relaxation_time();
+  return std::isfinite(tau) ? 0.01 * tau : scene.timing.t_minupdate;
+}
+
 void equilibrate_reduced(const Scene& scene, ParticleState& reduced, std::uint64_t seed) {
   if (!(scene.initial.equilibration_time > 0)) return;
   const int n_side = scene.initial.replicas_per_side;
@@ -216,7 +222,7 @@ void equilibrate_reduced(const Scene& scene, ParticleState& reduced, std::uint64
   box.tray.end_walls_move = false;
   box.timing.duration = scene.initial.equilibration_time;
   box.timing.t_takedata = scene.initial.equilibration_time;
-  if (std::isfinite(p.relaxation_time())) box.timing.t_minupdate = 0.01 * p.relaxation_time();
+  box.timing.t_minupdate = equilibration_update_interval(scene);
   box.seed = seed ^ kEquilibrationStream;
   ParticleState start = reduced;
   assign_velocities(start, box);
@@ -267,6 +273,11 @@ ParticleState tile(const Scene& scene, const ParticleState& reduced, std::uint64
 }
 
 }  // namespace replicas
+
+double initial_condition_windows(const Scene& scene) {
+  if (scene.initial.generator != InitialGenerator::kPaperReplicas) return 0;
+  return scene.initial.equilibration_time / (0.5 * replicas::equilibration_update_interval(scene));
+}
 
 ParticleState make_initial_state(const Scene& scene) {
   validate_scene(scene);

@@ -17,6 +17,10 @@ namespace granseg {
 // compacity the generator reached.
 ParticleState make_initial_state(const Scene& scene);
 
+// Update windows the initial condition runs before t = 0 (the paper_replicas equilibration;
+// none for random_relaxed): what bounds the cost of making it.
+double initial_condition_windows(const Scene& scene);
+
 // The stages of the paper's protocol, exposed for the tests.
 namespace replicas {
 // Reduced system: N_s/n^2 rounded up per species, lattice placement, piston compression along

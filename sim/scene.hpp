@@ -4,8 +4,10 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace granseg {
 
@@ -82,6 +84,8 @@ enum class RandomStreamKind { kGslMt19937, kBoostMt19937_64 };
 
 struct Scene {
   std::string source;  // file the scene came from (for messages and provenance)
+  // The scene file and every file it extends (load_scene): what a run's output must not replace.
+  std::vector<std::string> files;
   Box box;
   std::array<SpeciesParams, kSpeciesCount> species;
   Restitution restitution;
@@ -109,7 +113,12 @@ std::string scene_to_toml(const Scene& scene);
 // A resolved scene's TOML without its comment lines, which name the file it came from: what
 // decides whether two runs are of one scene (the run cache's key, a resume, a cached file).
 std::string scene_settings(const std::string& toml_text);
-// Checks physical consistency of an already filled scene; throws SceneError.
-void validate_scene(const Scene& scene);
+// The most of the tray's period one update interval may span (t_minupdate * frequency): the
+// drive is followed at least once a period. (The paper's interval spans 0.6 % of it; the
+// stability tests go to 60 %.)
+inline constexpr double kMaxTrayPeriodFraction = 1;
+// Checks physical consistency of an already filled scene; throws SceneError naming the key, and
+// where `place` is given, the file and line it gives for the key.
+void validate_scene(const Scene& scene, const std::function<std::string(const std::string& key)>& place = {});
 
 }  // namespace granseg

@@ -11,11 +11,18 @@
 
 #include "sim/scene.hpp"
 #include "sim/toml_merge.hpp"
+#include "sim/toml_read.hpp"
 
 namespace granseg {
 namespace {
 
 namespace fs = std::filesystem;
+
+// Echoed input is cut to a readable length: a key of 200 000 characters is named by its start.
+std::string shown(const std::string& text, std::size_t length = 60) {
+  if (text.size() <= length + 20) return text;
+  return text.substr(0, length) + "... (" + std::to_string(text.size()) + " characters)";
+}
 
 std::string where(const toml::node& node, const std::string& fallback) {
   const auto& src = node.source();
@@ -32,26 +39,30 @@ using Origins = std::map<std::string, std::string>;
 void record_origins(const toml::table& t, const std::string& prefix, const std::string& file, Origins* out) {
   for (const auto& [k, node] : t) {
     const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-    if (const auto* sub = node.as_table())
-      record_origins(*sub, key, file, out);
-    else
-      (*out)[key] = where(node, file);
+    // A table's own place too: a file that replaces its base's number by a table is named for it.
+    (*out)[key] = where(node, file);
+    if (const auto* sub = node.as_table()) record_origins(*sub, key, file, out);
   }
 }
 
-toml::table load_with_extends(const fs::path& path, int depth, Origins* origins) {
-  if (depth > 8) throw SceneError(path.string() + ": 'extends' chain deeper than 8 files");
+// `extended_at`: the file and line of the 'extends' that names `path` (empty for the scene itself).
+toml::table load_with_extends(const fs::path& path, int depth, const std::string& extended_at, Origins* origins,
+                              std::vector<std::string>* files) {
+  const std::string named_by = extended_at.empty() ? "" : extended_at + ": key 'extends' names ";
+  if (depth > 8) throw SceneError(named_by + path.string() + ": 'extends' chain deeper than 8 files");
   // A directory or a device would parse as an empty table and hide the mistake.
   std::error_code ec;
   if (!fs::is_regular_file(path, ec))
-    throw SceneError(path.string() + ": " + (fs::exists(path, ec) ? "not a regular file" : "no such file") +
+    throw SceneError(named_by + path.string() + ": " + (fs::exists(path, ec) ? "not a regular file" : "no such file") +
                      " (a scene, or the target of 'extends', must be a TOML file)");
+  files->push_back(path.string());
   toml::table own;
   try {
-    own = toml::parse_file(path.string());
+    own = read_toml_file(path.string());
   } catch (const toml::parse_error& e) {
     std::ostringstream s;
-    s << path.string() << ":" << e.source().begin.line << ": TOML syntax error: " << e.description();
+    s << path.string() << ":" << e.source().begin.line
+      << ": TOML syntax error: " << shown(std::string(e.description()), 240);
     throw SceneError(s.str());
   }
   const auto* ext = own.get("extends");
@@ -59,8 +70,12 @@ toml::table load_with_extends(const fs::path& path, int depth, Origins* origins)
     record_origins(own, "", path.string(), origins);
     return own;
   }
-  if (!ext->is_string()) throw SceneError(where(*ext, path.string()) + ": key 'extends' must be a file name (string)");
-  toml::table base = load_with_extends(path.parent_path() / ext->value<std::string>().value(), depth + 1, origins);
+  const std::string ext_at = where(*ext, path.string());
+  if (!ext->is_string()) throw SceneError(ext_at + ": key 'extends' must be a file name (string)");
+  const std::string target = ext->value<std::string>().value();
+  if (target.find('\0') != std::string::npos)
+    throw SceneError(ext_at + ": key 'extends' holds a NUL character (allowed: a file name)");
+  toml::table base = load_with_extends(path.parent_path() / target, depth + 1, ext_at, origins, files);
   own.erase("extends");
   record_origins(own, "", path.string(), origins);
   merge_into(base, own);
@@ -100,7 +115,9 @@ class Reader {
     if (!n->is_number())
       throw SceneError(at(key, *n) + ": key '" + key + "' must be a number (" + range(lo, hi, lo_open, unit, hi_open) +
                        ")");
-    const double v = n->value<double>().value();
+    // An integer literal beyond 2^53 has no exact double: it is rounded, then judged by the range.
+    const double v =
+        n->is_integer() ? static_cast<double>(n->value<std::int64_t>().value()) : n->value<double>().value();
     if (!(lo_open ? v > lo : v >= lo) || !(hi_open ? v < hi : v <= hi) || !std::isfinite(v)) {
       std::ostringstream s;
       s.precision(10);
@@ -161,7 +178,7 @@ class Reader {
         continue;
       }
       if (!used_.count(key))
-        throw SceneError(at(key, node) + ": unknown key '" + key + "' (see docs/scenes.md for the keys)");
+        throw SceneError(at(key, node) + ": unknown key '" + shown(key) + "' (see docs/scenes.md for the keys)");
     }
   }
   const toml::table& root_;
@@ -279,7 +296,7 @@ Scene scene_from_table(const toml::table& root, const std::string& source, Origi
   s.initial.velocity_rms = r.number("initial.velocity_rms", 0, 0, inf, false, "m/s");
 
   r.reject_unknown();
-  validate_scene(s);
+  validate_scene(s, [&r](const std::string& key) { return r.place(key); });
   return s;
 }
 
@@ -296,9 +313,9 @@ double Scene::p_count_for_compacity(double c) const {
   return (c * box.area() - area_c) / (M_PI * species[kP].radius * species[kP].radius);
 }
 
-void validate_scene(const Scene& s) {
+void validate_scene(const Scene& s, const std::function<std::string(const std::string& key)>& place) {
   auto fail = [&](const std::string& key, const std::string& what) {
-    throw SceneError(s.source + ": key '" + key + "' " + what);
+    throw SceneError((place ? place(key) : s.source) + ": key '" + key + "' " + what);
   };
   if (s.particle_count() < 1)
     fail("species.c.count", "and 'species.p.count': the scene holds no particles (allowed >= 1 in total)");
@@ -325,6 +342,26 @@ void validate_scene(const Scene& s) {
     if (q.count > 0 && s.timing.t_minupdate >= q.relaxation_time())
       fail("timing.t_minupdate", "must be below min tau = m/gamma of the species present");
   if (!(s.timing.t_takedata > 0)) fail("timing.t_takedata", "must be > 0 s");
+  // What the model can represent: the Langevin drive follows the tray at each update, so an
+  // interval may not exceed the tray's period, and the tray cannot move farther than its own
+  // length (beyond, disks fly so far in a window that their positions lose all precision).
+  const bool tray_moves = s.tray.driving || s.tray.end_walls_move;
+  if (tray_moves && s.tray.frequency * s.timing.t_minupdate > kMaxTrayPeriodFraction) {
+    std::ostringstream m;
+    m << "= " << s.tray.frequency << " Hz is out of range: the update interval t_minupdate = " << s.timing.t_minupdate
+      << " s may not exceed the tray's period (allowed frequency <= " << kMaxTrayPeriodFraction / s.timing.t_minupdate
+      << " Hz)";
+    fail("tray.frequency", m.str());
+  }
+  for (const auto& [key, amplitude] :
+       {std::pair<const char*, double>{"tray.amplitude", s.tray.amplitude},
+        std::pair<const char*, double>{"tray.end_wall_amplitude", s.tray.end_wall_amplitude}})
+    if (tray_moves && amplitude > s.box.length_x) {
+      std::ostringstream m;
+      m << "= " << amplitude << " m is out of range: allowed [0, box.length_x = " << s.box.length_x
+        << "] m (the tray cannot move farther than its own length)";
+      fail(key, m.str());
+    }
   if (s.initial.generator == InitialGenerator::kPaperReplicas) {
     const int n = s.initial.replicas_per_side;
     for (const auto& q : s.species)
@@ -340,17 +377,20 @@ void validate_scene(const Scene& s) {
 Scene load_scene(const std::string& path) {
   if (!fs::exists(path)) throw SceneError(path + ": no such scene file");
   Origins origins;
-  toml::table merged = load_with_extends(fs::path(path), 0, &origins);
-  return scene_from_table(merged, path, std::move(origins));
+  std::vector<std::string> files;
+  toml::table merged = load_with_extends(fs::path(path), 0, "", &origins, &files);
+  Scene s = scene_from_table(merged, path, std::move(origins));
+  s.files = std::move(files);
+  return s;
 }
 
 Scene parse_scene(const std::string& toml_text, const std::string& source_name) {
   toml::table t;
   try {
-    t = toml::parse(toml_text, source_name);
+    t = read_toml_text(toml_text, source_name);
   } catch (const toml::parse_error& e) {
     throw SceneError(source_name + ":" + std::to_string(e.source().begin.line) +
-                     ": TOML syntax error: " + std::string(e.description()));
+                     ": TOML syntax error: " + shown(std::string(e.description()), 240));
   }
   if (t.get("extends")) throw SceneError(source_name + ": 'extends' needs a scene file, not text");
   return scene_from_table(t, source_name);

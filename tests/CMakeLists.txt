@@ -37,6 +37,11 @@ granseg_test(test_stability stability)
 add_test(NAME cli_run_resume_and_errors
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh $<TARGET_FILE:granseg> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set_tests_properties(cli_run_resume_and_errors PROPERTIES LABELS "engine;reliability")
+# Hostile input (tests/data/hostile/): crashes, runs without end and outputs that replaced what
+# they should not, each refused or run correctly.
+add_test(NAME cli_hostile_input
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_hostile_input.sh $<TARGET_FILE:granseg> ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set_tests_properties(cli_hostile_input PROPERTIES LABELS "engine;reliability")
 # On a file system without locks (flock failing with ENOLCK, through a preloaded shim) a run warns
 # and goes on.
 # A full disk or a file-size limit stops a run cleanly and resumably (test_full_disk.sh).

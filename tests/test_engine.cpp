@@ -94,6 +94,25 @@ TEST(Collapse, WithoutTheTcModelTheEngineStopsWithAnErrorNamingTimeAndParticles)
     const std::string msg = e.what();
     EXPECT_NE(msg.find("t = "), std::string::npos) << msg;
     EXPECT_NE(msg.find("Most active particles: #"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("Enable the TC model (timing.tc_model = true)"), std::string::npos) << msg;
+  }
+}
+
+// The advice follows the scene: with the TC model on, enabling it is no remedy. A collapse with
+// the model on needs a limit of events a window below what the TC model's elastic collisions
+// leave: one event per particle.
+TEST(Collapse, WithTheTcModelOnTheAdviceDoesNotAskToEnableIt) {
+  Scene s = dense_inelastic_p(true);
+  s.timing.max_events_per_particle_per_window = 0.5;
+  Engine engine(s, make_initial_state(s));
+  NullObserver none;
+  try {
+    engine.run_until(s.timing.duration, none);
+    FAIL() << "expected the event limit to stop the run";
+  } catch (const CollapseError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.find("Enable the TC model"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("The TC model is on (timing.t_icolmin = "), std::string::npos) << msg;
   }
 }
 

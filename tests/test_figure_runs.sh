@@ -98,6 +98,49 @@ make one
 grep -q "warning: $run: it cannot be read as a run file" "$work/one.log" || { cat "$work/one.log"; fail "a garbage file at the key was used"; }
 h5diff -q "$run" "$work/fresh.h5" /particles /particles || fail "the rerun after a garbage file differs"
 
+# Content the cache has not checked is not trusted either: each case below was used silently (or,
+# for the missing measure, failed every later make without a rerun). Each is moved aside with a
+# warning naming the damage, and run again to the same bits.
+untrusted() {  # EXPECTED-WARNING: after the file at the key was damaged
+  make one
+  grep -q "warning: $run: $1" "$work/one.log" || { cat "$work/one.log"; fail "damage not seen: expected '$1'"; }
+  h5diff -q "$run" "$work/fresh.h5" /particles /particles || fail "the rerun after '$1' differs"
+}
+"$figure" plan fig4 --profile one --source "$work" --cache "$work/cache" | grep -q "cached .*fig4 C=0.401 #1" ||
+  fail "the rerun is not cached"
+[ -f "$run.verified" ] || fail "a run that passed its checks has no stamp"
+"$granseg" run "${run%.h5}.toml" -o "$run" -q 2> /dev/null  # the key's scene, without --measure W
+untrusted "it was run without the in-situ measure W the figures need"
+# A flipped byte inside the first chunk of the positions: HDF5's Fletcher-32 checksum fails.
+/usr/bin/python3 - "$run" <<'PY'
+import sys, h5py
+with h5py.File(sys.argv[1], "r") as f:
+    at = f["/particles/all/position/value"].id.get_chunk_info(0).byte_offset + 100
+with open(sys.argv[1], "r+b") as f:
+    f.seek(at); b = f.read(1); f.seek(at); f.write(bytes([b[0] ^ 0x10]))
+PY
+untrusted "/particles/all/position/value row 0 fails its checksum or cannot be read"
+# A series cut short, with complete = 1 kept; a NaN position (written through HDF5, so its
+# checksum is right).
+/usr/bin/python3 -c "import sys, h5py
+with h5py.File(sys.argv[1], 'r+') as f:
+    for d in ('step', 'time', 'value'): f['/observables/events/' + d].resize((3,))" "$run"
+untrusted "/observables/events/step holds 3 rows, not the [0-9]* frames of a run of 1.000000 s (cut short?)"
+/usr/bin/python3 -c "import sys, h5py
+with h5py.File(sys.argv[1], 'r+') as f: f['/particles/all/position/value'][2, 5, 0] = float('nan')" "$run"
+untrusted "/particles/all/position/value row 2 holds a non-finite value (particle 5)"
+# A file without checksums (as written before they were): run again.
+/usr/bin/python3 -c "import sys, h5py
+with h5py.File(sys.argv[1], 'r+') as f: del f['/parameters'].attrs['checksums']" "$run"
+untrusted "it was written without checksums"
+# Two makes on one stale file: the one that finds it moved by the other goes on.
+cp "$two" "$run"
+"$figure" make fig4 --profile one --source "$work" --cache "$work/cache" --out "$work/out" --granseg "$granseg" \
+  --no-plot > "$work/race.log" 2>&1 & racer=$!
+make one
+wait $racer || { cat "$work/race.log"; fail "a make racing another on a stale file failed"; }
+h5diff -q "$run" "$work/fresh.h5" /particles /particles || fail "the raced rerun differs"
+
 # Another granseg-figure on the same cache simulating the same run holds its lock (flock(1)
 # stands in for its granseg here). This make waits for it: if the other stops without the run
 # file, this one runs it; if the other finishes it, this one takes it from the cache.

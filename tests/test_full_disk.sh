@@ -48,6 +48,19 @@ if [ "$(id -u)" -eq 0 ] && mkdir -p "$mnt" && mount -t tmpfs -o size=1m tmpfs "$
   else
     echo "full tmpfs: stopped cleanly; the resume was not tried (the tmpfs could not be grown)"
   fi
+  # Filled by another process before the run's first checkpoint: the message, then exit 1, not
+  # HDF5's exit handler crashing on the .part whose close failed (SIGSEGV, exit 139).
+  umount "$mnt"; mount -t tmpfs -o size=1m tmpfs "$mnt"
+  dd if=/dev/zero of="$mnt/other" bs=1k count=1020 2> /dev/null || true
+  set +e
+  "$granseg" run "$scene" -o "$mnt/early.h5" "${args[@]}" 2> "$work/early.log"
+  echo $? > "$work/early.log.rc"
+  set -e
+  [ "$(cat "$work/early.log.rc")" -eq 1 ] || fail "a disk full before the first checkpoint gave exit code $(cat "$work/early.log.rc"): $(head -c 500 "$work/early.log")"
+  grep -q "no space left on.*no checkpoint was written yet: make room, then run it again" "$work/early.log" ||
+    fail "no message for a disk full before the first checkpoint: $(cat "$work/early.log")"
+  [ ! -e "$mnt/early.h5" ] || fail "a complete run file on a full disk"
+  echo "full tmpfs before the first checkpoint: exit 1 with the message"
 else
   echo "full tmpfs: not tried (needs root and mount)"
 fi

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The unit, engine and init tests (with the nightly drift check's) in a tree built with
 # AddressSanitizer and UBSan (-DGRANSEG_SANITIZE=address,undefined, no profile-guided build): any invalid access, leak or
-# undefined behaviour they reach stops the test that reached it.
+# undefined behaviour they reach stops the test that reached it; then a short pass of the scene
+# fuzz corpus through the sanitized `granseg info`.
 # usage: test_sanitized.sh SOURCE-DIR BUILD-DIR
 set -euo pipefail
 source=$1; build=$2
@@ -16,3 +17,7 @@ cmake --build "$build" -j 2 --target "${targets[@]}" > "$build.build.log" 2>&1 |
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # Not the reliability tests (kills, full disks, LD_PRELOAD, which ASan refuses) nor the format.
 ctest --test-dir "$build" -L 'unit|engine|init' -LE 'format|figures|reliability' --output-on-failure -j 2
+# A short pass of the scene fuzz corpus (its fixed hostile cases and two mutants a scene) through
+# the sanitized `granseg info`: a sanitizer report exits 86, which the fuzz test counts as a crash.
+ASAN_OPTIONS=detect_leaks=1:exitcode=86 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:exitcode=86 \
+  GRANSEG_FUZZ_COUNT=2 bash "$source/tests/test_scene_fuzz.sh" "$build/bin/granseg" "$source"

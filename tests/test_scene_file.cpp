@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "sim/scene.hpp"
+#include "sim/toml_read.hpp"
 
 using namespace granseg;
 
@@ -148,4 +149,38 @@ TEST(SceneFile, ResolvedSceneRoundTrips) {
   const Scene s = load_scene(source_dir() + "/paper_params/table1.toml");
   const Scene t = parse_scene(scene_to_toml(s), "resolved.toml");
   EXPECT_EQ(scene_to_toml(t).substr(scene_to_toml(t).find('\n')), scene_to_toml(s).substr(scene_to_toml(s).find('\n')));
+}
+
+// The nesting guard before the TOML parser: what counts is open arrays and inline tables and the
+// parts of the key being read; strings, comments and the dots of numbers do not.
+TEST(TomlNesting, CountsTablesArraysAndDottedKeysNotStringsOrNumbers) {
+  auto dotted = [](int parts) {
+    std::string key = "a";
+    for (int i = 1; i < parts; ++i) key += ".a";
+    return key;
+  };
+  EXPECT_EQ(line_nested_beyond("x = 1\n[" + dotted(64) + "]\n", 64), 0u);
+  EXPECT_EQ(line_nested_beyond("x = 1\n[" + dotted(66) + "]\n", 64), 2u);
+  EXPECT_EQ(line_nested_beyond(dotted(70) + " = 1\n", 64), 1u);
+  EXPECT_EQ(line_nested_beyond("x = " + std::string(65, '[') + std::string(65, ']') + "\n", 64), 1u);
+  EXPECT_EQ(line_nested_beyond("x = " + std::string(64, '[') + std::string(64, ']') + "\n", 64), 0u);
+  // Inline tables: their keys' parts count with the braces around them.
+  EXPECT_EQ(line_nested_beyond("x = { " + dotted(70) + " = 1 }\n", 64), 1u);
+  // Not nesting: dots and brackets in strings and comments, the dots of numbers, many values.
+  EXPECT_EQ(line_nested_beyond("x = \"" + std::string(500, '[') + dotted(500) + "\"\n", 64), 0u);
+  EXPECT_EQ(line_nested_beyond("x = '''\n" + dotted(500) + "\n'''\n# " + dotted(500) + "\n", 64), 0u);
+  std::string numbers = "x = [";
+  for (int i = 0; i < 500; ++i) numbers += "1.5, ";
+  EXPECT_EQ(line_nested_beyond(numbers + "2.5]\n", 64), 0u);
+  // The line is the one where the limit is passed, after multi-line strings.
+  EXPECT_EQ(line_nested_beyond("a = \"\"\"\n\n\"\"\"\nb = " + std::string(70, '[') + "\n", 64), 4u);
+}
+
+TEST(TomlNesting, ASceneNestedBeyondTheLimitIsASyntaxErrorWithItsLine) {
+  std::string header = "[a";
+  for (int i = 0; i < 50000; ++i) header += ".a";
+  const std::string e = error_of("seed = 1\n" + header + "]\n");
+  EXPECT_NE(e.find("bad.toml:2: TOML syntax error: tables, arrays or dotted keys nested deeper than 64"),
+            std::string::npos)
+      << e;
 }

@@ -15,6 +15,7 @@
 #include "analysis/fits.hpp"
 #include "analysis/tables.hpp"
 #include "figures/pipeline/figure_tables.hpp"
+#include "sim/toml_read.hpp"
 
 namespace granseg::figures {
 namespace {
@@ -811,7 +812,7 @@ const std::map<std::string, Check>& checks() {
 
 toml::table parse_claims(const std::string& path) {
   try {
-    return toml::parse_file(path);
+    return read_toml_file(path);
   } catch (const toml::parse_error& e) {
     throw ClaimsFileError(path + ":" + std::to_string(e.source().begin.line) + ": " + std::string(e.description()));
   }

@@ -151,7 +151,7 @@ int make(const Options& o, const std::string& granseg) {
     }
   for (const auto& plan : plans)
     for (const RunSpec* r : plan.all_runs()) runs.push_back(r);
-  run_missing(runs, paths_of(o), {granseg, o.jobs, "W", o.launcher});
+  run_missing(runs, paths_of(o), {granseg, o.jobs, kFigureInsituMeasures, o.launcher});
   // Controls first, so that a figure's plot can show them beside its data.
   std::stable_partition(plans.begin(), plans.end(), [](const FigurePlan& p) { return !p.control.empty(); });
   for (const auto& plan : plans) {
@@ -175,7 +175,7 @@ int show_plan(const Options& o) {
       std::printf("%s%s: %s (%s)\n", id.c_str(), plan.control.empty() ? "" : (" control " + plan.control).c_str(),
                   plan.title.c_str(), kind_name(plan.kind));
       for (const RunSpec* r : plan.all_runs()) {
-        const std::string stale = stale_reason(paths_of(o), *r);
+        const std::string stale = stale_reason(paths_of(o), *r, kFigureInsituMeasures);
         std::printf("  %s  %-8s  C = %.4f  %s%s\n", r->hash.c_str(),
                     !stale.empty()               ? "stale"
                     : is_cached(paths_of(o), *r) ? "cached"
@@ -275,7 +275,7 @@ int movie(Options o, const std::string& granseg) {
     o.figures = {o.movie_source};
     const FigurePlan plan = plan_figure(expand(o).front(), o.profile, paths_of(o), o.first_seed);
     const RunSpec* first = plan.all_runs().front();
-    run_missing({first}, paths_of(o), {granseg, o.jobs, "W", o.launcher});
+    run_missing({first}, paths_of(o), {granseg, o.jobs, kFigureInsituMeasures, o.launcher});
     m.run_file = run_file_path(paths_of(o), *first);
     m.stamp = first->label + " | profile " + o.profile + " | commit " + git_commit(o.source);
   }

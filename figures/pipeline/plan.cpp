@@ -15,6 +15,7 @@
 #include "sim/granseg_version.hpp"
 #include "sim/scene.hpp"
 #include "sim/toml_merge.hpp"
+#include "sim/toml_read.hpp"
 
 namespace granseg::figures {
 namespace fs = std::filesystem;
@@ -22,7 +23,7 @@ namespace {
 
 toml::table parse_file(const std::string& path) {
   try {
-    return toml::parse_file(path);
+    return read_toml_file(path);
   } catch (const toml::parse_error& e) {
     throw PlanError(path + ":" + std::to_string(e.source().begin.line) +
                     ": TOML syntax error: " + std::string(e.description()));

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "analysis/run_file.hpp"
@@ -169,7 +170,42 @@ void run_all_on_slurm(const std::vector<const RunSpec*>& todo, const PlanPaths& 
 
 bool is_cached(const PlanPaths& paths, const RunSpec& run) { return fs::exists(run_file_path(paths, run)); }
 
-std::string stale_reason(const PlanPaths& paths, const RunSpec& run) {
+namespace {
+
+// The in-situ measures of a comma list, each once.
+std::set<std::string> measure_set(const std::string& list) {
+  std::set<std::string> out;
+  std::stringstream in(list);
+  for (std::string m; std::getline(in, m, ',');)
+    if (!m.empty()) out.insert(m);
+  return out;
+}
+
+// "<size> <modification time>" of a file: what its verification stamp records.
+std::string size_and_time(const std::string& path) {
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  const auto time = fs::last_write_time(path, ec).time_since_epoch().count();
+  return std::to_string(size) + " " + std::to_string(time);
+}
+
+// Reads the whole run file through its checksums, once: a stamp beside it records the size and
+// time of the file that passed, and a file changed since is read again.
+std::string checked_damage(const std::string& path) {
+  const std::string stamp = verified_stamp_path(path);
+  std::ifstream in(stamp);
+  std::string recorded;
+  if (in && std::getline(in, recorded) && recorded == size_and_time(path)) return "";
+  const std::string why = analysis::run_file_damage(path);
+  if (why.empty()) write_atomically(stamp, size_and_time(path) + "\n");
+  return why;
+}
+
+}  // namespace
+
+std::string verified_stamp_path(const std::string& run_file) { return run_file + ".verified"; }
+
+std::string stale_reason(const PlanPaths& paths, const RunSpec& run, const std::string& insitu_measures) {
   const std::string path = run_file_path(paths, run);
   if (!fs::exists(path)) return "";
   try {
@@ -180,8 +216,13 @@ std::string stale_reason(const PlanPaths& paths, const RunSpec& run) {
              std::to_string(GRANSEG_MODEL_VERSION);
     if (scene_settings(f.scene_text()) != scene_settings(run.resolved_scene))
       return "its stored scene is not the one of " + run.label + " (another scene or seed)";
+    const std::set<std::string> has = measure_set(f.insitu_measures());
+    for (const std::string& m : measure_set(insitu_measures))
+      if (!has.count(m))
+        return "it was run without the in-situ measure " + m + " the figures need (--measure " + insitu_measures +
+               "; it has '" + f.insitu_measures() + "')";
   } catch (const std::exception& e) { return std::string("it cannot be read as a run file (") + e.what() + ")"; }
-  return "";
+  return checked_damage(path);
 }
 
 int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths, const RunnerOptions& options) {
@@ -190,11 +231,15 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
   std::set<std::string> seen;
   for (const RunSpec* r : runs) {
     if (!seen.insert(r->hash).second) continue;
-    if (const std::string why = stale_reason(paths, *r); !why.empty()) {
+    if (const std::string why = stale_reason(paths, *r, options.insitu_measures); !why.empty()) {
       const std::string file = run_file_path(paths, *r);
       std::fprintf(stderr, "granseg-figure: warning: %s: %s; moved to %s.stale, running %s again\n", file.c_str(),
                    why.c_str(), file.c_str(), r->label.c_str());
-      fs::rename(file, file + ".stale");
+      // Another make on this cache may have moved it first: then it is gone, as wanted.
+      std::error_code ec;
+      fs::rename(file, file + ".stale", ec);
+      if (ec && fs::exists(file)) throw PlanError("cannot move " + file + " aside: " + ec.message());
+      fs::remove(verified_stamp_path(file), ec);
     }
     if (!is_cached(paths, *r)) todo.push_back(r);
   }

@@ -24,10 +24,17 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
 
 // True when the cache holds a run file at `run`'s key (see stale_reason for whether it is one).
 bool is_cached(const PlanPaths& paths, const RunSpec& run);
+// The in-situ measures every figure run records (figure_data reads W from /observables/W).
+inline constexpr const char* kFigureInsituMeasures = "W";
+
 // Why the file at `run`'s key cannot stand for the run ("" when it can, or when there is none):
-// unreadable, not complete, made by another model version, or of another scene (another seed,
-// say: a file copied over the key). run_missing moves such a file aside (<file>.stale) with a
-// warning naming it and runs the run again.
-std::string stale_reason(const PlanPaths& paths, const RunSpec& run);
+// unreadable, not complete, made by another model version, of another scene (another seed, say:
+// a file copied over the key), without one of `insitu_measures`, or damaged
+// (analysis::run_file_damage: checksums, values, series lengths; read once, then trusted while a
+// stamp <file>.verified records its size and time). run_missing moves such a file aside
+// (<file>.stale) with a warning naming it and runs the run again.
+std::string stale_reason(const PlanPaths& paths, const RunSpec& run, const std::string& insitu_measures);
+// The stamp beside a run file that passed run_file_damage.
+std::string verified_stamp_path(const std::string& run_file);
 
 }  // namespace granseg::figures

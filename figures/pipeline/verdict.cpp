@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "figures/pipeline/plan.hpp"
+#include "sim/toml_read.hpp"
 
 namespace granseg::figures {
 namespace {
@@ -125,7 +126,7 @@ Verdict judge_figure(const std::string& id, const std::string& data_dir, const s
 ExpectedOutcome expected_outcome(const std::string& id, const std::string& profile, const std::string& outcomes_file) {
   toml::table file;
   try {
-    file = toml::parse_file(outcomes_file);
+    file = read_toml_file(outcomes_file);
   } catch (const toml::parse_error& e) {
     throw PlanError(outcomes_file + ":" + std::to_string(e.source().begin.line) + ": " + std::string(e.description()));
   }
