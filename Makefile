@@ -41,12 +41,11 @@ fig1-movie: build
 	$(BUILD)/bin/granseg-figure movie fig1 --profile $(PROFILE) --first-seed $(FIRST_SEED) --launcher $(LAUNCHER) -o figures/out/fig1.mp4
 
 # make nightly: every figure at the nightly profile (paper scale, paper_params/profiles/nightly.toml),
-# every claim judged and every figure's measures compared with figures/reference/, in
-# figures/out/REPORT.md; exits non-zero when a claim fails or a figure drifts (the report is
-# written first, so it shows which).
+# every outcome judged and every figure's measures compared with figures/reference/, in
+# figures/out/REPORT.md and figures/out/index.html (scripts/nightly.sh); exits non-zero when an
+# outcome differs or a figure drifts (the report is written first, so it shows which).
 nightly: build
-	$(BUILD)/bin/granseg-figure make all --profile nightly --jobs $(jobs) --launcher $(LAUNCHER)
-	$(BUILD)/bin/granseg-figure report --profile nightly --reference figures/reference
+	BUILD=$(BUILD) JOBS=$(jobs) LAUNCHER=$(LAUNCHER) bash scripts/nightly.sh
 
 # make reference: accept the paper profile's tables as figures/reference/ (after a model change):
 # every figure at first seed 1 and, for the realisations' scatter, the figures of one run per

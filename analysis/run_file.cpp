@@ -86,6 +86,8 @@ RunFile::RunFile(const std::string& path) : path_(path) {
       const h5::ReadStatus scene_status = h5::read_string_attribute(g, "scene", &scene_text_);
       if (h5::read_string_attribute(g, "insitu_measures", &insitu_measures_) != h5::ReadStatus::kOk)
         insitu_measures_.clear();
+      if (h5::read_scalar_attribute(g, "wall_seconds", H5T_NATIVE_DOUBLE, &wall_seconds_) != h5::ReadStatus::kOk)
+        wall_seconds_ = std::numeric_limits<double>::quiet_NaN();
       H5Gclose(g);
       if (version_status != h5::ReadStatus::kOk) model_version_ = 0;
       if (scene_status != h5::ReadStatus::kOk) scene_text_.clear();

@@ -38,6 +38,8 @@ class RunFile {
   // files of other programs).
   const std::string& scene_text() const { return scene_text_; }
   int model_version() const { return model_version_; }
+  // The run's own wall time (s, `granseg run`'s loop; NaN where the file does not record it).
+  double wall_seconds() const { return wall_seconds_; }
   // The in-situ measures `granseg run --measure` recorded under /observables (a comma list).
   const std::string& insitu_measures() const { return insitu_measures_; }
   // Stored frames (positions and velocities share them).
@@ -64,6 +66,7 @@ class RunFile {
   std::string scene_text_;
   int model_version_ = 0;
   std::string insitu_measures_;
+  double wall_seconds_ = 0;
   bool complete_ = false;
   std::vector<std::int64_t> steps_;
   std::vector<double> times_;

@@ -5,7 +5,7 @@
 # same checks on their control tables; the executable adds the command line.
 add_library(granseg_figures STATIC
   pipeline/plan.cpp pipeline/runner.cpp pipeline/figure_data.cpp pipeline/claims.cpp pipeline/verdict.cpp
-  pipeline/movie.cpp pipeline/drift.cpp)
+  pipeline/movie.cpp pipeline/drift.cpp pipeline/report_page.cpp)
 target_link_libraries(granseg_figures PUBLIC granseg_analysis granseg_sim tomlplusplus::tomlplusplus PRIVATE granseg_warnings)
 add_executable(granseg-figure pipeline/main.cpp)
 target_link_libraries(granseg-figure PRIVATE granseg_figures CLI11::CLI11 granseg_warnings)

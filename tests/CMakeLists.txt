@@ -116,6 +116,16 @@ endforeach()
 add_test(NAME nightly_report_drift_quick
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_nightly_report.sh $<TARGET_FILE:granseg-figure> ${test_figures})
 set_tests_properties(nightly_report_drift_quick PROPERTIES FIXTURES_REQUIRED quick_figures LABELS nightly)
+# The workflows (.github/workflows/): parsed, every run step a Makefile target or a project script;
+# then the nightly's own script end to end at the quick profile.
+add_test(NAME ci_workflows_and_nightly_script
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_ci_workflows.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${test_figures})
+set_tests_properties(ci_workflows_and_nightly_script PROPERTIES FIXTURES_REQUIRED quick_figures LABELS ci TIMEOUT 900)
+# The report page (build/figures-out/index.html) in a real headless browser: every image loads,
+# every figure's outcome word is there; a screenshot beside it.
+add_test(NAME report_page_in_a_browser
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_report_page.sh $<TARGET_FILE:granseg-figure> ${test_figures})
+set_tests_properties(report_page_in_a_browser PROPERTIES FIXTURES_REQUIRED quick_figures LABELS report TIMEOUT 300)
 
 # Every claim's negative controls (tables without the paper's mechanism, on which it must fail)
 # and a positive control each (it can pass).
@@ -142,6 +152,12 @@ add_test(NAME figure_several_runs_per_point
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_figure_runs.sh $<TARGET_FILE:granseg-figure> $<TARGET_FILE:granseg>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(figure_several_runs_per_point PROPERTIES LABELS figures TIMEOUT 300)
+
+# plan's cost estimate against a measured run (within a factor 2), and its total line.
+add_test(NAME figure_plan_cost_estimate
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_plan_cost.sh $<TARGET_FILE:granseg-figure> $<TARGET_FILE:granseg>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(figure_plan_cost_estimate PROPERTIES LABELS figures TIMEOUT 300)
 
 # The run cache's keys and invalidation, and refusal of bad figure or profile names.
 add_test(NAME figure_cache_keys_and_errors

@@ -7,17 +7,21 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 
+#include "analysis/run_file.hpp"
 #include "analysis/tables.hpp"
 #include "figures/pipeline/claims.hpp"
 #include "figures/pipeline/drift.hpp"
 #include "figures/pipeline/figure_data.hpp"
 #include "figures/pipeline/movie.hpp"
 #include "figures/pipeline/plan.hpp"
+#include "figures/pipeline/report_page.hpp"
 #include "figures/pipeline/runner.hpp"
 #include "figures/pipeline/verdict.hpp"
 #include "sim/granseg_version.hpp"
@@ -169,21 +173,50 @@ int make(const Options& o, const std::string& granseg) {
   return 0;
 }
 
+// Core-seconds as the plan shows them: seconds below 100, then minutes or hours.
+std::string core_time(double seconds) {
+  char b[32];
+  if (seconds < 100)
+    std::snprintf(b, sizeof b, "%.3g core-s", seconds);
+  else if (seconds < 6000)
+    std::snprintf(b, sizeof b, "%.1f core-min", seconds / 60);
+  else
+    std::snprintf(b, sizeof b, "%.2f core-h", seconds / 3600);
+  return b;
+}
+
 int show_plan(const Options& o) {
+  std::map<std::string, std::pair<double, bool>> runs;  // key -> estimated core-s, to simulate
   for (const auto& id : expand(o, true)) {
     for (const FigurePlan& plan : plans_with_controls(id, o)) {
       std::printf("%s%s: %s (%s)\n", id.c_str(), plan.control.empty() ? "" : (" control " + plan.control).c_str(),
                   plan.title.c_str(), kind_name(plan.kind));
       for (const RunSpec* r : plan.all_runs()) {
         const std::string stale = stale_reason(paths_of(o), *r, kFigureInsituMeasures);
-        std::printf("  %s  %-8s  C = %.4f  %s%s\n", r->hash.c_str(),
-                    !stale.empty()               ? "stale"
-                    : is_cached(paths_of(o), *r) ? "cached"
-                                                 : "missing",
-                    r->compacity, r->label.c_str(), stale.empty() ? "" : ("  (" + stale + ")").c_str());
+        const bool cached = stale.empty() && is_cached(paths_of(o), *r);
+        std::printf("  %s  %-8s  C = %.4f  N = %5d  %6g s  ~%-14s %s%s\n", r->hash.c_str(),
+                    !stale.empty() ? "stale"
+                    : cached       ? "cached"
+                                   : "missing",
+                    r->compacity, r->particles, r->duration, core_time(r->cost).c_str(), r->label.c_str(),
+                    stale.empty() ? "" : ("  (" + stale + ")").c_str());
+        runs[r->hash] = {r->cost, !cached};
       }
     }
   }
+  std::vector<double> todo;
+  double all = 0;
+  for (const auto& [key, run] : runs) {
+    all += run.first;
+    if (run.second) todo.push_back(run.first);
+  }
+  double to_simulate = 0;
+  for (const double c : todo) to_simulate += c;
+  std::printf(
+      "plan: %zu runs, %zu to simulate: about %s (%s for every run), %.2f h wall with --jobs %d "
+      "(the cost model of docs/performance.md)\n",
+      runs.size(), todo.size(), core_time(to_simulate).c_str(), core_time(all).c_str(),
+      estimated_wall_seconds(todo, o.jobs) / 3600, o.jobs);
   return 0;
 }
 
@@ -364,8 +397,9 @@ int write_reference(const Options& o, const std::string& granseg) {
   return 0;
 }
 
-// The drift section of REPORT.md; the number of figures that drifted.
-int report_drift(const Options& o, std::ofstream& f) {
+// The drift section of REPORT.md; the number of figures that drifted. Each figure's line goes
+// into *lines too.
+int report_drift(const Options& o, std::ofstream& f, std::map<std::string, std::string>* lines) {
   std::vector<std::string> compared;
   for (const auto& id : figure_ids(paths_of(o)))
     if (fs::exists(measures_path(o.reference, id))) compared.push_back(id);
@@ -386,6 +420,7 @@ int report_drift(const Options& o, std::ofstream& f) {
   for (const auto& id : figure_ids(paths_of(o))) {
     if (!fs::exists(data_dir(o) + "/" + id + ".dat")) {
       f << "| " << id << " | **no data table** | " << data_dir(o) << "/" << id << ".dat is missing |\n";
+      (*lines)[id] = "no data table";
       ++drifted;
       continue;
     }
@@ -394,17 +429,64 @@ int report_drift(const Options& o, std::ofstream& f) {
     if (std::find(compared.begin(), compared.end(), id) == compared.end()) {
       f << "| " << id << " | no reference | " << now.size() << " measures written to " << measures_path(data_dir(o), id)
         << " |\n";
+      (*lines)[id] = "no reference";
       continue;
     }
     const DriftResult d = compare_measures(now, read_measures(measures_path(o.reference, id)), per_figure);
     f << "| " << id << " | " << (d.drift() ? "**DRIFT**" : "none") << " | " << d.text() << " |\n";
+    (*lines)[id] = std::string(d.drift() ? "DRIFT" : "none") + ": " + d.text();
     drifted += d.drift() ? 1 : 0;
   }
   return drifted;
 }
 
+// A figure's runs and its controls' (each once): how many, their estimated cost, and the measured
+// wall times of those cached.
+void add_costs(const std::string& id, const Options& o, PageFigure* page) {
+  std::map<std::string, const RunSpec*> runs;
+  const std::vector<FigurePlan> plans = plans_with_controls(id, o);
+  for (const FigurePlan& plan : plans)
+    for (const RunSpec* r : plan.all_runs()) runs[r->hash] = r;
+  page->runs = static_cast<int>(runs.size());
+  for (const auto& [key, r] : runs) {
+    page->estimated_core_s += r->cost;
+    if (!is_cached(paths_of(o), *r)) continue;
+    try {
+      const double wall = granseg::analysis::RunFile(run_file_path(paths_of(o), *r)).wall_seconds();
+      if (std::isfinite(wall)) page->measured_core_s += wall, ++page->measured_runs;
+    } catch (const std::exception&) {  // a file that cannot be read has no time to add
+    }
+  }
+}
+
+// The report page's entry of one figure, its links relative to the page's folder.
+PageFigure page_figure(const std::string& id, const Verdict& v, const std::string& differs, const Options& o) {
+  PageFigure p;
+  p.id = id;
+  p.title = plans_with_controls(id, o).front().title;
+  p.verdict = v;
+  p.expectation = differs.empty() ? "as expected" : "differs: " + differs;
+  const fs::path page_dir = plot_dir(o);
+  auto relative = [&](const std::string& file) { return fs::relative(file, page_dir).string(); };
+  for (const char* term : {"png", "pdf"}) {
+    const std::string file = plot_dir(o) + "/" + id + "." + term;
+    if (!fs::exists(file)) continue;
+    if (std::string(term) == "png") p.plot = relative(file);
+    p.links.emplace_back(std::string(term == std::string("png") ? "PNG" : "PDF"), relative(file));
+  }
+  const std::string table = data_dir(o) + "/" + id + ".dat";
+  if (fs::exists(table)) p.links.emplace_back("data table", relative(table));
+  for (const ControlVerdict& c : v.controls) {
+    const std::string control_table = control_data_dir(data_dir(o), c.name) + "/" + id + ".dat";
+    if (fs::exists(control_table)) p.links.emplace_back("control " + c.name + " table", relative(control_table));
+  }
+  add_costs(id, o, &p);
+  return p;
+}
+
 int report(const Options& o) {
   const std::string path = plot_dir(o) + "/REPORT.md";
+  ReportPage page{o.profile, profile_description(o.profile, paths_of(o)), git_commit(o.source), GRANSEG_VERSION, {}};
   std::ofstream f(path + ".tmp");
   f << "# Figure report (profile " << o.profile << ", commit " << git_commit(o.source) << ")\n\n"
     << "Each figure's data table (" << data_dir(o) << "/figN.dat) against the paper's claim; "
@@ -423,10 +505,17 @@ int report(const Options& o) {
       << (differs.empty() ? " (as expected)" : "; **differs**: " + differs) << " | "
       << (measured.empty() ? v.claim.measured : measured) << " |\n";
     failed += differs.empty() ? 0 : 1;
+    page.figures.push_back(page_figure(id, v, differs, o));
   }
-  const int drifted = o.reference.empty() ? 0 : report_drift(o, f);
+  std::map<std::string, std::string> drift_lines;
+  const int drifted = o.reference.empty() ? 0 : report_drift(o, f, &drift_lines);
   f.close();
   fs::rename(path + ".tmp", path);
+  for (PageFigure& p : page.figures)
+    if (drift_lines.count(p.id)) p.drift = drift_lines[p.id];
+  const std::string page_path = plot_dir(o) + "/index.html";
+  write_report_page(page_path, page);
+  std::fprintf(stderr, "granseg-figure: wrote %s\n", page_path.c_str());
   std::fprintf(stderr, "granseg-figure: wrote %s (%d outcomes differ from paper_params/outcomes.toml; %d drifted)\n",
                path.c_str(), failed, drifted);
   return failed == 0 && drifted == 0 ? 0 : 1;
@@ -460,8 +549,11 @@ int main(int argc, char** argv) {
   make_cmd->add_option("--launcher", o.launcher, "local (child processes) or slurm (a job array via sbatch --wait)")
       ->check(CLI::IsMember({"local", "slurm"}));
   make_cmd->add_option("--granseg", granseg, "the granseg executable");
-  auto* plan_cmd = app.add_subcommand("plan", "list a figure's runs and whether they are cached");
+  auto* plan_cmd = app.add_subcommand(
+      "plan", "list a figure's runs, whether they are cached, and their estimated cost (core-s, wall for --jobs)");
   common(plan_cmd);
+  plan_cmd->add_option("-j,--jobs", o.jobs, "engine runs at a time, for the wall-time estimate")
+      ->check(CLI::Range(1, 256));
   auto* check_cmd = app.add_subcommand(
       "check", "judge a figure's claim on its data and controls; exit 1 where the outcome differs from outcomes.toml");
   common(check_cmd);

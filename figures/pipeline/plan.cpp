@@ -3,9 +3,11 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <sstream>
 
@@ -19,6 +21,27 @@
 
 namespace granseg::figures {
 namespace fs = std::filesystem;
+
+// The fit of bench/fit_cost_model.py to the cache's 722 runs (quick and paper scenes, 1/16 and
+// full tray, C = 0.30-0.78): within a factor 2 of the measured time for 98 % of them.
+double estimated_core_seconds(const Scene& scene) {
+  constexpr double kSecondsPerParticleWindow = 3.25e-8;  // s: the sweep, the draws, the prediction
+  constexpr double kSecondsPerEvent = 2.46e-7;           // s: a collision and its re-predictions
+  // Events per particle per simulated second grow with the compacity as exp(a + b C).
+  constexpr double kEventRateLog = 1.918, kEventRateSlope = 6.407;
+  const double windows = scene.timing.duration / (0.5 * scene.timing.t_minupdate);
+  const double events =
+      scene.particle_count() * scene.timing.duration * std::exp(kEventRateLog + kEventRateSlope * scene.compacity());
+  return kSecondsPerParticleWindow * scene.particle_count() * windows + kSecondsPerEvent * events;
+}
+
+double estimated_wall_seconds(std::vector<double> core_seconds, int jobs) {
+  std::sort(core_seconds.begin(), core_seconds.end(), std::greater<>());
+  std::vector<double> slot(static_cast<std::size_t>(std::max(jobs, 1)), 0.0);
+  for (const double c : core_seconds) *std::min_element(slot.begin(), slot.end()) += c;
+  return *std::max_element(slot.begin(), slot.end());
+}
+
 namespace {
 
 toml::table parse_file(const std::string& path) {
@@ -162,15 +185,6 @@ void write_atomically(const std::string& path, const std::string& text) {
 
 namespace {
 
-// Particle-seconds times the events per particle per second: collisions (about 600 per s in the
-// standard scene at C = 0.60, the speed-accuracy chart's rates) plus one Langevin update per
-// t_minupdate. Arbitrary units; it only orders the runs.
-double estimated_cost(const Scene& scene) {
-  constexpr double kCollisionsPerParticlePerSecond = 600.0;  // 1/s
-  const double updates_per_second = scene.timing.t_minupdate > 0 ? 1.0 / scene.timing.t_minupdate : 0.0;
-  return scene.particle_count() * scene.timing.duration * (kCollisionsPerParticlePerSecond + updates_per_second);
-}
-
 std::string profile_path(const std::string& profile, const PlanPaths& paths) {
   const std::string dir = paths.params_dir + "/profiles";
   const std::string file = dir + "/" + profile + ".toml";
@@ -204,6 +218,12 @@ toml::table load_profile(const std::string& profile, const PlanPaths& paths) {
 }
 
 }  // namespace
+
+std::string profile_description(const std::string& profile, const PlanPaths& paths) {
+  return load_profile(profile, paths)["description"].value_or(std::string());
+}
+
+namespace {}  // namespace
 
 std::string profile_base(const std::string& profile, const PlanPaths& paths) {
   const toml::table own = parse_file(profile_path(profile, paths));
@@ -403,7 +423,9 @@ FigurePlan plan_figure(const std::string& id, const std::string& profile, const 
         run.hash = cache_key(resolved);
         run.resolved_scene = scene_to_toml(resolved);
         run.compacity = resolved.compacity();
-        run.cost = estimated_cost(resolved);
+        run.particles = resolved.particle_count();
+        run.duration = resolved.timing.duration;
+        run.cost = estimated_core_seconds(resolved);
         point.runs.push_back(run);
       }
       out.points.push_back(std::move(point));

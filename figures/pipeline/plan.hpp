@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "sim/scene.hpp"
+
 namespace granseg::figures {
 
 // A manifest or profile that cannot be used: names the file and the key.
@@ -27,8 +29,17 @@ struct RunSpec {
   int replica = 1;             // run number within the point, from 1
   std::int64_t seed = 1;       // first_seed + replica - 1
   double compacity = 0;        // of the resolved scene
-  double cost = 0;             // relative CPU cost, for ordering only: the dearest runs start first
+  int particles = 0;           // N_c + N_p
+  double duration = 0;         // simulated s
+  double cost = 0;             // estimated core-seconds (estimated_core_seconds): the dearest runs start first
 };
+
+// The measured cost model (docs/performance.md, refitted by bench/fit_cost_model.py): core-seconds
+// of a run on this project's machine, from its update windows and the events its compacity gives.
+double estimated_core_seconds(const Scene& scene);
+// The wall time of runs of these core-seconds, `jobs` at a time, dearest first into the slot that
+// frees first (as the local runner starts them).
+double estimated_wall_seconds(std::vector<double> core_seconds, int jobs);
 
 struct Point {
   double value = 0;           // scanned value
@@ -57,6 +68,10 @@ struct FigurePlan {
   std::string control;  // "" for the figure itself, else the control whose scenes replace its own
   std::vector<const RunSpec*> all_runs() const;
 };
+
+struct PlanPaths;
+// The profile's `description` (its own, else the profile it extends).
+std::string profile_description(const std::string& profile, const PlanPaths& paths);
 
 struct PlanPaths {
   std::string params_dir;  // paper_params/

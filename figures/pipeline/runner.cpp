@@ -248,8 +248,13 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
     std::fprintf(stderr, "granseg-figure: all %zu runs cached in %s\n", cached, paths.cache_dir.c_str());
     return 0;
   }
-  std::fprintf(stderr, "granseg-figure: %zu runs to simulate (%zu cached), %d at a time\n", total, cached,
-               options.jobs);
+  double estimate = 0;
+  std::vector<double> costs;
+  for (const RunSpec* r : todo) estimate += r->cost, costs.push_back(r->cost);
+  std::fprintf(stderr,
+               "granseg-figure: %zu runs to simulate (%zu cached), %d at a time: about %.1f core-min, %.0f min wall "
+               "(the cost model of docs/performance.md)\n",
+               total, cached, options.jobs, estimate / 60, estimated_wall_seconds(costs, options.jobs) / 60);
   // Dearest first, so that the last run to finish is a short one and no job slot idles long.
   std::stable_sort(todo.begin(), todo.end(), [](const RunSpec* a, const RunSpec* b) { return a->cost > b->cost; });
   for (const RunSpec* r : todo) write_atomically(run_scene_path(paths, *r), r->scene_text);
@@ -273,6 +278,8 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
                  r->label.c_str());
   };
   auto last_report = Clock::now();
+  double left = 0, estimated_done = 0, measured_done = 0;  // core-s of the cost model; wall s measured
+  for (const RunSpec* r : todo) left += r->cost;
   while (next < todo.size() || !running.empty() || !elsewhere.empty()) {
     for (auto it = elsewhere.begin(); it != elsewhere.end();) {
       const RunSpec* r = *it;
@@ -321,8 +328,14 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
       ++done;
       const double wall = seconds_since(done_run.start);
       if (succeeded) {
-        std::fprintf(stderr, "granseg-figure: [%zu/%zu] finished %s in %.1f s wall\n", done, total,
-                     done_run.run->label.c_str(), wall);
+        // What is left, by the cost model scaled by how the finished runs compare with it.
+        estimated_done += done_run.run->cost;
+        measured_done += wall;
+        left -= done_run.run->cost;
+        const double scale = estimated_done > 0 ? measured_done / estimated_done : 1.0;
+        const double eta = std::max(0.0, left) * scale / options.jobs;
+        std::fprintf(stderr, "granseg-figure: [%zu/%zu] finished %s in %.1f s wall; about %.0f min left\n", done, total,
+                     done_run.run->label.c_str(), wall, eta / 60);
       } else {
         const std::string log = run_log_path(paths, *done_run.run);
         std::fprintf(stderr, "granseg-figure: [%zu/%zu] FAILED   %s after %.1f s: %s (log %s)\n", done, total,
