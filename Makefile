@@ -10,9 +10,27 @@ FIRST_SEED ?= 1
 # The figures: the [figN] tables of paper_params/figures.toml (CMake and the tests read the same list).
 FIGURES := $(shell sed -n 's/^\[\(fig[0-9]*\)\]$$/\1/p' paper_params/figures.toml)
 
-.PHONY: all deps build test bench clean format format-check figures discrepancies fig1-movie speed-accuracy nightly reference $(FIGURES)
+.PHONY: all help deps build test bench clean format format-check figures discrepancies fig1-movie speed-accuracy nightly reference $(FIGURES)
 
 all: build
+
+help:
+	@echo "granseg: make TARGET [PROFILE=quick|nightly|paper] [JOBS=2] [LAUNCHER=local|slurm] [FIRST_SEED=1] [BUILD=build]"
+	@echo "  build          install missing Debian packages, configure and build into $(BUILD)/"
+	@echo "  test           build, then every CTest test (README's second command; .ci/run)"
+	@echo "  fig1 ... fig15 one figure at PROFILE (default quick): simulate what runs/cache lacks, tables, plot"
+	@echo "  figures        all fifteen; discrepancies: the sensitivity studies (paper_params/studies.toml)"
+	@echo "  nightly        every figure at the nightly profile, outcomes and drift (scripts/nightly.sh)"
+	@echo "  reference      accept the paper profile's measures as figures/reference/"
+	@echo "  fig1-movie     Fig. 1's run as figures/out/fig1.mp4"
+	@echo "  speed-accuracy the speed-against-accuracy chart; bench: the benchmarks"
+	@echo "  format, format-check, clean, deps"
+	@echo "Profiles: $$(ls paper_params/profiles | sed 's/\.toml$$//' | tr '\n' ' ')(docs/profiles.md)"
+	@echo "Cost first: build/bin/granseg-figure plan fig5 --profile paper --jobs 2"
+
+# A target that does not exist names the ones that do.
+.DEFAULT:
+	@echo "make: no target '$@' (figures: $(FIGURES); 'make help' lists the others)" >&2; exit 2
 
 deps:
 	@bash scripts/install-deps.sh

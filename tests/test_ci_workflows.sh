@@ -16,8 +16,10 @@ import os, shlex, subprocess, sys
 import yaml
 source = sys.argv[1]
 def make_target_exists(target):
-    # `make -n` plans the target without running it; an unknown target fails.
-    return subprocess.run(["make", "-C", source, "-n", target], capture_output=True).returncode == 0
+    # `make -n` plans the target without running it; an unknown target fails, or prints the
+    # Makefile's .DEFAULT recipe, which names it as no target.
+    r = subprocess.run(["make", "-C", source, "-n", target], capture_output=True, text=True)
+    return r.returncode == 0 and "no target '" not in r.stdout
 def check_run(workflow, command):
     for line in command.splitlines():
         words = shlex.split(line.split(" >>")[0])
