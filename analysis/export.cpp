@@ -1,6 +1,7 @@
 #include "analysis/export.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <initializer_list>
@@ -49,49 +50,90 @@ void put_row(std::ostream& out, std::initializer_list<double> values) {
   }
 }
 
+// A stored frame with its lengths in the export's unit.
 struct Frame {
   double time = 0;
   std::int64_t step = 0;
   std::vector<double> x, y, vx, vy;
 };
 
-void write_extended_xyz(const RunFile& run, const Frame& f, std::ostream& out) {
-  const Box box = run.box();
+// The run's box and radii in the export's unit.
+struct Geometry {
+  double length_x, length_y, largest_radius;
+  std::array<double, 2> radius;
+};
+Geometry geometry_of(const RunFile& run, double scale) {
+  return {run.box().length_x * scale,
+          run.box().length_y * scale,
+          largest_radius(run) * scale,
+          {run.radius()[0] * scale, run.radius()[1] * scale}};
+}
+
+void write_extended_xyz(const RunFile& run, const Geometry& g, const LengthUnit& unit, const Frame& f,
+                        std::ostream& out) {
   const std::size_t n = run.species().size();
   // The z extent is one diameter, so that viewers draw a flat cell around the disks.
-  const double lz = 2 * largest_radius(run);
   out << n << "\n";
   out << "Lattice=\"";
-  put_row(out, {box.length_x, 0, 0, 0, box.length_y, 0, 0, 0, lz});
+  put_row(out, {g.length_x, 0, 0, 0, g.length_y, 0, 0, 0, 2 * g.largest_radius});
   out << "\" Origin=\"0 0 0\" pbc=\"F F F\" Time=";
   put(out, f.time);
-  out << " step=" << f.step << " units=SI Properties=species:S:1:pos:R:3:radius:R:1:vel:R:3\n";
+  out << " step=" << f.step << " length_unit=" << unit.name << " time_unit=s mass_unit=kg"
+      << " Properties=species:S:1:pos:R:3:radius:R:1:vel:R:3:masses:R:1:momenta:R:3\n";
   for (std::size_t i = 0; i < n; ++i) {
     const int sp = run.species()[i];
+    const double m = run.mass()[sp];
     out << (sp == kC ? "c " : "p ");
-    put_row(out, {f.x[i], f.y[i], 0, run.radius()[sp], f.vx[i], f.vy[i], 0});
+    put_row(out, {f.x[i], f.y[i], 0, g.radius[sp], f.vx[i], f.vy[i], 0, m, m * f.vx[i], m * f.vy[i], 0});
     out << '\n';
   }
 }
 
-void write_lammps_dump(const RunFile& run, const Frame& f, std::ostream& out) {
-  const Box box = run.box();
+void write_lammps_data(const RunFile& run, const Geometry& g, const LengthUnit& unit, const Frame& f,
+                       std::ostream& out) {
   const std::size_t n = run.species().size();
-  const double r = largest_radius(run);
+  out << "granseg export: stored frame at t = ";
+  put(out, f.time);
+  out << " s (step " << f.step << "); lengths in " << unit.name << ", masses in kg; types 1 = c, 2 = p\n\n"
+      << n << " atoms\n2 atom types\n\n";
+  put_row(out, {0, g.length_x});
+  out << " xlo xhi\n";
+  put_row(out, {0, g.length_y});
+  out << " ylo yhi\n";
+  put_row(out, {-g.largest_radius, g.largest_radius});
+  out << " zlo zhi\n\nMasses\n\n";
+  // A species without particles has no mass in the run file: 0 stands in.
+  for (int sp = 0; sp < 2; ++sp) {
+    out << sp + 1 << ' ';
+    put(out, std::isnan(run.mass()[sp]) ? 0.0 : run.mass()[sp]);
+    out << '\n';
+  }
+  // The molecular style (id molecule type x y z), which MDAnalysis reads without an atom_style.
+  out << "\nAtoms # molecular\n\n";
+  for (std::size_t i = 0; i < n; ++i) {
+    out << i + 1 << " 1 " << (run.species()[i] == kC ? 1 : 2) << ' ';
+    put_row(out, {f.x[i], f.y[i], 0});
+    out << '\n';
+  }
+}
+
+void write_lammps_dump(const RunFile& run, const Geometry& g, const Frame& f, std::ostream& out) {
+  const std::size_t n = run.species().size();
+  const double r = g.largest_radius;
   // LAMMPS's "ff" bounds: fixed, non-periodic, as the tray's walls are. Types: 1 = c, 2 = p.
   // No "ITEM: TIME" (LAMMPS's optional time line): MDAnalysis reads the items at fixed lines.
   // The timestep is the stored frame's step, the frame index of every t_takedata.
   out << "ITEM: TIMESTEP\n" << f.step << "\nITEM: NUMBER OF ATOMS\n" << n << "\nITEM: BOX BOUNDS ff ff ff\n";
-  put_row(out, {0, box.length_x});
+  put_row(out, {0, g.length_x});
   out << '\n';
-  put_row(out, {0, box.length_y});
+  put_row(out, {0, g.length_y});
   out << '\n';
   put_row(out, {-r, r});
   out << "\nITEM: ATOMS id type x y z vx vy vz radius mass\n";
   for (std::size_t i = 0; i < n; ++i) {
     const int sp = run.species()[i];
     out << i + 1 << ' ' << (sp == kC ? 1 : 2) << ' ';
-    put_row(out, {f.x[i], f.y[i], 0, f.vx[i], f.vy[i], 0, run.radius()[sp], run.mass()[sp]});
+    put_row(out, {f.x[i], f.y[i], 0, f.vx[i], f.vy[i], 0, g.radius[sp], run.mass()[sp]});
     out << '\n';
   }
 }
@@ -130,19 +172,32 @@ FrameRange parse_frame_range(const std::string& text, std::size_t stored_frames)
 ExportFormat parse_export_format(const std::string& name) {
   if (name == "extxyz") return ExportFormat::kExtendedXyz;
   if (name == "lammps-dump") return ExportFormat::kLammpsDump;
-  throw std::invalid_argument("--format '" + name + "' (allowed: extxyz, lammps-dump)");
+  if (name == "lammps-data") return ExportFormat::kLammpsData;
+  throw std::invalid_argument("--format '" + name + "' (allowed: extxyz, lammps-dump, lammps-data)");
 }
 
-void export_frames(const RunFile& run, ExportFormat format, const FrameRange& frames, std::ostream& out) {
+LengthUnit parse_length_unit(const std::string& name) {
+  if (name == "m") return {name, 1.0};
+  if (name == "mm") return {name, 1e3};
+  if (name == "um") return {name, 1e6};
+  throw std::invalid_argument("--length-unit '" + name + "' (allowed: m, mm, um)");
+}
+
+void export_frames(const RunFile& run, ExportFormat format, const FrameRange& frames, const LengthUnit& unit,
+                   std::ostream& out) {
+  const Geometry g = geometry_of(run, unit.per_metre);
   Frame f;
   for (std::size_t k = frames.first; k <= frames.last; k += frames.stride) {
     run.read_frame(k, &f.x, &f.y, &f.vx, &f.vy);
+    for (auto* column : {&f.x, &f.y, &f.vx, &f.vy})
+      for (double& v : *column) v *= unit.per_metre;
     f.time = run.times()[k];
     f.step = run.steps()[k];
-    if (format == ExportFormat::kExtendedXyz)
-      write_extended_xyz(run, f, out);
-    else
-      write_lammps_dump(run, f, out);
+    switch (format) {
+      case ExportFormat::kExtendedXyz: write_extended_xyz(run, g, unit, f, out); break;
+      case ExportFormat::kLammpsDump: write_lammps_dump(run, g, f, out); break;
+      case ExportFormat::kLammpsData: write_lammps_data(run, g, unit, f, out); return;  // one frame
+    }
   }
 }
 

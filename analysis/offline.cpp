@@ -324,13 +324,14 @@ FitOutput fit(const FitOptions& o) {
 
 std::size_t export_run(const ExportOptions& o) {
   const ExportFormat format = parse_export_format(o.format);
+  const LengthUnit unit = parse_length_unit(o.length_unit);
   const RunFile run(o.run_file);
   const FrameRange frames = parse_frame_range(o.frames, run.times().size());
   const std::string temporary = o.output + ".tmp";
   try {
     std::ofstream out(temporary);
     if (!out) throw std::runtime_error("cannot write " + temporary);
-    export_frames(run, format, frames, out);
+    export_frames(run, format, frames, unit, out);
     out.close();
     if (!out) throw std::runtime_error("cannot write " + temporary + " (disk full?)");
   } catch (...) {
@@ -338,7 +339,7 @@ std::size_t export_run(const ExportOptions& o) {
     throw;
   }
   std::filesystem::rename(temporary, o.output);
-  return frames.count();
+  return format == ExportFormat::kLammpsData ? 1 : frames.count();
 }
 
 }  // namespace granseg::analysis

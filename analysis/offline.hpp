@@ -60,8 +60,9 @@ FitOutput fit(const FitOptions& options);
 
 struct ExportOptions {
   std::string run_file;
-  std::string format;  // extxyz or lammps-dump
-  std::string frames;  // FIRST:LAST[:STRIDE] of the stored frames; "" = all
+  std::string format;              // extxyz, lammps-dump or lammps-data
+  std::string frames;              // FIRST:LAST[:STRIDE] of the stored frames; "" = all
+  std::string length_unit = "mm";  // m, mm or um (analysis/export.hpp: why mm)
   std::string output;
 };
 

@@ -42,7 +42,8 @@ int run_fit(const FitOptions& o) {
 
 int run_export(const ExportOptions& o) {
   const std::size_t frames = export_run(o);
-  std::fprintf(stderr, "granseg: wrote %s (%zu frames, %s)\n", o.output.c_str(), frames, o.format.c_str());
+  std::fprintf(stderr, "granseg: wrote %s (%zu frames, %s, lengths in %s, velocities in %s/s, masses in kg)\n",
+               o.output.c_str(), frames, o.format.c_str(), o.length_unit.c_str(), o.length_unit.c_str());
   return 0;
 }
 
@@ -103,9 +104,17 @@ AnalysisCommands::AnalysisCommands(CLI::App& app) {
   export_->add_option("run", e.run_file, "run file (H5MD) written by granseg run")
       ->required()
       ->check(CLI::ExistingFile);
-  export_->add_option("--format", e.format, "extxyz or lammps-dump")
+  export_
+      ->add_option("--format", e.format,
+                   "extxyz, lammps-dump, or lammps-data (one frame: box, masses, atoms, MDAnalysis's topology)")
       ->required()
-      ->check(CLI::IsMember({"extxyz", "lammps-dump"}));
+      ->check(CLI::IsMember({"extxyz", "lammps-dump", "lammps-data"}));
+  export_
+      ->add_option("--length-unit", e.length_unit,
+                   "m, mm or um for positions, radii, box (velocities per s); mm sizes a disk as the clients "
+                   "size an atom")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"m", "mm", "um"}));
   export_->add_option("--frames", e.frames, "stored frames FIRST:LAST[:STRIDE], 0-based, inclusive (default: all)");
   export_->add_option("-o,--output", e.output, "output file")->required();
 }

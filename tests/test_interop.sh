@@ -8,6 +8,11 @@ granseg=$1; figure=$2; python=$3; tests=$4
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 py() { PYTHONWARNINGS=ignore "$python" "$@"; }
+# The clients are Debian's packages, installed for /usr/bin/python3 (GRANSEG_DEBIAN_PYTHON); a
+# pyenv or conda python3 first on PATH does not see them, and is not the one tested.
+if [ "$(command -v python3)" != "$python" ]; then
+  echo "note: python3 on PATH is $(command -v python3); the clients are tested with $python, where Debian installs them"
+fi
 
 "$granseg" run "$tests/data/small.toml" -o "$work/run.h5" -q
 
@@ -23,17 +28,47 @@ py -c "import h5py, sys; f = h5py.File(sys.argv[1], 'r+'); f['particles/all/box'
 set +e; out=$(py "$tests/interop/check_h5md.py" "$work/broken.h5"); rc=$?; set -e
 [ $rc -eq 1 ] && echo "$out" | grep -q "boundary" || fail "h5py check passed an unknown boundary: $out"
 
-# The exports, read by MDAnalysis (every second frame) and ASE (every frame).
+# The exports in the default unit (mm), read by MDAnalysis (every second frame, the masses from
+# the data file) and ASE (every frame).
 "$granseg" export "$work/run.h5" --format lammps-dump --frames 0::2 -o "$work/run.dump"
+"$granseg" export "$work/run.h5" --format lammps-data -o "$work/run.data"
 "$granseg" export "$work/run.h5" --format extxyz -o "$work/run.xyz"
-py "$tests/interop/check_export.py" "$work/run.h5" "$work/run.dump" "$work/run.xyz" 2 || fail "a client disagrees with the run"
-# The check fails when the dump is not the run's: one frame fewer, or a particle moved.
+check_export() { py "$tests/interop/check_export.py" "$work/run.h5" "$1" "$work/run.data" "$2" 2; }
+check_export "$work/run.dump" "$work/run.xyz" || fail "a client disagrees with the run"
+# The check fails when the dump is not the run's: one frame fewer, or a particle moved; when the
+# masses are not the run's; when ASE's velocities are not.
 sed '/^ITEM: TIMESTEP$/,$!d' "$work/run.dump" | awk '/^ITEM: TIMESTEP$/{n++} n<6' > "$work/short.dump"
-set +e; out=$(py "$tests/interop/check_export.py" "$work/run.h5" "$work/short.dump" "$work/run.xyz" 2); rc=$?; set -e
+set +e; out=$(check_export "$work/short.dump" "$work/run.xyz"); rc=$?; set -e
 [ $rc -eq 1 ] && echo "$out" | grep -q "frames" || fail "export check passed a dump with a frame missing: $out"
-awk 'f==0 && /^1 1 /{ $3 = $3 + 1e-4; f=1 } { print }' "$work/run.dump" > "$work/moved.dump"
-set +e; out=$(py "$tests/interop/check_export.py" "$work/run.h5" "$work/moved.dump" "$work/run.xyz" 2); rc=$?; set -e
+awk 'f==0 && /^1 1 /{ $3 = $3 + 0.1; f=1 } { print }' "$work/run.dump" > "$work/moved.dump"
+set +e; out=$(check_export "$work/moved.dump" "$work/run.xyz"); rc=$?; set -e
 [ $rc -eq 1 ] && echo "$out" | grep -q "positions" || fail "export check passed a moved particle: $out"
+cp "$work/run.data" "$work/kept.data"
+sed -i '/^Masses$/,/^Atoms/ s/^1 .*/1 1.0/' "$work/run.data"
+set +e; out=$(check_export "$work/run.dump" "$work/run.xyz"); rc=$?; set -e
+[ $rc -eq 1 ] && echo "$out" | grep -q "masses" || fail "export check passed wrong masses: $out"
+mv "$work/kept.data" "$work/run.data"
+awk 'NR == 3 { $10 = $10 * 2 + 1 } { print }' "$work/run.xyz" > "$work/fast.xyz"
+set +e; out=$(check_export "$work/run.dump" "$work/fast.xyz"); rc=$?; set -e
+[ $rc -eq 1 ] && echo "$out" | grep -q "get_velocities" || fail "export check passed a wrong velocity: $out"
+# In m, ASE's neighbour bins (at least 3 units) make the tray one bin; in mm a full-tray frame
+# (9200 disks) is listed in bounded time and memory, each disk with a contact's neighbours.
+"$granseg" run "$tests/../paper_params/table1.toml" -o "$work/full.h5" -q --duration 0.01
+"$granseg" export "$work/full.h5" --format extxyz --frames 0:0 -o "$work/full.xyz"
+py - "$work/full.xyz" <<'PY' || fail "ASE's neighbour list on a full-tray frame"
+import resource, sys, time
+import ase.io
+from ase.neighborlist import neighbor_list
+atoms = ase.io.read(sys.argv[1])
+start = time.process_time()
+i, j = neighbor_list("ij", atoms, cutoff=1.6)  # mm: a c-c contact (1.5 mm) and a little
+took = time.process_time() - start
+peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+per_disk = len(i) / len(atoms)
+print(f"ASE neighbour list: {len(atoms)} disks, {per_disk:.2f} neighbours each, {took:.2f} CPU s, peak {peak_mb:.0f} MB")
+if not (took < 20 and peak_mb < 2000 and 0.5 < per_disk < 8):
+    sys.exit(1)
+PY
 
 # Bad export requests: exit 2, the message names what is allowed, nothing written.
 expect_refused() {  # EXPECTED-TEXT ARGS...
@@ -45,7 +80,8 @@ expect_refused() {  # EXPECTED-TEXT ARGS...
 expect_refused "allowed 0 ... 10" --format extxyz --frames 3:11
 expect_refused "expected FIRST:LAST" --format extxyz --frames 5
 expect_refused "stride '0'" --format extxyz --frames 0:4:0
-expect_refused "not in {extxyz,lammps-dump}" --format pdb
+expect_refused "not in {extxyz,lammps-dump,lammps-data}" --format pdb
+expect_refused "not in {m,mm,um}" --format extxyz --length-unit km
 
 # A movie: as many frames as the run stores, at the size asked for (ffprobe decodes them all).
 "$figure" movie "$work/run.h5" -o "$work/run.mp4" --width 320 --fps 5
