@@ -51,3 +51,13 @@ endif()
 if(GRANSEG_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# cmake --install build --prefix PREFIX: the programs in PREFIX/bin, the scenes, claims and gnuplot
+# scripts in PREFIX/share/granseg, where an installed granseg-figure finds them (its runs and
+# figures then go under the working directory).
+install(TARGETS granseg granseg-figure RUNTIME DESTINATION bin)
+install(DIRECTORY paper_params/ DESTINATION share/granseg/paper_params)
+install(DIRECTORY figures/ DESTINATION share/granseg/figures
+        FILES_MATCHING PATTERN "*.gp" PATTERN "*.measures.dat" PATTERN "README.md"
+        PATTERN "pipeline" EXCLUDE PATTERN "out" EXCLUDE)
+install(FILES README.md LICENSE CITATION.cff DESTINATION share/doc/granseg)

@@ -153,6 +153,12 @@ add_test(NAME figure_several_runs_per_point
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(figure_several_runs_per_point PROPERTIES LABELS figures TIMEOUT 300)
 
+# An installed prefix (cmake --install) from which granseg-figure make fig5 works.
+add_test(NAME figures_from_an_installed_prefix
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(figures_from_an_installed_prefix PROPERTIES FIXTURES_REQUIRED quick_figures LABELS figures
+                     TIMEOUT 600)
+
 # plan's cost estimate against a measured run (within a factor 2), and its total line.
 add_test(NAME figure_plan_cost_estimate
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_plan_cost.sh $<TARGET_FILE:granseg-figure> $<TARGET_FILE:granseg>

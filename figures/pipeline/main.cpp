@@ -32,10 +32,31 @@ using namespace granseg::figures;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
+// This program's own path (Linux's /proc/self/exe; argv[0] may be a bare name found on PATH).
+fs::path own_path(const char* argv0) {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::absolute(argv0) : exe;
+}
+
+// An installed prefix (cmake --install) keeps paper_params/ and figures/ in share/granseg beside
+// bin/; the cache and the figures then go under the working directory, as the share folder is
+// for reading. A build tree's program reads the source tree it was built from.
+struct Layout {
+  std::string source, work;  // paper_params/ and figures/ under source; runs/ and figures/out under work
+};
+Layout default_layout(const char* argv0) {
+  const fs::path share = own_path(argv0).parent_path().parent_path() / "share" / "granseg";
+  std::error_code ec;
+  if (fs::exists(share / "paper_params" / "figures.toml", ec)) return {fs::canonical(share).string(), "."};
+  return {GRANSEG_SOURCE_DIR, GRANSEG_SOURCE_DIR};
+}
+
 struct Options {
   std::vector<std::string> figures;
   std::string profile = "quick";
   std::string source = GRANSEG_SOURCE_DIR;
+  std::string work = GRANSEG_SOURCE_DIR;  // where runs/cache and figures/out go by default
   std::string cache, out;
   int jobs = 1;
   bool no_plot = false;
@@ -51,9 +72,9 @@ struct Options {
 };
 
 PlanPaths paths_of(const Options& o) {
-  return {o.source + "/paper_params", o.cache.empty() ? o.source + "/runs/cache" : o.cache};
+  return {o.source + "/paper_params", o.cache.empty() ? o.work + "/runs/cache" : o.cache};
 }
-std::string out_dir(const Options& o) { return o.out.empty() ? o.source + "/figures/out" : o.out; }
+std::string out_dir(const Options& o) { return o.out.empty() ? o.work + "/figures/out" : o.out; }
 // Another realisation's tables (and plots) go beside the default's, never over them.
 std::string data_dir(const Options& o) {
   return out_dir(o) + "/" + o.profile + (o.first_seed == 1 ? "" : "-seed" + std::to_string(o.first_seed));
@@ -529,7 +550,10 @@ int main(int argc, char** argv) {
                        std::string(GRANSEG_VERSION) + " (model " + std::to_string(GRANSEG_MODEL_VERSION) + ")");
   app.require_subcommand(1);
   Options o;
-  std::string granseg = (fs::path(argv[0]).parent_path() / "granseg").string();
+  std::string granseg = (own_path(argv[0]).parent_path() / "granseg").string();
+  const Layout layout = default_layout(argv[0]);
+  o.source = layout.source;
+  o.work = layout.work;
   auto common = [&](CLI::App* c) {
     c->add_option("figures", o.figures,
                   "fig1 ... fig15, or all; for make and plan also study5 ... (studies.toml), or studies")
@@ -611,6 +635,8 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;  // command-line errors exit 2, as bad figures and profiles do
   }
+  // A --source of one's own also holds the runs and figures, as it always has.
+  if (o.source != layout.source) o.work = o.source;
   try {
     if (*make_cmd) return make(o, granseg);
     if (*plan_cmd) return show_plan(o);
