@@ -35,7 +35,8 @@ struct RunArgs {
   double skin = 0;              // m; 0 = engine default
   bool output_given = false;    // -o on the command line (an empty name is refused, not defaulted)
   bool reference = false, resume = false, quiet = false, force = false;
-  std::string measure;  // in-situ measures, comma list (analysis/insitu.hpp)
+  std::string measure;                              // in-situ measures, comma list (analysis/insitu.hpp)
+  std::string author = H5mdWriter::kDefaultAuthor;  // H5MD's /h5md/author/name
 };
 
 // Makes the output's directories (as the README's `-o runs/c060.h5` expects of a fresh clone)
@@ -188,7 +189,7 @@ int run(const RunArgs& a) {
     if (!a.quiet)
       std::fprintf(stderr, "granseg: initial condition made in %.1f s\n",
                    std::chrono::duration<double>(Clock::now() - setup).count());
-    writer.emplace(out, scene, initial, a.measure);
+    writer.emplace(out, scene, initial, a.measure, a.author);
     engine.emplace(scene, std::move(initial), options);
   }
   analysis::RunObserver observer(scene, a.measure, *writer);
@@ -314,6 +315,7 @@ int main(int argc, char** argv) {
       ->add_option("--measure", ra.measure,
                    "measure on every frame into /observables: comma list of W, area, temperature")
       ->check(app::insitu_measure_validator());
+  run_cmd->add_option("--author", ra.author, "the run file's H5MD author (/h5md/author/name)")->capture_default_str();
   run_cmd->add_flag("--reference", ra.reference, "use the slow reference path (all pairs, sorted list)");
   run_cmd->add_flag("--resume", ra.resume, "continue from <output>.part");
   run_cmd->add_flag("-q,--quiet", ra.quiet, "no progress lines");

@@ -19,7 +19,7 @@ namespace granseg {
 using namespace h5;
 
 H5mdWriter::H5mdWriter(const std::string& path, const Scene& scene, const ParticleState& initial,
-                       const std::string& insitu_measures)
+                       const std::string& insitu_measures, const std::string& author)
     : path_(path),
       scene_text_(scene_to_toml(scene)),
       scene_(scene),
@@ -31,13 +31,13 @@ H5mdWriter::H5mdWriter(const std::string& path, const Scene& scene, const Partic
   if (file_ < 0) throw std::runtime_error("cannot create " + part);
   hid_t h5md = make_group(file_, "h5md");
   attr_array<int>(h5md, "version", H5T_NATIVE_INT, {1, 1});
-  hid_t author = make_group(h5md, "author");
-  attr_string(author, "name", "granseg user");
+  hid_t author_group = make_group(h5md, "author");
+  attr_string(author_group, "name", author);
   hid_t creator = make_group(h5md, "creator");
   attr_string(creator, "name", "granseg");
   attr_string(creator, "version", GRANSEG_VERSION);
   H5Gclose(creator);
-  H5Gclose(author);
+  H5Gclose(author_group);
   H5Gclose(h5md);
 
   hid_t particles = make_group(file_, "particles");
@@ -115,7 +115,9 @@ hid_t H5mdWriter::series(const std::string& group, const std::string& name, hid_
     hsize_t dims[3] = {0, n_, 2}, maxd[3] = {H5S_UNLIMITED, n_, 2}, chunk[3] = {1, n_, 2};
     if (rank == 1) { chunk[0] = 256; }
     hid_t space = H5Screate_simple(rank, dims, maxd);
-    hid_t plist = checksummed_layout(rank, chunk);
+    // Positions and velocities, shuffled and deflated: full-entropy doubles, 12 % smaller for
+    // 1.3 CPU s per 70 MB (docs/output.md); the scalar series are too small to matter.
+    hid_t plist = checksummed_layout(rank, chunk, columns == 2);
     d = H5Dcreate2(g, name.c_str(), type, space, H5P_DEFAULT, plist, H5P_DEFAULT);
     H5Pclose(plist);
     H5Sclose(space);

@@ -19,9 +19,11 @@ namespace granseg {
 class H5mdWriter final : public Observer {
  public:
   // Creates path + ".part" (replacing a stale one and its checkpoint). insitu_measures: what
-  // `granseg run --measure` will add to /observables (recorded, so that a resume adds the same).
+  // `granseg run --measure` will add to /observables (recorded, so that a resume adds the same);
+  // author: H5MD's /h5md/author/name.
   H5mdWriter(const std::string& path, const Scene& scene, const ParticleState& initial,
-             const std::string& insitu_measures = "");
+             const std::string& insitu_measures = "", const std::string& author = kDefaultAuthor);
+  static constexpr const char* kDefaultAuthor = "granseg user";
   // Reads the checkpoint, reopens path + ".part" and cuts every time series back to the
   // checkpoint's frames.
   static H5mdWriter resume(const std::string& path, const Scene& scene, Checkpoint* checkpoint,

@@ -44,10 +44,15 @@ inline herr_t write_string_attribute(hid_t obj, const char* name, const std::str
 // value carries HDF5's Fletcher-32 filter, which HDF5 checks on every read of a chunk.
 inline constexpr const char* kChecksumKind = "fletcher32";
 
-// A creation property list for a dataset chunked as `chunk`, with the Fletcher-32 checksum.
-inline hid_t checksummed_layout(int rank, const hsize_t* chunk) {
+// A creation property list for a dataset chunked as `chunk`, with the Fletcher-32 checksum last
+// (over the stored bytes); `compressed` puts HDF5's byte shuffle and deflate at level 1 before it.
+inline hid_t checksummed_layout(int rank, const hsize_t* chunk, bool compressed = false) {
   const hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
   H5Pset_chunk(plist, rank, chunk);
+  if (compressed) {
+    H5Pset_shuffle(plist);
+    H5Pset_deflate(plist, 1);
+  }
   H5Pset_fletcher32(plist);
   return plist;
 }

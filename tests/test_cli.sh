@@ -54,6 +54,12 @@ h5dump -a /parameters/complete "$work/whole.h5" | grep -q "(0): 1" || fail "not 
 frames=$(h5dump -H -d /particles/all/position/value "$work/whole.h5" | grep -o 'DATASPACE  SIMPLE { ( [0-9]*' | grep -o '[0-9]*$')
 [ "$frames" -eq 11 ] || fail "expected 11 frames (t = 0, 0.1, ..., 1), got $frames"
 
+# The particle datasets are shuffled, deflated and checksummed; the H5MD author is settable.
+h5dump -p -H -d /particles/all/position/value "$work/whole.h5" | grep -A4 FILTERS | tr '\n' ' ' |
+  grep -q "PREPROCESSING SHUFFLE.*COMPRESSION DEFLATE.*CHECKSUM FLETCHER32" || fail "positions are not shuffled, deflated, checksummed"
+"$granseg" run "$data/small.toml" -o "$work/authored.h5" -q --duration 0.05 --author "A. Tester" 2> /dev/null
+h5dump -a /h5md/author/name "$work/authored.h5" | grep -q '"A. Tester"' || fail "--author is not the H5MD author"
+
 # An output in directories that do not exist yet (as the README's -o runs/c060.h5 from a fresh
 # clone) gets them.
 "$granseg" run "$data/small.toml" -o "$work/new/dir/short.h5" -q --duration 0.05 2> /dev/null &&
