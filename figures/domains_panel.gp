@@ -5,12 +5,14 @@
 # (one curve per run shown, Fig. 2) or 'walls' (x and y wall-strip densities of one run).
 domain_blocks = system("grep '^# block' '".extra."' | grep -n 'domain measures' | cut -d: -f1")
 set size noratio
-set xlabel 'time t (s)' offset 0, 0
-set key top left font ',9' opaque
+set autoscale x
+set xrange [0:*]
+set xlabel 'time t (s)' offset 0, 0.5
+set key top left font ',12' opaque
 unset object
 if (domain_panel eq 'anisotropy') {
-  set title 'domain anisotropy L_y / L_x (stripes across the driving: >= 2)' font ',10'
-  set ylabel 'L_y / L_x' offset 0, 0
+  set title 'domain anisotropy L_y / L_x (stripes across the driving: >= 2)' font ',14' offset 0, -0.5
+  set ylabel 'L_y / L_x' offset 1, 0
   set logscale y
   set yrange [0.3:30]
   domain_titles = system("grep '^# block' '".extra."' | grep 'domain measures' | sed -E 's/.*C = ([0-9.]+).*/\\1/'")
@@ -20,8 +22,8 @@ if (domain_panel eq 'anisotropy') {
   unset logscale y
 }
 if (domain_panel eq 'walls') {
-  set title 'c density in the wall strips / the bulk''s (congregation: >= 2)' font ',10'
-  set ylabel 'strip density / bulk' offset 0, 0
+  set title 'c density in the wall strips / the bulk''s (congregation: >= 2)' font ',14' offset 0, -0.5
+  set ylabel 'strip density / bulk' offset 1, 0
   set yrange [0:*]
   # One run: its x and y walls; several (a scan of C): the y walls of each, by C.
   if (words(domain_blocks) == 1) {

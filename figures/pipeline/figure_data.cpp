@@ -410,6 +410,9 @@ void snapshots(const FigurePlan& plan, const PlanPaths& paths, std::vector<Table
         block(data, layout::kPanelBlock,
               "t = " + fmt(t) + " s, C = " + fmt(panels[i].first->compacity) + " (" + panels[i].first->label + ")");
     panel.columns = {"x_m", "y_m", "radius_m", "species"};  // species 0 = c, 1 = p
+    // The tray, so that a panel is drawn to its edges and no farther.
+    key(panel, "box_length_x_m", f.box().length_x);
+    key(panel, "box_length_y_m", f.box().length_y);
     for (std::size_t j = 0; j < x.size(); ++j)
       panel.rows.push_back({x[j], y[j], f.radius()[f.species()[j]], static_cast<double>(f.species()[j])});
     data.push_back(std::move(panel));

@@ -141,6 +141,11 @@ void plot(const FigurePlan& plan, const Options& o, const std::string& commit) {
       (o.first_seed == 1 ? "" : " | first seed " + std::to_string(o.first_seed)) + " | commit " + commit + " | " +
       std::to_string(plan.all_runs().size()) + " runs" +
       (is_study(plan.id) ? "" : std::string(" | ") + figure_outcome_name(judge(plan.id, o).outcome));
+  // The profile and its sizes, for the figure's corner (quotes would end gnuplot's string).
+  std::string description = profile_description(plan.profile, paths_of(o));
+  if (description.rfind(plan.profile + ": ", 0) == 0) description.erase(0, plan.profile.size() + 2);
+  std::string profile_note = plan.profile + " profile: " + description;
+  std::erase_if(profile_note, [](char c) { return c == '\'' || c == '"' || c == '\\'; });
   // The controls' tables, for the scripts that draw them faintly beside the data.
   std::string control_names, control_files;
   if (!is_study(plan.id))
@@ -154,7 +159,8 @@ void plot(const FigurePlan& plan, const Options& o, const std::string& commit) {
     const std::string target = plot_dir(o) + "/" + plan.id + "." + term;
     const std::string cmd = "gnuplot -e \"dir='" + o.source + "/figures/'; data='" + dat + ".dat'; extra='" + dat +
                             (plan.kind == Kind::kSnapshots ? ".summary.dat" : ".fits") + "'; out='" + target +
-                            ".tmp'; term='" + term + "'; stamp='" + stamp + "'; control_names='" + control_names +
+                            ".tmp'; term='" + term + "'; stamp='" + stamp + "'; profile_note='" + profile_note +
+                            "'; control_names='" + control_names +
                             "'; control_files='" + control_files + "'\" '" + script + "'";
     if (std::system(cmd.c_str()) != 0) throw PlanError("gnuplot failed on " + script + " (command: " + cmd + ")");
     fs::rename(target + ".tmp", target);
