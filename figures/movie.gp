@@ -1,7 +1,8 @@
-# A movie's frames: block k of `data` is stored frame k (x, y, radius in m; species), drawn in
-# mm to scale as Fig. 1's panels, its time from `times` (one per line). granseg-figure sets dir,
-# data, times, frames_dir, frame_count, width, height, box_x, box_y (mm), stamp.
-set terminal pngcairo size width, height font 'Helvetica,12'
+# A movie's frames, drawn in mm to scale as Fig. 1's panels (c's bronze, p's black).
+# granseg-figure sets dir, width, height, box_x, box_y (mm), stamp and part: a list of frames,
+# each `FRAME = 'file'; TIME = t; OUTPUT = 'png'; @draw` (file: x, y, radius in m; species), so
+# that each worker reads only its own frames' files.
+set terminal pngcairo size width, height font 'Helvetica,14'
 set size ratio -1
 unset key
 set border lw 1
@@ -10,12 +11,10 @@ set xrange [0:box_x]
 set yrange [0:box_y]
 set xlabel 'x (mm)'
 set ylabel 'y (mm)'
-set label 999 stamp at screen 0.995, 0.01 right font ',8' tc rgb 'gray40' front
+set label 999 stamp at screen 0.995, 0.01 right font ',9' tc rgb 'gray40' front
 c_colour = 0xb87333
 p_colour = 0x000000
-do for [k=0:frame_count-1] {
-  set output sprintf('%s/frame%06d.png', frames_dir, k)
-  set title sprintf('t = %.2f s', real(system(sprintf("sed -n '%dp' '%s'", k + 1, times))))
-  plot data index k using ($1*1e3):($2*1e3):($3*1e3):($4 == 1 ? p_colour : c_colour) \
-       with circles fill solid noborder lc rgb variable
-}
+draw = "set output OUTPUT; set title sprintf('t = %.2f s', TIME); " \
+     . "plot FRAME using ($1*1e3):($2*1e3):($3*1e3):($4 == 1 ? p_colour : c_colour) " \
+     . "with circles fill solid noborder lc rgb variable"
+load part

@@ -84,7 +84,9 @@ expect_refused "not in {extxyz,lammps-dump,lammps-data}" --format pdb
 expect_refused "not in {m,mm,um}" --format extxyz --length-unit km
 
 # A movie: as many frames as the run stores, at the size asked for (ffprobe decodes them all).
-"$figure" movie "$work/run.h5" -o "$work/run.mp4" --width 320 --fps 5
+"$figure" movie "$work/run.h5" -o "$work/run.mp4" --width 320 --fps 5 --jobs 2 2> "$work/movie.log"
+grep -q "drawing 11 frames of 575 disks with 2 gnuplot at a time, about [0-9]* s" "$work/movie.log" ||
+  fail "no estimate before the movie: $(cat "$work/movie.log")"
 probe() {
   ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames,width,height -of csv=p=0 "$1"
 }

@@ -160,8 +160,8 @@ void plot(const FigurePlan& plan, const Options& o, const std::string& commit) {
     const std::string cmd = "gnuplot -e \"dir='" + o.source + "/figures/'; data='" + dat + ".dat'; extra='" + dat +
                             (plan.kind == Kind::kSnapshots ? ".summary.dat" : ".fits") + "'; out='" + target +
                             ".tmp'; term='" + term + "'; stamp='" + stamp + "'; profile_note='" + profile_note +
-                            "'; control_names='" + control_names +
-                            "'; control_files='" + control_files + "'\" '" + script + "'";
+                            "'; control_names='" + control_names + "'; control_files='" + control_files + "'\" '" +
+                            script + "'";
     if (std::system(cmd.c_str()) != 0) throw PlanError("gnuplot failed on " + script + " (command: " + cmd + ")");
     fs::rename(target + ".tmp", target);
   }
@@ -603,6 +603,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(64, 7680));
   movie_cmd->add_option("--frames", o.movie.frames,
                         "stored frames FIRST:LAST[:STRIDE], 0-based, inclusive (default: all)");
+  movie_cmd->add_option("-j,--jobs", o.movie.jobs, "gnuplot processes drawing frames at a time")
+      ->check(CLI::Range(1, 256));
   movie_cmd->add_option("--profile", o.profile, "for a figure: quick or paper");
   movie_cmd->add_option("--source", o.source, "source tree");
   movie_cmd->add_option("--cache", o.cache, "run cache (default <source>/runs/cache)");

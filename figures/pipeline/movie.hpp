@@ -13,7 +13,12 @@ struct MovieOptions {
   int width = 1280;    // pixels; the height follows the box's aspect ratio
   std::string frames;  // FIRST:LAST[:STRIDE] of the stored frames, "" = all
   std::string stamp;   // provenance line drawn in a corner
+  int jobs = 1;        // gnuplot processes drawing frames at a time
 };
+
+// The measured cost of drawing one disk of one frame with one gnuplot, s (docs/output.md: 0.7 s
+// a full-tray frame of 9200 disks), for the estimate before a long movie.
+inline constexpr double kSecondsPerDiskFrame = 7.6e-5;
 
 // Writes options.output whole or not at all; returns the number of frames. Throws PlanError
 // on a bad option or a tool that fails (naming it).
