@@ -14,6 +14,23 @@ mkdir -p "$work"
 # The reference: the unchanged scenes at first seeds 1 and 2.
 [ -d "$work/reference" ] || "$figure" reference all --profile "$profile" --make --jobs "$jobs" \
   --out "$work/unchanged" --to "$work/reference" > "$work/reference.log" 2>&1
+# summarise REPORT.md: per figure its outcome (and whether it differs from the committed one)
+# and its drift line.
+summarise() {
+  /usr/bin/python3 - "$1" <<'PY'
+import re, sys
+outcome, drift = {}, {}
+for line in open(sys.argv[1]):
+    m = re.match(r"^\| \[(fig\d+)\]\([^)]*\) \| .*? \| \*\*([^*]+)\*\*(.*?) \| ", line)
+    if m:
+        outcome[m.group(1)] = m.group(2) + ("" if "as expected" in m.group(3) else " (differs)")
+    m = re.match(r"^\| (fig\d+) \| ([^|]+) \| ([^|]*) \|", line)
+    if m:
+        drift[m.group(1)] = m.group(2).strip().strip("*") + ": " + m.group(3).strip()[:160]
+for fig in sorted(outcome, key=lambda f: int(f[3:])):
+    print(f"{fig}\t{outcome[fig]}\t{drift.get(fig, '-')}")
+PY
+}
 # inject NAME PYTHON-EXPRESSION-ON-A-LINE: a copy of the source tree with every scene line changed.
 inject() {
   local name=$1 rule=$2 tree=$work/tree-$1
@@ -49,20 +66,19 @@ PY
   "$figure" report --profile "$profile" --source "$tree" --out "$work/out-$name" --reference "$work/reference" \
     > "$work/report-$name.log" 2>&1 || true
   echo "== $name ($(grep -c . "$work/report-$name.log") report lines; $work/out-$name/REPORT.md)"
-  /usr/bin/python3 - "$work/out-$name/REPORT.md" <<'PY'
-import re, sys
-outcome, drift = {}, {}
-for line in open(sys.argv[1]):
-    m = re.match(r"^\| \[(fig\d+)\]\([^)]*\) \| .*? \| \*\*([^*]+)\*\*(.*?) \| ", line)
-    if m:
-        outcome[m.group(1)] = m.group(2) + ("" if "as expected" in m.group(3) else " (differs)")
-    m = re.match(r"^\| (fig\d+) \| ([^|]+) \| ([^|]*) \|", line)
-    if m:
-        drift[m.group(1)] = m.group(2).strip().strip("*") + ": " + m.group(3).strip()[:160]
-for fig in sorted(outcome, key=lambda f: int(f[3:])):
-    print(f"{fig}\t{outcome[fig]}\t{drift.get(fig, '-')}")
-PY
+  summarise "$work/out-$name/REPORT.md"
 }
 for change in noise damping restitution_pp amplitude update_interval; do
   inject "$change" "$change"
+done
+# The false alarms: the unchanged scenes in other realisations (first seeds 11, 21, ...), judged
+# the same way; every flag here is one a night without a change would raise.
+for seed in ${FALSE_ALARM_SEEDS:-11}; do
+  out=$work/out-unchanged-seed$seed
+  "$figure" make all --profile "$profile" --jobs "$jobs" --no-plot --first-seed "$seed" --cache "$cache" \
+    --out "$out" > "$work/make-unchanged-$seed.log" 2>&1
+  "$figure" report --profile "$profile" --first-seed "$seed" --out "$out" --reference "$work/reference" \
+    > "$work/report-unchanged-$seed.log" 2>&1 || true
+  echo "== unchanged, first seed $seed ($out/$profile-seed$seed/REPORT.md)"
+  summarise "$out/$profile-seed$seed/REPORT.md"
 done
