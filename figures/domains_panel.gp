@@ -8,7 +8,7 @@ set size noratio
 set autoscale x
 set xrange [0:*]
 set xlabel 'time t (s)' offset 0, 0.5
-set key top left font ',12' opaque
+set key top right font ',12' opaque
 unset object
 if (domain_panel eq 'anisotropy') {
   set title 'domain anisotropy L_y / L_x (stripes across the driving: >= 2)' font ',14' offset 0, -0.5

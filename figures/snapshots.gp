@@ -5,7 +5,9 @@
 # panels' rows need, so that no gutter is left beside them.
 box_x = system("sed -n 's/^# box_length_x_m = //p' '".data."' | head -1") * 1e3
 box_y = system("sed -n 's/^# box_length_y_m = //p' '".data."' | head -1") * 1e3
-left = 0.07; right = 0.99; bottom_px = 80.0; top_px = 90.0; row_gap_px = 80.0; col_gap = 0.06
+left = 0.07; right = 0.99; bottom_px = 80.0; top_px = 90.0; row_gap_px = 80.0
+# A domain panel's y label needs room beside the snapshot on its left.
+col_gap = exists("domain_panel") ? 0.08 : 0.05
 panel_w_px = 1400 * (right - left - (cols - 1) * col_gap) / cols
 canvas_px = rows * panel_w_px * box_y / box_x + (rows - 1) * row_gap_px + bottom_px + top_px
 if (term eq 'pdf') {
@@ -18,8 +20,9 @@ set output out
 set multiplot layout rows, cols title title_text \
     margins left, right, bottom_px / canvas_px, 1 - top_px / canvas_px spacing col_gap, row_gap_px / canvas_px
 # The colour key: the c's bronze, the p's black.
-set label 996 "{/:Bold \342\227\217} c (bronze spheres)" at screen 0.70, 1 - 30 / canvas_px left tc rgb c_colour font ',15'
-set label 995 "{/:Bold \342\227\217} p (poppy seeds)" at screen 0.86, 1 - 30 / canvas_px left tc rgb p_colour font ',15'
+# The colour key under the profile note, clear of the title.
+set label 996 "{/:Bold \342\227\217} c (bronze spheres)" at screen 0.005, 1 - 48 / canvas_px left tc rgb c_colour font ',14'
+set label 995 "{/:Bold \342\227\217} p (poppy seeds)" at screen 0.16, 1 - 48 / canvas_px left tc rgb p_colour font ',14'
 set label 998 at screen 0.005, 1 - 20 / canvas_px
 set size ratio -1
 unset key
