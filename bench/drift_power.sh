@@ -5,7 +5,8 @@
 # reference of that profile (two realisations of the unchanged scenes). Prints, per change, each
 # figure's outcome change and drift; the table in docs/figures.md comes from it.
 #   bash bench/drift_power.sh [BUILD] [PROFILE] [JOBS] [WORK]   (defaults build quick 2 /tmp/granseg-power)
-# Cost at quick: about 11 core-minutes per change and 11 for the reference's second realisation.
+# Cost at quick: about 11 core-minutes per change, per unchanged realisation and for the
+# reference's second realisation.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}; profile=${2:-quick}; jobs=${3:-2}; work=${4:-/tmp/granseg-power}
@@ -73,7 +74,7 @@ for change in noise damping restitution_pp amplitude update_interval; do
 done
 # The false alarms: the unchanged scenes in other realisations (first seeds 11, 21, ...), judged
 # the same way; every flag here is one a night without a change would raise.
-for seed in ${FALSE_ALARM_SEEDS:-11}; do
+for seed in ${FALSE_ALARM_SEEDS:-11 21}; do
   out=$work/out-unchanged-seed$seed
   "$figure" make all --profile "$profile" --jobs "$jobs" --no-plot --first-seed "$seed" --cache "$cache" \
     --out "$out" > "$work/make-unchanged-$seed.log" 2>&1
