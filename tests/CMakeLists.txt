@@ -136,6 +136,13 @@ target_compile_definitions(test_claims PRIVATE GRANSEG_SOURCE_DIR="${PROJECT_SOU
 add_test(NAME test_claims COMMAND test_claims)
 set_tests_properties(test_claims PROPERTIES LABELS "figures;unit")
 
+# The plan's cost model: its schedule and the form of its estimate.
+add_executable(test_cost_model test_cost_model.cpp)
+target_link_libraries(test_cost_model PRIVATE granseg_figures GTest::gtest_main granseg_warnings)
+target_compile_definitions(test_cost_model PRIVATE GRANSEG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME test_cost_model COMMAND test_cost_model)
+set_tests_properties(test_cost_model PROPERTIES LABELS "figures;unit")
+
 # The nightly's drift check against committed reference measures, with its negative controls.
 add_executable(test_drift test_drift.cpp)
 target_link_libraries(test_drift PRIVATE granseg_figures GTest::gtest_main granseg_warnings)
