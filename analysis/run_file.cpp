@@ -215,8 +215,10 @@ std::string read_rows(hid_t file, const std::string& name, Row row) {
   return why;
 }
 
-bool ends_with(const std::string& text, const std::string& end) {
-  return text.size() >= end.size() && text.compare(text.size() - end.size(), end.size(), end) == 0;
+// Whether a dataset's group is the positions' or the velocities' (stored every position_every frames).
+bool particle_series(const std::string& dataset) {
+  const std::string group = dataset.substr(0, dataset.rfind('/'));
+  return group == run_layout::kPosition || group == run_layout::kVelocity;
 }
 
 }  // namespace
@@ -242,10 +244,8 @@ std::string run_file_damage(const std::string& path) {
     const std::string velocity = run_layout::value_of(run_layout::kVelocity);
     std::map<std::string, hsize_t> rows;  // time-series dataset -> rows
     for (const std::string& name : dataset_paths(file)) {
-      const bool analysis = name.rfind("/analysis/", 0) == 0;  // written afterwards, by granseg analyze
-      const bool particles =
-          name.rfind("/particles/all/position/", 0) == 0 || name.rfind("/particles/all/velocity/", 0) == 0;
-      const double stride = particles ? timing.position_every : 1;
+      const bool analysis = name.starts_with("/analysis/");  // written afterwards, by granseg analyze
+      const double stride = particle_series(name) ? timing.position_every : 1;
       hsize_t count = 0;
       const std::string why = read_rows(file, name, [&](hsize_t k, const std::vector<double>& row) -> std::string {
         count = k + 1;
@@ -259,23 +259,22 @@ std::string run_file_damage(const std::string& path) {
                                       row[i + 1] <= scene.box.length_y))
               return at + " puts particle " + std::to_string(i / 2) + " outside the box";
           }
-        if (ends_with(name, "/step") && row.size() == 1 && row[0] != k * stride)
+        if (name.ends_with("/step") && row.size() == 1 && row[0] != k * stride)
           return at + " is step " + std::to_string(row[0]) + ", not " + std::to_string(k * stride) + " (a gap)";
-        if (ends_with(name, "/time") && row.size() == 1 &&
+        if (name.ends_with("/time") && row.size() == 1 &&
             !(std::abs(row[0] - k * stride * timing.t_takedata) <= 1e-9 * (1 + row[0])))
           return at + " is t = " + std::to_string(row[0]) + " s, not step times t_takedata";
         return "";
       });
       if (!why.empty()) return why;
-      if (!analysis && (ends_with(name, "/step") || ends_with(name, "/time") || ends_with(name, "/value")))
+      if (!analysis && (name.ends_with("/step") || name.ends_with("/time") || name.ends_with("/value")))
         rows[name] = count;
     }
     // Every series as long as its step and time, and the frames reaching the run's end.
     const auto frames = static_cast<hsize_t>(std::floor(timing.duration / timing.t_takedata * (1 + 1e-12))) + 1;
     for (const auto& [name, n] : rows) {
-      const std::string group = name.substr(0, name.rfind('/'));
-      const bool particles = group == run_layout::kPosition || group == run_layout::kVelocity;
-      const hsize_t expected = particles ? (frames + timing.position_every - 1) / timing.position_every : frames;
+      const hsize_t expected =
+          particle_series(name) ? (frames + timing.position_every - 1) / timing.position_every : frames;
       if (n != expected)
         return name + " holds " + std::to_string(n) + " rows, not the " + std::to_string(expected) +
                " frames of a run of " + std::to_string(timing.duration) + " s (cut short?)";

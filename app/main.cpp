@@ -39,6 +39,11 @@ struct RunArgs {
   std::string author = H5mdWriter::kDefaultAuthor;  // H5MD's /h5md/author/name
 };
 
+// The run file: -o, or <scene>.h5 in the working directory when -o is not given.
+std::string run_file_of(const RunArgs& a) {
+  return a.output_given ? a.output : std::filesystem::path(a.scene_path).stem().string() + ".h5";
+}
+
 // Makes the output's directories (as the README's `-o runs/c060.h5` expects of a fresh clone)
 // and takes the output's lock, since a second run to the same file would write the same .part.
 // False if another run holds it.
@@ -160,7 +165,7 @@ int run(const RunArgs& a) {
   Scene scene = load_scene(a.scene_path);
   if (a.seed >= 0) scene.seed = static_cast<std::uint64_t>(a.seed);
   if (a.duration > 0) scene.timing.duration = a.duration;
-  const std::string out = a.output_given ? a.output : std::filesystem::path(a.scene_path).stem().string() + ".h5";
+  const std::string out = run_file_of(a);
   check_output_path(out, scene);
   if (!a.force) check_cost(scene, a.measure);
   check_skin(a.skin, scene);
@@ -343,8 +348,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "granseg: error: %s\n", e.what());
     return 2;
   } catch (const StorageError& e) {
-    const bool resumable = std::filesystem::exists(H5mdWriter::checkpoint_path(
-        ra.output.empty() ? std::filesystem::path(ra.scene_path).stem().string() + ".h5" : ra.output));
+    const bool resumable = std::filesystem::exists(H5mdWriter::checkpoint_path(run_file_of(ra)));
     std::fprintf(stderr, "granseg: error: %s; %s\n", e.what(),
                  resumable
                      ? "the run is kept up to its last checkpoint: make room, then run the same command with --resume"

@@ -7,6 +7,7 @@
 
 #include "sim/granseg_version.hpp"
 #include "sim/hdf5_write.hpp"
+#include "sim/neighbours.hpp"
 #include "sim/run_file_layout.hpp"
 
 namespace granseg {
@@ -112,44 +113,24 @@ void check_restored_values(const Scene& scene, const Checkpoint& cp, const PartR
   // Centres at the checkpoint's time, inside the box (the end walls move by their amplitude).
   std::vector<double> x(n), y(n);
   const double reach_x = scene.tray.end_walls_move ? scene.tray.end_wall_amplitude : 0;
-  double r_max = 0;
   for (std::size_t i = 0; i < n; ++i) {
     x[i] = s.x[i] + s.vx[i] * (t - s.t_pos[i]);
     y[i] = s.y[i] + s.vy[i] * (t - s.t_pos[i]);
-    r_max = std::max(r_max, scene.species[s.species[i]].radius);
     if (!(x[i] >= -reach_x && x[i] <= scene.box.length_x + reach_x && y[i] >= 0 && y[i] <= scene.box.length_y))
       read.fail("checkpoint/x", "and y put particle " + std::to_string(i) + " at (" + std::to_string(x[i]) + ", " +
                                     std::to_string(y[i]) + ") m at t = " + std::to_string(t) + " s, outside the box");
   }
-  // No two disks overlap by more than round-off (the engine keeps contacts to 1e-12 m): pairs
-  // found through a grid of cells one largest diameter wide.
-  const double cell = 2 * r_max;
-  const auto cells_x = static_cast<std::size_t>(std::max(1.0, std::ceil((scene.box.length_x + 2 * reach_x) / cell)));
-  const auto cells_y = static_cast<std::size_t>(std::max(1.0, std::ceil(scene.box.length_y / cell)));
-  auto cell_of = [&](std::size_t i) {
-    const auto cx = std::min(cells_x - 1, static_cast<std::size_t>((x[i] + reach_x) / cell));
-    const auto cy = std::min(cells_y - 1, static_cast<std::size_t>(y[i] / cell));
-    return std::pair<std::size_t, std::size_t>{cx, cy};
-  };
-  std::vector<std::vector<std::uint32_t>> grid(cells_x * cells_y);
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto [cx, cy] = cell_of(i);
-    grid[cy * cells_x + cx].push_back(static_cast<std::uint32_t>(i));
-  }
+  // No two disks overlap by more than round-off (the engine keeps contacts to 1e-12 m): the
+  // Verlet list with a negative skin lists exactly the pairs that overlap by more.
   constexpr double kOverlapAllowed = 1e-9;  // m: a thousand times the engine's round-off
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto [cx, cy] = cell_of(i);
-    for (std::size_t gy = cy == 0 ? 0 : cy - 1; gy <= std::min(cells_y - 1, cy + 1); ++gy)
-      for (std::size_t gx = cx == 0 ? 0 : cx - 1; gx <= std::min(cells_x - 1, cx + 1); ++gx)
-        for (const std::uint32_t j : grid[gy * cells_x + gx]) {
-          if (j <= i) continue;
-          const double reach = scene.species[s.species[i]].radius + scene.species[s.species[j]].radius;
-          const double dx = x[i] - x[j], dy = y[i] - y[j];
-          if (dx * dx + dy * dy < (reach - kOverlapAllowed) * (reach - kOverlapAllowed))
-            read.fail("checkpoint/x", "and y overlap particles " + std::to_string(i) + " and " + std::to_string(j) +
-                                          " by " + std::to_string(reach - std::sqrt(dx * dx + dy * dy)) + " m");
-        }
-  }
+  const std::vector<double> radius = {scene.species[kC].radius, scene.species[kP].radius};
+  VerletList overlapping;
+  overlapping.build(x, y, s.species, {scene.box.length_x, scene.box.length_y, &radius}, -kOverlapAllowed);
+  overlapping.for_each_pair([&](std::uint32_t i, std::uint32_t j) {
+    const double gap = std::hypot(x[i] - x[j], y[i] - y[j]) - radius[s.species[i]] - radius[s.species[j]];
+    read.fail("checkpoint/x", "and y overlap particles " + std::to_string(i) + " and " + std::to_string(j) + " by " +
+                                  std::to_string(-gap) + " m");
+  });
 }
 
 }  // namespace

@@ -200,18 +200,6 @@ int make(const Options& o, const std::string& granseg) {
   return 0;
 }
 
-// Core-seconds as the plan shows them: seconds below 100, then minutes or hours.
-std::string core_time(double seconds) {
-  char b[32];
-  if (seconds < 100)
-    std::snprintf(b, sizeof b, "%.3g core-s", seconds);
-  else if (seconds < 6000)
-    std::snprintf(b, sizeof b, "%.1f core-min", seconds / 60);
-  else
-    std::snprintf(b, sizeof b, "%.2f core-h", seconds / 3600);
-  return b;
-}
-
 int show_plan(const Options& o) {
   std::map<std::string, std::pair<double, bool>> runs;  // key -> estimated core-s, to simulate
   for (const auto& id : expand(o, true)) {
@@ -225,7 +213,7 @@ int show_plan(const Options& o) {
                     !stale.empty() ? "stale"
                     : cached       ? "cached"
                                    : "missing",
-                    r->compacity, r->particles, r->duration, core_time(r->cost).c_str(), r->label.c_str(),
+                    r->compacity, r->particles, r->duration, core_time_text(r->cost).c_str(), r->label.c_str(),
                     stale.empty() ? "" : ("  (" + stale + ")").c_str());
         runs[r->hash] = {r->cost, !cached};
       }
@@ -242,7 +230,7 @@ int show_plan(const Options& o) {
   std::printf(
       "plan: %zu runs, %zu to simulate: about %s (%s for every run), %.2f h wall with --jobs %d "
       "(the cost model of docs/performance.md)\n",
-      runs.size(), todo.size(), core_time(to_simulate).c_str(), core_time(all).c_str(),
+      runs.size(), todo.size(), core_time_text(to_simulate).c_str(), core_time_text(all).c_str(),
       estimated_wall_seconds(todo, o.jobs) / 3600, o.jobs);
   return 0;
 }
@@ -469,9 +457,8 @@ int report_drift(const Options& o, std::ofstream& f, std::map<std::string, std::
 
 // A figure's runs and its controls' (each once): how many, their estimated cost, and the measured
 // wall times of those cached.
-void add_costs(const std::string& id, const Options& o, PageFigure* page) {
+void add_costs(const std::vector<FigurePlan>& plans, const Options& o, PageFigure* page) {
   std::map<std::string, const RunSpec*> runs;
-  const std::vector<FigurePlan> plans = plans_with_controls(id, o);
   for (const FigurePlan& plan : plans)
     for (const RunSpec* r : plan.all_runs()) runs[r->hash] = r;
   page->runs = static_cast<int>(runs.size());
@@ -490,7 +477,8 @@ void add_costs(const std::string& id, const Options& o, PageFigure* page) {
 PageFigure page_figure(const std::string& id, const Verdict& v, const std::string& differs, const Options& o) {
   PageFigure p;
   p.id = id;
-  p.title = plans_with_controls(id, o).front().title;
+  const std::vector<FigurePlan> plans = plans_with_controls(id, o);
+  p.title = plans.front().title;
   p.verdict = v;
   p.expectation = differs.empty() ? "as expected" : "differs: " + differs;
   const fs::path page_dir = plot_dir(o);
@@ -507,7 +495,7 @@ PageFigure page_figure(const std::string& id, const Verdict& v, const std::strin
     const std::string control_table = control_data_dir(data_dir(o), c.name) + "/" + id + ".dat";
     if (fs::exists(control_table)) p.links.emplace_back("control " + c.name + " table", relative(control_table));
   }
-  add_costs(id, o, &p);
+  add_costs(plans, o, &p);
   return p;
 }
 

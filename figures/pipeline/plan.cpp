@@ -35,6 +35,17 @@ double estimated_core_seconds(const Scene& scene) {
   return kSecondsPerParticleWindow * scene.particle_count() * windows + kSecondsPerEvent * events;
 }
 
+std::string core_time_text(double seconds) {
+  char b[32];
+  if (seconds < 100)
+    std::snprintf(b, sizeof b, "%.3g core-s", seconds);
+  else if (seconds < 6000)
+    std::snprintf(b, sizeof b, "%.1f core-min", seconds / 60);
+  else
+    std::snprintf(b, sizeof b, "%.2f core-h", seconds / 3600);
+  return b;
+}
+
 double estimated_wall_seconds(std::vector<double> core_seconds, int jobs) {
   std::sort(core_seconds.begin(), core_seconds.end(), std::greater<>());
   std::vector<double> slot(static_cast<std::size_t>(std::max(jobs, 1)), 0.0);

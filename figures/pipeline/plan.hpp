@@ -37,6 +37,8 @@ struct RunSpec {
 // The measured cost model (docs/performance.md, refitted by bench/fit_cost_model.py): core-seconds
 // of a run on this project's machine, from its update windows and the events its compacity gives.
 double estimated_core_seconds(const Scene& scene);
+// Core-seconds as plan, make and the report page show them: seconds below 100, then minutes or hours.
+std::string core_time_text(double seconds);
 // The wall time of runs of these core-seconds, `jobs` at a time, dearest first into the slot that
 // frees first (as the local runner starts them).
 double estimated_wall_seconds(std::vector<double> core_seconds, int jobs);

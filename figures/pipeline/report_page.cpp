@@ -37,15 +37,6 @@ std::string outcome_span(const std::string& word) {
   return "<span class=\"outcome " + outcome_class(word) + "\">" + html_escaped(word) + "</span>";
 }
 
-std::string hours(double seconds) {
-  char b[48];
-  if (seconds < 6000)
-    std::snprintf(b, sizeof b, "%.1f core-min", seconds / 60);
-  else
-    std::snprintf(b, sizeof b, "%.2f core-h", seconds / 3600);
-  return b;
-}
-
 constexpr const char* kStyle = R"(
 body { font-family: "DejaVu Sans", Helvetica, Arial, sans-serif; margin: 2em auto; max-width: 72em;
        color: #222; line-height: 1.4; padding: 0 1em; }
@@ -80,9 +71,9 @@ void summary_table(std::ostringstream& h, const ReportPage& page) {
       << "</td><td>" << outcome_span(figure_outcome_name(f.verdict.outcome)) << "</td><td"
       << (f.expectation == "as expected" ? "" : " class=\"differs\"") << ">" << html_escaped(f.expectation)
       << "</td><td>" << html_escaped(f.drift.empty() ? "not compared" : f.drift.substr(0, f.drift.find(':')))
-      << "</td><td>" << f.runs << "</td><td>" << hours(f.estimated_core_s) << " estimated"
+      << "</td><td>" << f.runs << "</td><td>" << core_time_text(f.estimated_core_s) << " estimated"
       << (f.measured_runs > 0
-              ? "; " + hours(f.measured_core_s) + " measured (" + std::to_string(f.measured_runs) + " runs)"
+              ? "; " + core_time_text(f.measured_core_s) + " measured (" + std::to_string(f.measured_runs) + " runs)"
               : "")
       << "</td></tr>\n";
   }

@@ -252,9 +252,10 @@ int run_missing(const std::vector<const RunSpec*>& runs, const PlanPaths& paths,
   std::vector<double> costs;
   for (const RunSpec* r : todo) estimate += r->cost, costs.push_back(r->cost);
   std::fprintf(stderr,
-               "granseg-figure: %zu runs to simulate (%zu cached), %d at a time: about %.1f core-min, %.0f min wall "
+               "granseg-figure: %zu runs to simulate (%zu cached), %d at a time: about %s, %.0f min wall "
                "(the cost model of docs/performance.md)\n",
-               total, cached, options.jobs, estimate / 60, estimated_wall_seconds(costs, options.jobs) / 60);
+               total, cached, options.jobs, core_time_text(estimate).c_str(),
+               estimated_wall_seconds(costs, options.jobs) / 60);
   // Dearest first, so that the last run to finish is a short one and no job slot idles long.
   std::stable_sort(todo.begin(), todo.end(), [](const RunSpec* a, const RunSpec* b) { return a->cost > b->cost; });
   for (const RunSpec* r : todo) write_atomically(run_scene_path(paths, *r), r->scene_text);
