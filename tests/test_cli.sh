@@ -11,8 +11,8 @@ set +e
 msg=$("$granseg" run "$data/bad_mass.toml" -o "$work/bad.h5" 2>&1); rc=$?
 set -e
 [ $rc -eq 2 ] || fail "bad scene gave exit code $rc"
-echo "$msg" | grep -q "bad_mass.toml" || fail "message lacks the file: $msg"
-echo "$msg" | grep -q "'species.c.mass' = -1 is out of range: allowed (0, inf) kg" || fail "message lacks key/range: $msg"
+grep -q "bad_mass.toml" <<< "$msg" || fail "message lacks the file: $msg"
+grep -q "'species.c.mass' = -1 is out of range: allowed (0, inf) kg" <<< "$msg" || fail "message lacks key/range: $msg"
 [ ! -e "$work/bad.h5" ] && [ ! -e "$work/bad.h5.part" ] || fail "bad scene left output"
 
 # Command-line mistakes: exit code 2 (as a bad scene), a message that names the mistake and
@@ -21,7 +21,7 @@ refused() {  # EXPECTED-TEXT ARGS...
   local expected=$1; shift
   set +e; msg=$("$granseg" "$@" 2>&1); rc=$?; set -e
   [ $rc -eq 2 ] || fail "granseg $*: exit code $rc (expected 2): $msg"
-  echo "$msg" | grep -qF -- "$expected" || fail "granseg $*: message lacks '$expected': $msg"
+  grep -qF -- "$expected" <<< "$msg" || fail "granseg $*: message lacks '$expected': $msg"
   [ "${#msg}" -lt 400 ] || fail "granseg $*: a message of ${#msg} characters: $msg"
 }
 refused "unknown command 'runn' (commands: run, info, analyze, fit, export)" runn "$data/small.toml"
@@ -49,8 +49,8 @@ summary=$("$granseg" run "$data/small.toml" -o "$work/whole.h5" -q --checkpoint-
 echo "$summary" | sed -n -E 's/.*\(([0-9.e+-]+) s simulated.*, ([0-9]+) events = ([0-9.e+-]+) per simulated s.*/\1 \2 \3/p' |
   awk '{ ok = $1 > 0 && $2 > 0 && ($3 - $2 / $1) ^ 2 < (1e-3 * $3) ^ 2 } END { exit !ok }' ||
   fail "no events per simulated second in: $summary"
-h5dump -a /h5md/version "$work/whole.h5" | grep -q "1, 1" || fail "no H5MD version"
-h5dump -a /parameters/complete "$work/whole.h5" | grep -q "(0): 1" || fail "not marked complete"
+h5dump -a /h5md/version "$work/whole.h5" | grep "1, 1" > /dev/null || fail "no H5MD version"
+h5dump -a /parameters/complete "$work/whole.h5" | grep "(0): 1" > /dev/null || fail "not marked complete"
 frames=$(h5dump -H -d /particles/all/position/value "$work/whole.h5" | grep -o 'DATASPACE  SIMPLE { ( [0-9]*' | grep -o '[0-9]*$')
 [ "$frames" -eq 11 ] || fail "expected 11 frames (t = 0, 0.1, ..., 1), got $frames"
 
@@ -58,7 +58,7 @@ frames=$(h5dump -H -d /particles/all/position/value "$work/whole.h5" | grep -o '
 h5dump -p -H -d /particles/all/position/value "$work/whole.h5" | grep -A4 FILTERS | tr '\n' ' ' |
   grep -q "PREPROCESSING SHUFFLE.*COMPRESSION DEFLATE.*CHECKSUM FLETCHER32" || fail "positions are not shuffled, deflated, checksummed"
 "$granseg" run "$data/small.toml" -o "$work/authored.h5" -q --duration 0.05 --author "A. Tester" 2> /dev/null
-h5dump -a /h5md/author/name "$work/authored.h5" | grep -q '"A. Tester"' || fail "--author is not the H5MD author"
+h5dump -a /h5md/author/name "$work/authored.h5" | grep '"A. Tester"' > /dev/null || fail "--author is not the H5MD author"
 
 # An output in directories that do not exist yet (as the README's -o runs/c060.h5 from a fresh
 # clone) gets them.
@@ -108,7 +108,7 @@ set +e
 msg=$("$granseg" run "$data/small_long.toml" -o "$work/resumed.h5" -q --checkpoint-every 0.25 --seed 99 --resume 2>&1); rc=$?
 set -e
 [ $rc -ne 0 ] || fail "resuming with another seed was accepted"
-echo "$msg" | grep -q "resumed.h5.part: parameters/scene differs" || fail "refusal does not name the file and item: $msg"
+grep -q "resumed.h5.part: parameters/scene differs" <<< "$msg" || fail "refusal does not name the file and item: $msg"
 cmp -s "$work/resumed.h5.part" "$work/before_refusal.part" || fail "the refused resume changed the .part"
 cmp -s "$work/resumed.h5.checkpoint" "$work/before_refusal.checkpoint" || fail "the refused resume changed the checkpoint"
 # So is a resume that would add other in-situ series than the killed run did.
@@ -116,7 +116,7 @@ set +e
 msg=$("$granseg" run "$data/small_long.toml" -o "$work/resumed.h5" -q --checkpoint-every 0.25 --measure W --resume 2>&1); rc=$?
 set -e
 [ $rc -ne 0 ] || fail "resuming with another --measure was accepted"
-echo "$msg" | grep -q "resumed.h5.part: parameters/insitu_measures is '', but this command measures 'W'" ||
+grep -q "resumed.h5.part: parameters/insitu_measures is '', but this command measures 'W'" <<< "$msg" ||
   fail "refusal does not name the measures: $msg"
 cmp -s "$work/resumed.h5.part" "$work/before_refusal.part" || fail "the refused resume changed the .part"
 [ ! -e "$work/resumed.h5" ] || fail "the refused resume left a complete file"
@@ -128,9 +128,9 @@ set +e
 msg=$("$granseg" run "$data/small_long.toml" -o "$work/resumed.h5" -q --checkpoint-every 0.25 --resume 2>&1); rc=$?
 set -e
 [ $rc -ne 0 ] || fail "resuming a torn .part was accepted"
-echo "$msg" | grep -q "cannot resume: $work/resumed.h5.part is not a readable HDF5 file.*run afresh, without --resume" ||
+grep -q "cannot resume: $work/resumed.h5.part is not a readable HDF5 file.*run afresh, without --resume" <<< "$msg" ||
   fail "no plain refusal of a torn .part: $msg"
-echo "$msg" | grep -q "HDF5-DIAG" && fail "HDF5's error stack printed for a torn .part: $msg"
+grep -q "HDF5-DIAG" <<< "$msg" && fail "HDF5's error stack printed for a torn .part: $msg"
 mv "$work/kept.part" "$work/resumed.h5.part"
 "$granseg" run "$data/small_long.toml" -o "$work/resumed.h5" -q --checkpoint-every 0.25 --resume
 h5diff "$work/long.h5" "$work/resumed.h5" /particles/all/position/value || fail "resumed positions differ"
@@ -148,7 +148,7 @@ msg=$("$granseg" run "$data/small.toml" -o "$work/busy.h5" -q 2>&1); rc=$?
 set -e
 wait $pid || fail "the first run to busy.h5 failed"
 [ $rc -eq 75 ] || fail "a second run to a file being written gave exit code $rc: $msg"
-echo "$msg" | grep -q "another granseg is writing $work/busy.h5 (it holds $work/busy.h5.lock)" || fail "no lock named in: $msg"
+grep -q "another granseg is writing $work/busy.h5 (it holds $work/busy.h5.lock)" <<< "$msg" || fail "no lock named in: $msg"
 h5diff "$work/long.h5" "$work/busy.h5" /particles/all/position/value || fail "the second run changed the first's output"
 [ ! -e "$work/busy.h5.lock" ] || fail "the finished run left its lock"
 

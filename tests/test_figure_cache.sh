@@ -42,7 +42,7 @@ plan fig5 --first-seed 11 | awk '/#/ {print $1}' | sort > "$work/keys.seed11"
 # quick profile: 3 runs at each of 10 compacities
 [ "$(wc -l < "$work/keys.seed11")" -eq 30 ] || fail "fig5 should plan 30 runs with --first-seed 11"
 [ -z "$(comm -12 "$work/keys.default" "$work/keys.seed11")" ] || fail "--first-seed 11 reused default runs"
-plan fig5 --first-seed 11 | grep -q 'C=0.401 #12' || fail "the second run of a point should have seed 12"
+plan fig5 --first-seed 11 | grep 'C=0.401 #12' > /dev/null || fail "the second run of a point should have seed 12"
 
 # A figure's outcome from a hand-made Fig. 10 table that stays mixed at every C (segregated_high
 # fails) and its control's: "not reproduced"; check exits 0 where outcomes.toml expects that, 1
@@ -66,13 +66,13 @@ judge() {
 }
 judge '[judging]
 fig10 = { outcome = "not reproduced", measured = "test" }'
-[ $rc -eq 0 ] && echo "$out" | grep -q '^fig10: not reproduced: fails: segregated_high' || fail "as expected: rc $rc, $out"
+[ $rc -eq 0 ] && grep -q '^fig10: not reproduced: fails: segregated_high' <<< "$out" || fail "as expected: rc $rc, $out"
 judge '[judging]
 fig10 = { outcome = "reproduced", measured = "test" }'
-[ $rc -eq 1 ] && echo "$out" | grep -q 'computed not reproduced, expected reproduced (.*outcomes.toml:2' ||
+[ $rc -eq 1 ] && grep -q 'computed not reproduced, expected reproduced (.*outcomes.toml:2' <<< "$out" ||
   fail "a differing outcome: rc $rc, $out"
 judge '[other]'
-[ $rc -eq 1 ] && echo "$out" | grep -q 'no expected outcome for fig10 at profile judging' || fail "no expectation: rc $rc, $out"
+[ $rc -eq 1 ] && grep -q 'no expected outcome for fig10 at profile judging' <<< "$out" || fail "no expectation: rc $rc, $out"
 # A profile that extends another takes its committed outcomes where it has none of its own.
 printf 'extends = "judging"\ndescription = "test"\n' > "$work/paper_params/profiles/judging2.toml"
 cp -r "$work/out/judging" "$work/out/judging2"
@@ -83,23 +83,23 @@ set +e; out=$("$figure" check fig10 --profile judging2 --source "$work" --out "$
 rm "$work/paper_params/profiles/judging2.toml"
 judge '[judging]
 fig10 = { outcome = "passes", measured = "test" }'
-[ $rc -eq 2 ] && echo "$out" | grep -q "outcomes.toml:2: key 'judging.fig10.outcome' must be" || fail "a bad word: rc $rc, $out"
+[ $rc -eq 2 ] && grep -q "outcomes.toml:2: key 'judging.fig10.outcome' must be" <<< "$out" || fail "a bad word: rc $rc, $out"
 # The controls alone: the control table is as mixed as the figure's, so it fails its condition;
 # where the figure is not expected to be reproduced its controls are not required to (77).
 judge '[judging]
 fig10 = { outcome = "not reproduced", measured = "test" }'
 set +e; out=$("$figure" check fig10 --controls --profile judging --source "$work" --out "$work/out" 2>&1); rc=$?; set -e
-[ $rc -eq 77 ] && echo "$out" | grep -q 'control p_undriven (fails the mechanism)' || fail "controls: rc $rc, $out"
+[ $rc -eq 77 ] && grep -q 'control p_undriven (fails the mechanism)' <<< "$out" || fail "controls: rc $rc, $out"
 for note in known_discrepancy realisation_dependent; do
   printf 'description = "test"\n[fig10.%s]\nsegregated_high = "test"\n' $note > "$work/paper_params/profiles/judging.toml"
   set +e; out=$(plan fig10 --profile judging 2>&1); rc=$?; set -e
-  echo "$out" | grep -q "unknown key 'fig10.$note'" || fail "a profile note $note was accepted: $out"
+  grep -q "unknown key 'fig10.$note'" <<< "$out" || fail "a profile note $note was accepted: $out"
 done
 
 set +e
 msg=$("$figure" make fig99 --source "$work" --cache "$work/cache" 2>&1); rc=$?
 set -e
-[ $rc -eq 2 ] && echo "$msg" | grep -q "figures.toml: no figure 'fig99'" || fail "bad figure: rc $rc, $msg"
+[ $rc -eq 2 ] && grep -q "figures.toml: no figure 'fig99'" <<< "$msg" || fail "bad figure: rc $rc, $msg"
 # check and plan refuse a figure that make refuses, with the same message and exit code.
 # plan (as make) also takes the sensitivity studies; check refuses them (they have no claim).
 for cmd in check plan; do
@@ -107,18 +107,18 @@ for cmd in check plan; do
   [ $cmd = plan ] && allowed="(allowed: fig1 ... fig15, or all; studies.toml's study5 ... study14, or studies)"
   for bad in fig99 FIG5 study99; do
     set +e; msg=$("$figure" $cmd $bad --source "$work" --out "$work/out" 2>&1); rc=$?; set -e
-    [ $rc -eq 2 ] && echo "$msg" | grep -qF "figures.toml: no figure '$bad' $allowed" ||
+    [ $rc -eq 2 ] && grep -qF "figures.toml: no figure '$bad' $allowed" <<< "$msg" ||
       fail "$cmd $bad: rc $rc, $msg"
   done
 done
 set +e; msg=$("$figure" check study10 --source "$work" --out "$work/out" 2>&1); rc=$?; set -e
-[ $rc -eq 2 ] && echo "$msg" | grep -q "a study has no claim" || fail "check study10: rc $rc, $msg"
-"$figure" plan studies --source "$work" --cache "$work/cache" | grep -q "^study14: " || fail "plan studies"
+[ $rc -eq 2 ] && grep -q "a study has no claim" <<< "$msg" || fail "check study10: rc $rc, $msg"
+"$figure" plan studies --source "$work" --cache "$work/cache" | grep "^study14: " > /dev/null || fail "plan studies"
 set +e; msg=$("$figure" check fig5 --bogus 2>&1); rc=$?; set -e
 [ $rc -eq 2 ] || fail "a bad option: rc $rc, $msg"
-"$figure" --version | grep -q "(model [0-9]*)" || fail "granseg-figure --version"
+"$figure" --version | grep "(model [0-9]*)" > /dev/null || fail "granseg-figure --version"
 set +e
 msg=$("$figure" make fig5 --profile bogus --source "$work" --cache "$work/cache" 2>&1); rc=$?
 set -e
-[ $rc -eq 2 ] && echo "$msg" | grep -q "profiles/bogus.toml: no such profile" || fail "bad profile: rc $rc, $msg"
+[ $rc -eq 2 ] && grep -q "profiles/bogus.toml: no such profile" <<< "$msg" || fail "bad profile: rc $rc, $msg"
 echo "1 passed, 0 failed"

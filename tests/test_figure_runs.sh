@@ -86,7 +86,7 @@ h5diff -q "$run" "$work/fresh.h5" /particles /particles || fail "the run from th
 two=$(sed -n 's/^# source \([^ ]*\) .*fig4 C=0.401 #2.*/\1/p' "$work/out/two/fig4.dat" | head -1)
 [ -f "$two" ] && [ "$two" != "$run" ] || fail "no second run to copy: '$two'"
 cp "$two" "$run"
-"$figure" plan fig4 --profile one --source "$work" --cache "$work/cache" | grep -q "stale .*another scene or seed" ||
+"$figure" plan fig4 --profile one --source "$work" --cache "$work/cache" | grep "stale .*another scene or seed" > /dev/null ||
   fail "plan does not show the copied run as stale"
 make one
 grep -q "warning: $run: its stored scene is not the one of fig4 C=0.401 #1.*running fig4 C=0.401 #1 again" "$work/one.log" ||
@@ -106,7 +106,7 @@ untrusted() {  # EXPECTED-WARNING: after the file at the key was damaged
   grep -q "warning: $run: $1" "$work/one.log" || { cat "$work/one.log"; fail "damage not seen: expected '$1'"; }
   h5diff -q "$run" "$work/fresh.h5" /particles /particles || fail "the rerun after '$1' differs"
 }
-"$figure" plan fig4 --profile one --source "$work" --cache "$work/cache" | grep -q "cached .*fig4 C=0.401 #1" ||
+"$figure" plan fig4 --profile one --source "$work" --cache "$work/cache" | grep "cached .*fig4 C=0.401 #1" > /dev/null ||
   fail "the rerun is not cached"
 [ -f "$run.verified" ] || fail "a run that passed its checks has no stamp"
 "$granseg" run "${run%.h5}.toml" -o "$run" -q 2> /dev/null  # the key's scene, without --measure W

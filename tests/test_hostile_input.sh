@@ -36,7 +36,7 @@ expect 2 "unknown key 'kkkkkkkkkk" info "$hostile/key_200000_characters.toml"
 grep -q "(200000 characters)" "$work/err" || fail "the long key is not cut: $(head -c 300 "$work/err")"
 # An integer literal where a float is wanted, past 2^53, is a number like any other.
 expect 0 "" info "$hostile/integer_beyond_2_53.toml"
-"$granseg" info "$hostile/integer_beyond_2_53.toml" | grep -q "noise_y = 9007199254740992.0" || fail "the large integer was not read"
+"$granseg" info "$hostile/integer_beyond_2_53.toml" | grep "noise_y = 9007199254740992.0" > /dev/null || fail "the large integer was not read"
 
 # What the model cannot represent, refused with the key, its line and the allowed range.
 expect 2 "tray_frequency_1MHz.toml:4: key 'tray.frequency' = 1e+06 Hz is out of range" \

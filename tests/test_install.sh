@@ -15,7 +15,7 @@ for f in bin/granseg bin/granseg-figure share/granseg/paper_params/table1.toml s
 done
 [ ! -e "$work/prefix/share/granseg/figures/pipeline" ] || fail "the pipeline's C++ sources were installed"
 mkdir "$work/elsewhere" && cd "$work/elsewhere"
-"$work/prefix/bin/granseg" info "$work/prefix/share/granseg/paper_params/table1.toml" | grep -q "N_c = 1600" ||
+"$work/prefix/bin/granseg" info "$work/prefix/share/granseg/paper_params/table1.toml" | grep "N_c = 1600" > /dev/null ||
   fail "the installed granseg does not read the installed scenes"
 "$work/prefix/bin/granseg-figure" make fig5 --profile quick --jobs 2 --cache "$source/runs/cache" > "$work/make.log" 2>&1 ||
   { tail -n 20 "$work/make.log"; fail "make fig5 from the installed prefix"; }

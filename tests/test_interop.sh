@@ -22,11 +22,11 @@ py "$tests/interop/check_h5md.py" "$work/run.h5" || fail "h5py: the run file bre
 cp "$work/run.h5" "$work/broken.h5"
 py -c "import h5py, sys; f = h5py.File(sys.argv[1], 'r+'); del f['h5md'].attrs['version']" "$work/broken.h5"
 set +e; out=$(py "$tests/interop/check_h5md.py" "$work/broken.h5"); rc=$?; set -e
-[ $rc -eq 1 ] && echo "$out" | grep -q "version attribute" || fail "h5py check passed a file without /h5md version: $out"
+[ $rc -eq 1 ] && grep -q "version attribute" <<< "$out" || fail "h5py check passed a file without /h5md version: $out"
 cp "$work/run.h5" "$work/broken.h5"
 py -c "import h5py, sys; f = h5py.File(sys.argv[1], 'r+'); f['particles/all/box'].attrs['boundary'] = ['walls', 'walls']" "$work/broken.h5"
 set +e; out=$(py "$tests/interop/check_h5md.py" "$work/broken.h5"); rc=$?; set -e
-[ $rc -eq 1 ] && echo "$out" | grep -q "boundary" || fail "h5py check passed an unknown boundary: $out"
+[ $rc -eq 1 ] && grep -q "boundary" <<< "$out" || fail "h5py check passed an unknown boundary: $out"
 
 # The exports in the default unit (mm), read by MDAnalysis (every second frame, the masses from
 # the data file) and ASE (every frame).
@@ -39,18 +39,18 @@ check_export "$work/run.dump" "$work/run.xyz" || fail "a client disagrees with t
 # masses are not the run's; when ASE's velocities are not.
 sed '/^ITEM: TIMESTEP$/,$!d' "$work/run.dump" | awk '/^ITEM: TIMESTEP$/{n++} n<6' > "$work/short.dump"
 set +e; out=$(check_export "$work/short.dump" "$work/run.xyz"); rc=$?; set -e
-[ $rc -eq 1 ] && echo "$out" | grep -q "frames" || fail "export check passed a dump with a frame missing: $out"
+[ $rc -eq 1 ] && grep -q "frames" <<< "$out" || fail "export check passed a dump with a frame missing: $out"
 awk 'f==0 && /^1 1 /{ $3 = $3 + 0.1; f=1 } { print }' "$work/run.dump" > "$work/moved.dump"
 set +e; out=$(check_export "$work/moved.dump" "$work/run.xyz"); rc=$?; set -e
-[ $rc -eq 1 ] && echo "$out" | grep -q "positions" || fail "export check passed a moved particle: $out"
+[ $rc -eq 1 ] && grep -q "positions" <<< "$out" || fail "export check passed a moved particle: $out"
 cp "$work/run.data" "$work/kept.data"
 sed -i '/^Masses$/,/^Atoms/ s/^1 .*/1 1.0/' "$work/run.data"
 set +e; out=$(check_export "$work/run.dump" "$work/run.xyz"); rc=$?; set -e
-[ $rc -eq 1 ] && echo "$out" | grep -q "masses" || fail "export check passed wrong masses: $out"
+[ $rc -eq 1 ] && grep -q "masses" <<< "$out" || fail "export check passed wrong masses: $out"
 mv "$work/kept.data" "$work/run.data"
 awk 'NR == 3 { $10 = $10 * 2 + 1 } { print }' "$work/run.xyz" > "$work/fast.xyz"
 set +e; out=$(check_export "$work/run.dump" "$work/fast.xyz"); rc=$?; set -e
-[ $rc -eq 1 ] && echo "$out" | grep -q "get_velocities" || fail "export check passed a wrong velocity: $out"
+[ $rc -eq 1 ] && grep -q "get_velocities" <<< "$out" || fail "export check passed a wrong velocity: $out"
 # In m, ASE's neighbour bins (at least 3 units) make the tray one bin; in mm a full-tray frame
 # (9200 disks) is listed in bounded time and memory, each disk with a contact's neighbours.
 "$granseg" run "$tests/../paper_params/table1.toml" -o "$work/full.h5" -q --duration 0.01
@@ -74,7 +74,7 @@ PY
 expect_refused() {  # EXPECTED-TEXT ARGS...
   local expected=$1; shift
   set +e; msg=$("$granseg" export "$work/run.h5" "$@" -o "$work/refused.out" 2>&1); rc=$?; set -e
-  [ $rc -eq 2 ] && echo "$msg" | grep -qF -- "$expected" || fail "export $*: rc $rc, $msg"
+  [ $rc -eq 2 ] && grep -qF -- "$expected" <<< "$msg" || fail "export $*: rc $rc, $msg"
   [ ! -e "$work/refused.out" ] && [ ! -e "$work/refused.out.tmp" ] || fail "export $*: a refused export wrote output"
 }
 expect_refused "allowed 0 ... 10" --format extxyz --frames 3:11
@@ -94,5 +94,5 @@ probe() {
 "$figure" movie "$work/run.h5" -o "$work/run.gif" --width 200 --frames 2:8:3
 [ "$(probe "$work/run.gif")" = "200,180,3" ] || fail "gif: $(probe "$work/run.gif"), expected 200 x 180, 3 frames"
 set +e; msg=$("$figure" movie "$work/run.h5" -o "$work/run.avi" 2>&1); rc=$?; set -e
-[ $rc -eq 2 ] && echo "$msg" | grep -q "mp4 or .gif" && [ ! -e "$work/run.avi" ] || fail "movie to .avi: rc $rc, $msg"
+[ $rc -eq 2 ] && grep -q "mp4 or .gif" <<< "$msg" && [ ! -e "$work/run.avi" ] || fail "movie to .avi: rc $rc, $msg"
 echo "1 passed, 0 failed"

@@ -8,6 +8,6 @@ granseg=$1; shim=$2; scene=$3
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 msg=$(HDF5_USE_FILE_LOCKING=FALSE LD_PRELOAD="$shim" "$granseg" run "$scene" -o "$work/r.h5" -q --duration 0.05 2>&1) || {
   echo "FAIL: the run stopped: $msg"; exit 1; }
-echo "$msg" | grep -q "warning: this file system keeps no locks ($work/r.h5.lock)" || { echo "FAIL: no warning in: $msg"; exit 1; }
+grep -q "warning: this file system keeps no locks ($work/r.h5.lock)" <<< "$msg" || { echo "FAIL: no warning in: $msg"; exit 1; }
 [ -f "$work/r.h5" ] && [ ! -e "$work/r.h5.part" ] || { echo "FAIL: no complete run file"; exit 1; }
 echo "1 passed, 0 failed"

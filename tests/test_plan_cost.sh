@@ -32,8 +32,8 @@ plan > "$work/plan.txt"
 line=$(grep ' missing ' "$work/plan.txt") || fail "no run planned: $(cat "$work/plan.txt")"
 estimate=$(echo "$line" | sed -n 's/.*~\([0-9.e+-]*\) core-s.*/\1/p')
 [ -n "$estimate" ] || fail "no estimate in: $line"
-echo "$line" | grep -q 'N =   575      10 s' || fail "the run's size and duration are not shown: $line"
-tail -n 1 "$work/plan.txt" | grep -q '^plan: 1 runs, 1 to simulate: about .* core-s (.* for every run), .* h wall with --jobs 2' ||
+grep -q 'N =   575      10 s' <<< "$line" || fail "the run's size and duration are not shown: $line"
+tail -n 1 "$work/plan.txt" | grep '^plan: 1 runs, 1 to simulate: about .* core-s (.* for every run), .* h wall with --jobs 2' > /dev/null ||
   fail "no total line: $(tail -n 1 "$work/plan.txt")"
 "$figure" make fig4 --profile cost --source "$work" --cache "$work/cache" --out "$work/out" --granseg "$granseg" \
   --no-plot > "$work/make.log" 2>&1 || { cat "$work/make.log"; fail "make"; }
@@ -43,6 +43,6 @@ TIMEFORMAT='%U %S'
 cpu=$( { time "$granseg" run "$work/cache/$key.toml" -o "$work/again.h5" -q 2> /dev/null; } 2>&1 | awk '{print $1 + $2}')
 awk -v e="$estimate" -v m="$cpu" 'BEGIN { exit !(m > 0 && e / m <= 2 && m / e <= 2) }' ||
   fail "estimated $estimate core-s, measured $cpu CPU s: beyond a factor 2"
-plan | tail -n 1 | grep -q '^plan: 1 runs, 0 to simulate' || fail "after the make: $(plan | tail -n 1)"
+plan | tail -n 1 | grep '^plan: 1 runs, 0 to simulate' > /dev/null || fail "after the make: $(plan | tail -n 1)"
 echo "estimated $estimate core-s, measured $cpu CPU s"
 echo "1 passed, 0 failed"

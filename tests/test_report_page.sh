@@ -26,9 +26,9 @@ loaded=$(grep -o '<img[^>]*>' "$work/dom.html" | grep -c 'data-loaded="yes"' || 
 for n in $(seq 1 15); do
   section=$(sed -n "/<section id=\"fig$n\">/,/<\/section>/p" "$work/dom.html")
   [ -n "$section" ] || fail "no section for fig$n"
-  echo "$section" | head -n 1 | grep -Eq 'class="outcome outcome-(reproduced|not-reproduced|not-resolved)">(reproduced|not reproduced|not resolved)<' ||
+  head -n 1 <<< "$section" | grep -Eq 'class="outcome outcome-(reproduced|not-reproduced|not-resolved)">(reproduced|not reproduced|not resolved)<' ||
     fail "fig$n's heading has no outcome word: $(echo "$section" | head -n 1)"
-  echo "$section" | grep -q '<b>The paper:</b>' || fail "fig$n: no sentence of the paper"
+  grep -q '<b>The paper:</b>' <<< "$section" || fail "fig$n: no sentence of the paper"
 done
 timeout 120 "$browser" "${flags[@]}" --window-size=1280,3000 --screenshot="$work/index.png" "file://$(realpath "$page")" \
   > /dev/null 2>> "$work/browser.log" || fail "no screenshot: $(tail -n 5 "$work/browser.log")"

@@ -24,7 +24,7 @@ free_port() {  # a TCP port nothing listens on, not one of those given
   local port
   for port in $(shuf -i 20000-40000 -n 100); do
     case " $* " in *" $port "*) continue ;; esac
-    ss -Hltn "sport = :$port" | grep -q . || { echo "$port"; return 0; }
+    ss -Hltn "sport = :$port" | grep . > /dev/null || { echo "$port"; return 0; }
   done
   return 1
 }
@@ -75,7 +75,7 @@ CONF
   slurmd -D -f "$SLURM_CONF" -N localhost > /dev/null 2>&1 &
   daemons+=($!)
   for _ in $(seq 100); do
-    sinfo -h -o %T 2> /dev/null | grep -q idle && return 0
+    sinfo -h -o %T 2> /dev/null | grep idle > /dev/null && return 0
     sleep 0.2
   done
   echo "FAIL: the one-node Slurm cluster did not come up"
